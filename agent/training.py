@@ -18,7 +18,9 @@ Files in ``out_dir``:
   Random, the agent's full state (parameters, density cache, bit-generator states of the agent and the
   env; JSON, no pickle). A run killed at any moment loses at most the episode in flight, and
   ``resume=True`` continues to the same rows in both CSVs as an uninterrupted run (``wall_time``
-  aside): rows of episodes past a seed's checkpoint are dropped from both files on resume.
+  aside): rows of episodes past a seed's checkpoint are dropped from both files on resume. A resume
+  may extend the run by more seeds (the old seed list a prefix of the new one, everything else equal):
+  the seeds already there are kept and the new ones trained, with the rows those of a run of all seeds.
 * ``summary.json`` (written when the run ends; a resumed run rewrites it): per seed ``table1_metrics``
   over env returns (final min(80, n) episodes) plus status;
   across seeds ``aggregate_seeds`` (IQM, stratified bootstrap CI, rng 0) of the final mean return and
@@ -361,6 +363,8 @@ def train(agent_name: str, config: QuantFPFlowConfig, seeds, episodes: int | Non
             # their default, so the missing ones take their defaults
             old["config"] = QuantFPFlowConfig.from_dict(old["config"]).to_dict()
         diff = _diff_keys(old, json.loads(json.dumps(run)))
+        if diff == ["seeds"] and old["seeds"] == seeds[:len(old["seeds"])]:
+            diff = []  # the same run extended by more seeds: the finished ones are kept
         if diff:
             raise ValueError(f"cannot resume {out}: its config.json differs from this run in {diff}")
     _atomic_write(cfg_path, json.dumps({**run, "versions": _versions()}, indent=2))

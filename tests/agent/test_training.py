@@ -172,11 +172,26 @@ def test_out_dir_holding_another_run_is_refused(tmp_path):
     with pytest.raises(ValueError, match=differs):
         train("quantfpflow", QuantFPFlowConfig(backend="exact", variant="paper"), [0], 1, tmp_path,
               resume=True, progress=False)
-    with pytest.raises(ValueError, match=r"\['seeds'\]"):
-        train("random", CFG, [0, 1], 1, tmp_path, resume=True, progress=False)
+    with pytest.raises(ValueError, match=r"\['seeds'\]"):  # not an extension of [0]
+        train("random", CFG, [1, 0], 1, tmp_path, resume=True, progress=False)
     rows = _rows(tmp_path)
     train("random", CFG, [0], 1, tmp_path, resume=True, progress=False)  # same run: nothing to do
     assert _rows(tmp_path) == rows
+
+
+@pytest.mark.parametrize("agent_name", ["random", "quantfpflow"])
+def test_resume_with_more_seeds_extends_the_run(tmp_path, agent_name):
+    """A finished run resumed with its seeds plus more keeps the old seeds and equals a run of all."""
+    cfg = QuantFPFlowConfig(backend="exact")
+    train(agent_name, cfg, [0, 1, 2], 2, tmp_path / "full", progress=False)
+    train(agent_name, cfg, [0], 2, tmp_path / "part", progress=False)
+    with pytest.raises(ValueError, match=r"\['seeds'\]"):
+        train(agent_name, cfg, [1, 2], 2, tmp_path / "part", resume=True, progress=False)
+    train(agent_name, cfg, [0, 1, 2], 2, tmp_path / "part", resume=True, progress=False)
+    assert _rows(tmp_path / "part") == _rows(tmp_path / "full")
+    assert json.loads((tmp_path / "part" / "config.json").read_text())["seeds"] == [0, 1, 2]
+    assert json.loads((tmp_path / "part" / "summary.json").read_text()) == json.loads(
+        (tmp_path / "full" / "summary.json").read_text())
 
 
 def test_stopped_seed_keeps_finished_episodes_and_others_go_on(tmp_path, capsys):
