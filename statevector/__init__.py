@@ -11,6 +11,7 @@ index, so ``Statevector.from_label("01")`` has qubit 0 in |1> and qubit 1 in |0>
 
 from . import qasm2
 from .circuit import Instruction, QuantumCircuit, QuantumRegister, Qubit
+from .density import DensityMatrix
 from .gates import (
     CircuitGate,
     ControlledGate,
@@ -30,6 +31,7 @@ __all__ = [
     "Qubit",
     "Instruction",
     "Statevector",
+    "DensityMatrix",
     "Operator",
     "qasm2",
     "Gate",

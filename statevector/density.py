@@ -1,0 +1,346 @@
+"""The :class:`DensityMatrix` (value semantics and names as Qiskit's ``quantum_info.DensityMatrix``).
+
+A density matrix of n qubits is kept as a C-ordered 2^n x 2^n array; flattened, it is a vector of
+2n "virtual qubits" whose low n carry the column index and whose high n carry the row index (virtual
+qubit ``q`` is column qubit q, ``n + q`` is row qubit q). So ``U rho U^dagger`` is the statevector
+kernels of :mod:`statevector.apply` run twice on that vector: U on the row qubits and conj(U) on the
+column qubits. A noise channel on k qubits acts through its local 4^k x 4^k superoperator on its 2k
+virtual qubits (:func:`statevector.apply.apply_dense`); nothing of size 4^n x 4^n is ever built.
+
+Noise follows :mod:`statevector.noise` (Aer's semantics): ``from_instruction(circuit, noise_model)``
+transpiles the circuit to the model's basis and applies each instruction's error after it.
+"""
+
+from __future__ import annotations
+
+import functools
+import weakref
+
+import numpy as np
+
+from .apply import apply_dense
+from .gates import (
+    Barrier,
+    CircuitGate,
+    ControlledGate,
+    DiagonalGate,
+    PowerGate,
+    StandardGate,
+    UCRYGate,
+    UnitaryGate,
+)
+from .simulate import apply_operation
+from .state import Statevector, as_generator, available_memory_bytes
+
+__all__ = ["DensityMatrix", "require_density_memory", "conjugate_gate", "marginal_probabilities"]
+
+
+def require_density_memory(num_qubits: int, copies: int = 3) -> None:
+    """Refuse, before allocating, a density matrix this machine cannot hold (``copies`` working arrays
+    of 4^n complex128 entries)."""
+    need = 16 * (1 << 2 * num_qubits) * copies
+    have = available_memory_bytes()
+    if need > have:
+        raise MemoryError(
+            f"a {num_qubits}-qubit density matrix needs {need:,} bytes ({copies} working copies of "
+            f"4^{num_qubits} complex128 entries, {need / 2**30:.1f} GiB); this machine has {have:,} bytes "
+            "available"
+        )
+
+
+_conj_cache: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
+@functools.lru_cache(maxsize=4096)
+def _conj_standard(name: str, params: tuple):
+    gate = StandardGate(name, params)
+    mat = gate.to_matrix()
+    if not np.any(mat.imag):
+        return gate
+    return UnitaryGate(mat.conj())
+
+
+def conjugate_gate(op):
+    """A gate whose matrix is the complex conjugate of ``op``'s (same structure: a controlled gate stays
+    controlled, a power a power, a diagonal a diagonal), memoised per gate."""
+    if isinstance(op, StandardGate):
+        return _conj_standard(op.name, op.params)
+    if isinstance(op, (Barrier, UCRYGate)):  # UCRY is real
+        return op
+    hit = _conj_cache.get(op)
+    if hit is not None:
+        return hit
+    if isinstance(op, ControlledGate):
+        out = ControlledGate(conjugate_gate(op.base), op.num_ctrl_qubits, op.ctrl_state)
+    elif isinstance(op, DiagonalGate):
+        out = DiagonalGate(np.conj(op.diag))
+    elif isinstance(op, UnitaryGate):
+        out = UnitaryGate(op.matrix.conj(), op.label)
+    elif isinstance(op, PowerGate):
+        out = PowerGate(conjugate_gate(op.base), op.exponent)
+    elif isinstance(op, CircuitGate):
+        circ = op.definition.copy()
+        circ.data = [type(i)(conjugate_gate(i.operation), i.qubits) for i in op.definition.data]
+        out = CircuitGate(circ, op.label)
+    else:
+        raise TypeError(f"cannot conjugate {op!r}")
+    _conj_cache[op] = out
+    return out
+
+
+def apply_gate(flat: np.ndarray, n: int, op, qubits) -> None:
+    """``rho <- U rho U^dagger`` in place, ``flat`` the row-major 4^n vector of rho."""
+    apply_operation(flat, 2 * n, op, tuple(n + q for q in qubits))
+    apply_operation(flat, 2 * n, conjugate_gate(op), tuple(qubits))
+
+
+@functools.lru_cache(maxsize=1024)
+def _block_indices(num: int, qubits: tuple) -> tuple[tuple, tuple]:
+    """The shape that cuts a vector of ``num`` qubits at ``qubits`` (gaps merged into one axis each)
+    and, for every j in 0..2^k-1, the index of the block where ``qubits[b]`` reads bit b of j."""
+    shape, axis, prev = [], {}, num
+    for q in sorted(qubits, reverse=True):
+        if prev - 1 - q:
+            shape.append(1 << (prev - 1 - q))
+        axis[q] = len(shape)
+        shape.append(2)
+        prev = q
+    shape.append(1 << prev)  # always one trailing axis, so that every block is a view, never a scalar
+    blocks = []
+    for j in range(1 << len(qubits)):
+        idx = [slice(None)] * len(shape)
+        for b, q in enumerate(qubits):
+            idx[axis[q]] = (j >> b) & 1
+        blocks.append(tuple(idx))
+    return tuple(shape), tuple(blocks)
+
+
+def apply_superop(flat: np.ndarray, num: int, sop: np.ndarray, qubits) -> None:
+    """``v <- S v`` in place on ``qubits`` of a vector of ``num`` qubits, for a small (sparse) matrix S:
+    each output block is the sum of S's non-zero entries times input blocks (strided views), so no
+    BLAS call and no transpose of the whole tensor; one output buffer of the vector's size."""
+    shape, blocks = _block_indices(num, tuple(qubits))
+    src = flat.reshape(shape)
+    out = np.empty_like(flat).reshape(shape)
+    tmp = None
+    cutoff = 1e-15 * float(np.max(np.abs(sop)))
+    for i, oi in enumerate(blocks):
+        o = out[oi]
+        cols = [j for j in range(len(blocks)) if abs(sop[i, j]) > cutoff]
+        if not cols:
+            o[...] = 0
+            continue
+        np.multiply(src[blocks[cols[0]]], sop[i, cols[0]], out=o)
+        for j in cols[1:]:
+            if tmp is None:
+                tmp = np.empty_like(o)
+            np.multiply(src[blocks[j]], sop[i, j], out=tmp)
+            np.add(o, tmp, out=o)
+    np.copyto(flat, out.reshape(-1))
+
+
+def apply_channel(flat: np.ndarray, n: int, error, qubits) -> None:
+    """``rho <- E(rho)`` in place for a :class:`~statevector.noise.QuantumError` on ``qubits``: its
+    local 4^k x 4^k superoperator on the 2k virtual qubits (column bits low, row bits high)."""
+    qubits = tuple(qubits)
+    apply_superop(flat, 2 * n, error.to_superop(), qubits + tuple(n + q for q in qubits))
+
+
+def marginal_probabilities(probs: np.ndarray, n: int, qargs) -> np.ndarray:
+    """Probabilities of the outcomes of ``qargs`` (qargs[0] the least significant bit)."""
+    if not n:
+        return probs
+    t = probs.reshape((2,) * n)
+    keep = [n - 1 - q for q in reversed(qargs)]
+    drop = tuple(a for a in range(n) if a not in keep)
+    if drop:
+        t = t.sum(axis=drop)
+    remaining = sorted(keep)
+    return np.transpose(t, [remaining.index(a) for a in keep]).ravel()
+
+
+class DensityMatrix:
+    """A mixed state of n qubits; ``data[i, j] = <i| rho |j>`` (qubit 0 = bit 0 of i and j)."""
+
+    def __init__(self, data):
+        if isinstance(data, DensityMatrix):
+            arr = data.data
+        elif isinstance(data, Statevector):
+            arr = np.outer(data.data, data.data.conj())
+        elif hasattr(data, "num_qubits") and not isinstance(data, np.ndarray):
+            arr = DensityMatrix.from_instruction(data).data
+        else:
+            arr = np.array(data, dtype=complex)
+            if arr.ndim == 1:
+                arr = np.outer(arr, arr.conj())
+        dim = arr.shape[0] if arr.ndim else 0
+        if arr.ndim != 2 or arr.shape[1] != dim or dim < 1 or dim & (dim - 1):
+            raise ValueError(f"a density matrix must be a 2^n x 2^n matrix, got shape {arr.shape}")
+        if not np.all(np.isfinite(arr)):
+            raise ValueError("density matrix data contains NaN or infinite entries")
+        self._data = self._freeze(np.array(arr, dtype=complex))
+
+    @staticmethod
+    def _freeze(arr: np.ndarray) -> np.ndarray:
+        arr.setflags(write=False)
+        return arr
+
+    @classmethod
+    def _from_owned(cls, arr: np.ndarray) -> DensityMatrix:
+        out = cls.__new__(cls)
+        out._data = cls._freeze(arr)
+        return out
+
+    # ---- constructors ---------------------------------------------------------------------------
+    @classmethod
+    def from_label(cls, label: str) -> DensityMatrix:
+        """|label><label| for a label over ``0 1 + - r l`` (leftmost character: highest qubit)."""
+        sv = Statevector.from_label(label)
+        require_density_memory(sv.num_qubits, copies=1)
+        return cls(sv)
+
+    @classmethod
+    def from_int(cls, i: int, dims: int) -> DensityMatrix:
+        sv = Statevector.from_int(i, dims)
+        require_density_memory(sv.num_qubits, copies=1)
+        return cls(sv)
+
+    @classmethod
+    def from_instruction(cls, instruction, noise_model=None) -> DensityMatrix:
+        """The state ``instruction`` (circuit or gate) prepares from |0...0>, with the errors of
+        ``noise_model`` (a :class:`~statevector.noise.NoiseModel`) after each instruction."""
+        from .operator import _as_circuit
+
+        circ = _as_circuit(instruction)
+        n = circ.num_qubits
+        require_density_memory(n)
+        rho = np.zeros((1 << n, 1 << n), dtype=complex)
+        rho[0, 0] = 1.0
+        return cls._from_owned(_evolve(rho, circ, range(n), noise_model))
+
+    # ---- properties -----------------------------------------------------------------------------
+    @property
+    def data(self) -> np.ndarray:
+        return self._data
+
+    @property
+    def num_qubits(self) -> int:
+        return self._data.shape[0].bit_length() - 1
+
+    @property
+    def dim(self) -> int:
+        return self._data.shape[0]
+
+    def __array__(self, dtype=None, copy=None):
+        return np.asarray(self._data, dtype=dtype)
+
+    def trace(self) -> complex:
+        return complex(np.trace(self._data))
+
+    def purity(self) -> complex:
+        """Tr(rho^2) (Qiskit returns it as a complex number)."""
+        return complex(np.vdot(self._data.conj().T, self._data))
+
+    def is_valid(self, atol: float = 1e-8) -> bool:
+        """Hermitian, unit trace and positive semidefinite, each to ``atol``."""
+        d = self._data
+        if not np.allclose(d, d.conj().T, atol=atol) or abs(self.trace() - 1) > atol:
+            return False
+        return bool(np.linalg.eigvalsh(d).min() >= -atol)
+
+    def __repr__(self) -> str:
+        return f"DensityMatrix({np.array2string(self._data, precision=8, threshold=16)})"
+
+    def __eq__(self, other) -> bool:
+        return isinstance(other, DensityMatrix) and self.dim == other.dim and \
+            bool(np.allclose(self._data, other.data, rtol=1e-7, atol=1e-10))
+
+    __hash__ = None
+
+    # ---- evolution ------------------------------------------------------------------------------
+    def evolve(self, other, qargs=None, noise_model=None) -> DensityMatrix:
+        """A new state: ``other`` applied to this one (a circuit or gate, optionally with the errors
+        of ``noise_model``; an Operator or matrix; or a QuantumError as a channel); self is unchanged."""
+        from .noise.errors import QuantumError
+        from .operator import Operator, _as_circuit
+
+        n = self.num_qubits
+        if isinstance(other, QuantumError):
+            qubits = self._check_qargs(qargs, other.num_qubits)
+            require_density_memory(n)
+            flat = self._data.copy().ravel()
+            apply_channel(flat, n, other, qubits)
+            return DensityMatrix._from_owned(flat.reshape(self._data.shape))
+        if isinstance(other, (Operator, np.ndarray)):
+            mat = Operator(other).data
+            k = mat.shape[0].bit_length() - 1
+            qubits = self._check_qargs(qargs, k)
+            require_density_memory(n)
+            flat = self._data.copy().ravel()
+            apply_dense(flat, 2 * n, mat, tuple(n + q for q in qubits))
+            apply_dense(flat, 2 * n, mat.conj(), tuple(qubits))
+            return DensityMatrix._from_owned(flat.reshape(self._data.shape))
+        circ = _as_circuit(other)
+        qubits = self._check_qargs(qargs, circ.num_qubits)
+        require_density_memory(n)
+        return DensityMatrix._from_owned(_evolve(self._data.copy(), circ, qubits, noise_model))
+
+    def _check_qargs(self, qargs, k: int) -> list[int]:
+        n = self.num_qubits
+        if qargs is None:
+            if k != n:
+                raise ValueError(f"a {k}-qubit operation cannot evolve a {n}-qubit state without qargs")
+            return list(range(n))
+        qargs = [int(q) for q in qargs]
+        if len(qargs) != k or len(set(qargs)) != k or any(not 0 <= q < n for q in qargs):
+            raise ValueError(f"qargs {qargs} must be {k} distinct qubits of 0..{n - 1}")
+        return qargs
+
+    # ---- measurement statistics -------------------------------------------------------------------
+    def probabilities(self, qargs=None, decimals: int | None = None) -> np.ndarray:
+        """Probabilities of the outcomes of ``qargs`` (qargs[0] is the least significant bit)."""
+        n = self.num_qubits
+        qargs = list(range(n)) if qargs is None else self._check_qargs(qargs, len(list(qargs)))
+        probs = marginal_probabilities(np.ascontiguousarray(self._data.diagonal().real), n, qargs)
+        return np.round(probs, decimals) if decimals is not None else probs
+
+    def probabilities_dict(self, qargs=None, decimals: int | None = None) -> dict[str, float]:
+        probs = self.probabilities(qargs, decimals)
+        k = probs.size.bit_length() - 1
+        return {format(i, f"0{k}b") if k else "": float(p) for i, p in enumerate(probs) if p != 0}
+
+    def sample_counts(self, shots: int, qargs=None, seed=None) -> dict[str, int]:
+        """Counts of ``shots`` measurements of ``qargs`` (seeded: same seed, same counts)."""
+        if isinstance(shots, bool) or not isinstance(shots, (int, np.integer)) or shots < 1:
+            raise ValueError(f"shots must be a positive integer, got {shots!r}")
+        probs = np.clip(self.probabilities(qargs), 0.0, None)
+        counts = as_generator(seed).multinomial(int(shots), probs / probs.sum())
+        k = probs.size.bit_length() - 1
+        return {format(i, f"0{k}b") if k else "": int(c) for i, c in enumerate(counts) if c}
+
+    def to_statevector(self, atol: float = 1e-8) -> Statevector:
+        """The pure state ``|psi>`` with ``rho = |psi><psi|`` (its largest entry made real and positive);
+        ValueError if rho is not pure to ``atol``."""
+        purity = self.purity().real
+        if abs(purity - 1) > atol:
+            raise ValueError(f"the density matrix is not a pure state (purity {purity!r}, "
+                             f"tolerance {atol:g})")
+        w, v = np.linalg.eigh(self._data)
+        psi = v[:, -1]
+        j = int(np.argmax(np.abs(psi)))
+        return Statevector(psi * (abs(psi[j]) / psi[j]))
+
+
+def _evolve(rho: np.ndarray, circ, qubits, noise_model) -> np.ndarray:
+    """Run ``circ`` (with noise) on ``qubits`` of the owned array ``rho``, in place; return it."""
+    from .noise.model import noisy_steps
+
+    n = rho.shape[0].bit_length() - 1
+    flat = rho.ravel()
+    mapping = list(qubits)
+    for step in noisy_steps(circ, noise_model):
+        qs = tuple(mapping[q] for q in step.qubits)
+        apply_gate(flat, n, step.operation, qs)
+        if step.error is not None:
+            apply_channel(flat, n, step.error, qs)
+    return rho

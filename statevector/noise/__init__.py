@@ -1,0 +1,52 @@
+"""Noise models with Qiskit Aer's names and semantics, and the simulators that run them.
+
+An Aer user's model code runs unchanged apart from the import::
+
+    from statevector.noise import NoiseModel, depolarizing_error, ReadoutError
+    model = NoiseModel()
+    model.add_all_qubit_quantum_error(depolarizing_error(1e-3, 2), ["cx"])
+    model.add_all_qubit_quantum_error(depolarizing_error(1e-4, 1), ["u", "sx", "rz"])
+    model.add_all_qubit_readout_error(ReadoutError([[0.98, 0.02], [0.05, 0.95]]))
+
+Exact noisy states come from :meth:`statevector.DensityMatrix.from_instruction` (``noise_model=``);
+shot counts of circuits too large for a density matrix from :func:`trajectory_counts` (Monte Carlo
+trajectories on statevectors, readout errors on the sampled bits).
+"""
+
+from .errors import (
+    QuantumError,
+    ReadoutError,
+    amplitude_damping_error,
+    coherent_unitary_error,
+    depolarizing_error,
+    kraus_error,
+    mixed_unitary_error,
+    pauli_error,
+    phase_amplitude_damping_error,
+    phase_damping_error,
+    reset_error,
+    thermal_relaxation_error,
+)
+from .model import NoiseModel, noisy_steps, to_basis
+from .trajectories import apply_readout, trajectory_counts, trajectory_samples
+
+__all__ = [
+    "NoiseModel",
+    "QuantumError",
+    "ReadoutError",
+    "amplitude_damping_error",
+    "coherent_unitary_error",
+    "depolarizing_error",
+    "kraus_error",
+    "mixed_unitary_error",
+    "pauli_error",
+    "phase_amplitude_damping_error",
+    "phase_damping_error",
+    "reset_error",
+    "thermal_relaxation_error",
+    "noisy_steps",
+    "to_basis",
+    "trajectory_samples",
+    "trajectory_counts",
+    "apply_readout",
+]
