@@ -94,10 +94,16 @@ def apply_gate(flat: np.ndarray, n: int, op, qubits) -> None:
     apply_operation(flat, 2 * n, conjugate_gate(op), tuple(qubits))
 
 
+#: Elements of the vector that :func:`apply_superop` processes at a time (all blocks of one chunk
+#: together), so that each input chunk is read from memory once and reused from cache by every output.
+SUPEROP_CHUNK = 1 << 16
+
+
 @functools.lru_cache(maxsize=1024)
-def _block_indices(num: int, qubits: tuple) -> tuple[tuple, tuple]:
+def _superop_plan(num: int, qubits: tuple, chunk: int) -> tuple[tuple, tuple]:
     """The shape that cuts a vector of ``num`` qubits at ``qubits`` (gaps merged into one axis each)
-    and, for every j in 0..2^k-1, the index of the block where ``qubits[b]`` reads bit b of j."""
+    and, per chunk of about ``chunk`` elements (cut along the outermost gap axis), the index of every
+    block j in 0..2^k-1 (the block where ``qubits[b]`` reads bit b of j) within that chunk."""
     shape, axis, prev = [], {}, num
     for q in sorted(qubits, reverse=True):
         if prev - 1 - q:
@@ -106,44 +112,69 @@ def _block_indices(num: int, qubits: tuple) -> tuple[tuple, tuple]:
         shape.append(2)
         prev = q
     shape.append(1 << prev)  # always one trailing axis, so that every block is a view, never a scalar
-    blocks = []
-    for j in range(1 << len(qubits)):
-        idx = [slice(None)] * len(shape)
-        for b, q in enumerate(qubits):
-            idx[axis[q]] = (j >> b) & 1
-        blocks.append(tuple(idx))
-    return tuple(shape), tuple(blocks)
+    special = set(axis.values())
+    gaps = [d for d in range(len(shape) - 1) if d not in special and shape[d] > 1]  # never the trailing axis
+    g = gaps[0] if gaps else None
+    size = 1 if g is None else shape[g]
+    step = size if (1 << num) <= chunk else max(1, size * chunk >> num)
+    plans = []
+    for start in range(0, size, step):
+        blocks = []
+        for j in range(1 << len(qubits)):
+            idx = [slice(None)] * len(shape)
+            for b, q in enumerate(qubits):
+                idx[axis[q]] = (j >> b) & 1
+            if g is not None:
+                idx[g] = slice(start, start + step)
+            blocks.append(tuple(idx))
+        plans.append(tuple(blocks))
+    return tuple(shape), tuple(plans)
 
 
-def apply_superop(flat: np.ndarray, num: int, sop: np.ndarray, qubits) -> None:
-    """``v <- S v`` in place on ``qubits`` of a vector of ``num`` qubits, for a small (sparse) matrix S:
-    each output block is the sum of S's non-zero entries times input blocks (strided views), so no
-    BLAS call and no transpose of the whole tensor; one output buffer of the vector's size."""
-    shape, blocks = _block_indices(num, tuple(qubits))
-    src = flat.reshape(shape)
-    out = np.empty_like(flat).reshape(shape)
-    tmp = None
+def apply_superop(flat: np.ndarray, num: int, sop: np.ndarray, qubits, out=None) -> np.ndarray:
+    """``S v`` on ``qubits`` of a vector ``v`` of ``num`` qubits, for a small (sparse) matrix S, written
+    into ``out`` (a vector of v's size, allocated if None) and returned: each output block is the sum
+    of S's non-zero entries times input blocks (strided views), chunk by cache-sized chunk, so no BLAS
+    call, no transpose of the whole tensor and one pass over memory."""
+    shape, plans = _superop_plan(num, tuple(qubits), SUPEROP_CHUNK)
+    if out is None:
+        out = np.empty_like(flat)
+    res = out
+    # Pauli, damping and thermal channels are real: real scalars on float views (when the contiguous
+    # run is long enough for that to pay)
+    real = shape[-1] >= 8 and not np.any(sop.imag)
+    if real:
+        fshape = shape[:-1] + (2 * shape[-1],)
+        src, out = flat.view(np.float64).reshape(fshape), out.view(np.float64).reshape(fshape)
+    else:
+        src, out = flat.reshape(shape), out.reshape(shape)
     cutoff = 1e-15 * float(np.max(np.abs(sop)))
-    for i, oi in enumerate(blocks):
-        o = out[oi]
-        cols = [j for j in range(len(blocks)) if abs(sop[i, j]) > cutoff]
-        if not cols:
-            o[...] = 0
-            continue
-        np.multiply(src[blocks[cols[0]]], sop[i, cols[0]], out=o)
-        for j in cols[1:]:
-            if tmp is None:
-                tmp = np.empty_like(o)
-            np.multiply(src[blocks[j]], sop[i, j], out=tmp)
-            np.add(o, tmp, out=o)
-    np.copyto(flat, out.reshape(-1))
+    rows = [[(j, float(sop[i, j].real) if real else complex(sop[i, j])) for j in range(sop.shape[1])
+             if abs(sop[i, j]) > cutoff] for i in range(sop.shape[0])]
+    tmp = None
+    for blocks in plans:
+        for i, oi in enumerate(blocks):
+            o = out[oi]
+            cols = rows[i]
+            if not cols:
+                o[...] = 0
+                continue
+            j0, s0 = cols[0]
+            np.multiply(src[blocks[j0]], s0, out=o)
+            for j, sj in cols[1:]:
+                if tmp is None or tmp.shape != o.shape:
+                    tmp = np.empty_like(o)
+                np.multiply(src[blocks[j]], sj, out=tmp)
+                np.add(o, tmp, out=o)
+    return res
 
 
-def apply_channel(flat: np.ndarray, n: int, error, qubits) -> None:
-    """``rho <- E(rho)`` in place for a :class:`~statevector.noise.QuantumError` on ``qubits``: its
-    local 4^k x 4^k superoperator on the 2k virtual qubits (column bits low, row bits high)."""
+def apply_channel(flat: np.ndarray, n: int, error, qubits, out=None) -> np.ndarray:
+    """``E(rho)`` for a :class:`~statevector.noise.QuantumError` on ``qubits``, written into ``out``
+    (allocated if None) and returned: the error's local 4^k x 4^k superoperator on its 2k virtual
+    qubits (column bits low, row bits high)."""
     qubits = tuple(qubits)
-    apply_superop(flat, 2 * n, error.to_superop(), qubits + tuple(n + q for q in qubits))
+    return apply_superop(flat, 2 * n, error.to_superop(), qubits + tuple(n + q for q in qubits), out)
 
 
 def marginal_probabilities(probs: np.ndarray, n: int, qargs) -> np.ndarray:
@@ -268,8 +299,7 @@ class DensityMatrix:
         if isinstance(other, QuantumError):
             qubits = self._check_qargs(qargs, other.num_qubits)
             require_density_memory(n)
-            flat = self._data.copy().ravel()
-            apply_channel(flat, n, other, qubits)
+            flat = apply_channel(self._data.ravel(), n, other, qubits)
             return DensityMatrix._from_owned(flat.reshape(self._data.shape))
         if isinstance(other, (Operator, np.ndarray)):
             mat = Operator(other).data
@@ -332,15 +362,16 @@ class DensityMatrix:
 
 
 def _evolve(rho: np.ndarray, circ, qubits, noise_model) -> np.ndarray:
-    """Run ``circ`` (with noise) on ``qubits`` of the owned array ``rho``, in place; return it."""
+    """Run ``circ`` (with noise) on ``qubits`` of the owned array ``rho`` (overwritten); return the
+    array that holds the result (rho itself or a second buffer of its size)."""
     from .noise.model import noisy_steps
 
     n = rho.shape[0].bit_length() - 1
-    flat = rho.ravel()
+    flat, spare = rho.ravel(), None
     mapping = list(qubits)
     for step in noisy_steps(circ, noise_model):
         qs = tuple(mapping[q] for q in step.qubits)
         apply_gate(flat, n, step.operation, qs)
-        if step.error is not None:
-            apply_channel(flat, n, step.error, qs)
-    return rho
+        if step.error is not None:  # the channel writes into the spare buffer; the two swap roles
+            flat, spare = apply_channel(flat, n, step.error, qs, spare), flat
+    return flat.reshape(rho.shape)
