@@ -1,0 +1,125 @@
+"""The noisy query study, first slice: how gate noise bends the error-versus-queries curve of MLAE.
+
+Noise model (the global depolarising approximation of Tanaka et al. 2021, "Amplitude estimation via
+maximum likelihood on noisy quantum computer", Quantum Inf. Process. 20:293): each gate of the Grover
+operator Q, transpiled to {cx, u}, carries a depolarizing error (``p2`` on two-qubit gates, ``p1`` on
+one-qubit gates; ``p1 = p2 / 10`` unless given), and the errors of one Q act together as one global
+depolarising channel ``rho -> e^{-lambda} rho + (1 - e^{-lambda}) I / 2^n`` with
+``e^{-lambda} = prod_g (1 - p_g)`` over the gates of Q. Then, exactly (Q is unitary, so it fixes I),
+
+    P_k = P(good after Q^k A|0>) = e^{-lambda k} sin^2((2k+1) theta) + (1 - e^{-lambda k}) / 2
+
+when the good subspace is half of the space (here: the objective qubit reads 1). The noiseless MLE
+of Suzuki et al. reads ``P_k`` as ``sin^2((2k+1) theta)`` and is biased once ``lambda k`` is not
+small; the noise-aware MLE maximises the likelihood of the formula above (``lambda`` known, as in
+Tanaka et al.'s first estimator), which removes the bias and keeps the ``1/N`` error decay until the
+signal ``e^{-lambda k}`` drowns in shot noise.
+
+One oracle query is one application of A or A^dagger: a circuit Q^k A costs ``2k + 1`` queries.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import minimize_scalar
+
+from statevector.decompose import count_ops_transpiled
+
+from .estimators import MaximumLikelihoodQAE
+from .grover import grover_operator
+from .problem import FPProblem
+
+__all__ = ["depolarizing_rate", "grover_depolarizing_rate", "noisy_good_probability",
+           "noisy_log_likelihood", "noise_aware_theta_mle", "NoisyTrial", "noisy_mlae_trials"]
+
+
+def _error_value(p, what: str) -> float:
+    if isinstance(p, bool) or not isinstance(p, (int, float)) or not 0 <= p < 1:
+        raise ValueError(f"{what} must be a gate error in [0, 1), got {p!r}")
+    return float(p)
+
+
+def depolarizing_rate(gate_counts: dict, two_qubit_error: float,
+                      one_qubit_error: float | None = None) -> float:
+    """``lambda = -sum_g log(1 - p_g)`` for gate counts ``{"cx": n2, "u": n1, ...}``: ``cx`` (and any
+    other name starting with ``c``) two-qubit, everything else one-qubit; barriers do not count."""
+    p2 = _error_value(two_qubit_error, "two_qubit_error")
+    p1 = p2 / 10 if one_qubit_error is None else _error_value(one_qubit_error, "one_qubit_error")
+    lam = 0.0
+    for name, count in gate_counts.items():
+        if name == "barrier":
+            continue
+        lam -= count * math.log1p(-(p2 if name.startswith("c") or name == "swap" else p1))
+    return lam
+
+
+def grover_depolarizing_rate(problem: FPProblem, two_qubit_error: float, one_qubit_error: float | None = None,
+                             basis_gates=("cx", "u")) -> float:
+    """``lambda`` of one Grover operator of ``problem`` from its gate counts after transpiling to
+    ``basis_gates`` (counted without building the transpiled circuit)."""
+    return depolarizing_rate(count_ops_transpiled(grover_operator(problem), basis_gates),
+                             two_qubit_error, one_qubit_error)
+
+
+def noisy_good_probability(theta, k, lam: float):
+    """``e^{-lambda k} sin^2((2k+1) theta) + (1 - e^{-lambda k}) / 2`` (vectorised)."""
+    decay = np.exp(-lam * np.asarray(k, dtype=float))
+    return decay * np.sin((2 * np.asarray(k) + 1) * theta) ** 2 + (1 - decay) / 2
+
+
+def noisy_log_likelihood(theta, powers, ones, shots, lam: float) -> np.ndarray:
+    """``sum_k h_k log P_k + (N_k - h_k) log(1 - P_k)`` with the noisy ``P_k``, vectorised in theta."""
+    theta = np.asarray(theta, dtype=float)[..., None]
+    p = np.clip(noisy_good_probability(theta, np.asarray(powers), lam), 1e-300, 1 - 1e-16)
+    ones, shots = np.asarray(ones, float), np.asarray(shots, float)
+    return np.sum(ones * np.log(p) + (shots - ones) * np.log1p(-p), axis=-1)
+
+
+def noise_aware_theta_mle(powers, ones, shots, lam: float) -> float:
+    """The maximiser over [0, pi/2] of :func:`noisy_log_likelihood`: a grid finer than the fastest
+    oscillation, then bounded refinement around the best grid point (as the noiseless MLAE)."""
+    powers = list(powers)
+    shots = [shots] * len(powers) if np.isscalar(shots) else list(shots)
+    grid = np.linspace(0.0, math.pi / 2, 200 * (2 * max(powers) + 1) + 1)
+    ll = noisy_log_likelihood(grid, powers, ones, shots, lam)
+    i = int(np.argmax(ll))
+    lo, hi = grid[max(i - 1, 0)], grid[min(i + 1, grid.size - 1)]
+    res = minimize_scalar(lambda t: -float(noisy_log_likelihood(t, powers, ones, shots, lam)),
+                          bounds=(lo, hi), method="bounded", options={"xatol": 1e-13})
+    return float(res.x) if -res.fun >= ll[i] else float(grid[i])
+
+
+@dataclass(frozen=True)
+class NoisyTrial:
+    """One seeded MLAE run on noisy circuits, read by both likelihoods."""
+
+    m: int
+    seed: int
+    oracle_queries: int
+    mlae_estimate: float
+    noise_aware_estimate: float
+    a_exact: float
+
+
+def noisy_mlae_trials(a: float, lam: float, m_values, shots: int = 100, seeds=range(20)) -> list[NoisyTrial]:
+    """For each schedule length m (powers 0, 1, 2, ..., 2^(m-2)) and seed: draw the good counts of
+    every circuit Q^k A from the noisy ``P_k``, and estimate ``a`` with the noiseless MLE (Suzuki et
+    al.'s likelihood, :class:`~qfp_circuits.estimators.MaximumLikelihoodQAE`) and the noise-aware one."""
+    if not 0 < a < 1:
+        raise ValueError(f"a must be in (0, 1), got {a!r}")
+    if not lam >= 0:
+        raise ValueError(f"lam must be >= 0, got {lam!r}")
+    theta = math.asin(math.sqrt(a))
+    out = []
+    for m in m_values:
+        est = MaximumLikelihoodQAE(int(m), shots=shots, source="analytic")
+        probs = noisy_good_probability(theta, np.array(est.powers), lam)
+        queries = shots * sum(2 * k + 1 for k in est.powers)
+        for seed in seeds:
+            ones = np.random.default_rng([int(m), int(seed)]).binomial(shots, probs)
+            out.append(NoisyTrial(int(m), int(seed), queries, math.sin(est.theta_mle(list(ones))) ** 2,
+                                  math.sin(noise_aware_theta_mle(est.powers, ones, shots, lam)) ** 2, a))
+    return out

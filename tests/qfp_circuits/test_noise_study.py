@@ -1,0 +1,67 @@
+"""The noisy query study: the global-depolarising closed form on the real circuits, the likelihoods."""
+
+import math
+
+import numpy as np
+import pytest
+
+from qfp_circuits import noise_study as ns
+from qfp_circuits.estimators import MaximumLikelihoodQAE
+from qfp_circuits.grover import grover_operator
+from qfp_circuits.oracle import oracle_circuit
+from qfp_circuits.problem import FPProblem
+from statevector import DensityMatrix
+from statevector.decompose import count_ops_transpiled
+from statevector.noise import depolarizing_error
+
+
+@pytest.mark.parametrize("num_index, lam", [(1, 0.2), (2, 0.07)])
+def test_closed_form_on_the_problem_circuits(num_index, lam):
+    """Exact global depolarising after each Q of a Fokker-Planck oracle: the density matrix's P(good)
+    is e^{-lambda k} sin^2((2k+1) theta) + (1 - e^{-lambda k}) / 2."""
+    problem = FPProblem("0.5*x**2", 0.5, (-3.0, 3.0), num_index)
+    a_circ, q_circ = oracle_circuit(problem), grover_operator(problem)
+    n = a_circ.num_qubits
+    err = depolarizing_error(1 - math.exp(-lam), n)
+    theta = math.asin(math.sqrt(problem.amplitude))
+    rho = DensityMatrix.from_instruction(a_circ)
+    for k in range(1, 5):
+        rho = rho.evolve(q_circ).evolve(err)
+        expected = ns.noisy_good_probability(theta, k, lam)
+        assert rho.probabilities([n - 1])[1] == pytest.approx(expected, abs=1e-12)
+
+
+def test_depolarizing_rate_from_gate_counts():
+    assert ns.depolarizing_rate({"cx": 2, "u": 3, "barrier": 4}, 0.01) == pytest.approx(
+        -2 * math.log(0.99) - 3 * math.log(0.999), rel=1e-14)
+    assert ns.depolarizing_rate({"cx": 2, "u": 3}, 0.01, 0.0) == pytest.approx(-2 * math.log(0.99), rel=1e-14)
+    problem = FPProblem("0.5*x**2", 0.5, (-3.0, 3.0), 3)
+    counts = count_ops_transpiled(grover_operator(problem), ("cx", "u"))
+    assert ns.grover_depolarizing_rate(problem, 1e-3) == ns.depolarizing_rate(counts, 1e-3)
+    with pytest.raises(ValueError, match="two_qubit_error"):
+        ns.depolarizing_rate(counts, 1.5)
+
+
+def test_noise_aware_mle_at_zero_noise_is_the_noiseless_mle():
+    est = MaximumLikelihoodQAE(5, shots=100, source="analytic")
+    ones = [30, 10, 90, 55, 2]
+    theta = ns.noise_aware_theta_mle(est.powers, ones, 100, 0.0)
+    assert theta == pytest.approx(est.theta_mle(ones), abs=1e-9)
+
+
+def test_noise_aware_mle_removes_the_bias_of_the_noiseless_one():
+    """lambda = 0.02 per Q and powers up to 64: the noiseless likelihood misreads the decay, the
+    noise-aware one does not (median over seeds)."""
+    trials = ns.noisy_mlae_trials(0.3, 0.02, [8], shots=100, seeds=range(10))
+    plain = np.median([abs(t.mlae_estimate - t.a_exact) for t in trials])
+    aware = np.median([abs(t.noise_aware_estimate - t.a_exact) for t in trials])
+    assert aware < 0.002 and aware < plain / 5
+    assert trials[0].oracle_queries == 100 * sum(2 * k + 1 for k in (0, 1, 2, 4, 8, 16, 32, 64))
+    assert ns.noisy_mlae_trials(0.3, 0.05, [8], 100, [3]) == ns.noisy_mlae_trials(0.3, 0.05, [8], 100, [3])
+
+
+def test_bad_study_input():
+    with pytest.raises(ValueError, match="a must be"):
+        ns.noisy_mlae_trials(1.2, 0.1, [3])
+    with pytest.raises(ValueError, match="lam"):
+        ns.noisy_mlae_trials(0.3, -0.1, [3])
