@@ -33,7 +33,8 @@ from .grover import grover_operator
 from .problem import FPProblem
 
 __all__ = ["depolarizing_rate", "grover_depolarizing_rate", "noisy_good_probability",
-           "noisy_log_likelihood", "noise_aware_theta_mle", "NoisyTrial", "noisy_mlae_trials"]
+           "noisy_log_likelihood", "noise_aware_theta_mle", "NoisyTrial", "noisy_mlae_trials",
+           "SurvivalRow", "speedup_survival"]
 
 
 def _error_value(p, what: str) -> float:
@@ -123,3 +124,62 @@ def noisy_mlae_trials(a: float, lam: float, m_values, shots: int = 100, seeds=ra
             out.append(NoisyTrial(int(m), int(seed), queries, math.sin(est.theta_mle(list(ones))) ** 2,
                                   math.sin(noise_aware_theta_mle(est.powers, ones, shots, lam)) ** 2, a))
     return out
+
+
+@dataclass(frozen=True)
+class SurvivalRow:
+    """Where the speedup survives at one gate error, for one likelihood: the error floor (the median
+    error pooled over the three longest schedules, where the curve has flattened), and the first
+    schedule's query count at which Monte Carlo's RMS error ``sqrt(a(1-a)/N)`` with the same N
+    queries is below the median QAE error (0: not within the schedules tried)."""
+
+    two_qubit_error: float
+    lam: float
+    method: str
+    floor: float
+    mc_overtakes_at: int
+
+
+def speedup_survival(problem: FPProblem, two_qubit_errors, m_values=range(2, 12), shots: int = 100,
+                     seeds=range(20)) -> list[SurvivalRow]:
+    """:class:`SurvivalRow` per gate error and likelihood ("mlae", "noise_aware") for ``problem``."""
+    a = problem.amplitude
+    m_values = sorted(m_values)
+    out = []
+    for p2 in two_qubit_errors:
+        lam = grover_depolarizing_rate(problem, p2)
+        trials = noisy_mlae_trials(a, lam, m_values, shots, seeds)
+        for method, attr in (("mlae", "mlae_estimate"), ("noise_aware", "noise_aware_estimate")):
+            errs, queries = {}, {}
+            for t in trials:
+                errs.setdefault(t.m, []).append(abs(getattr(t, attr) - a))
+                queries[t.m] = t.oracle_queries
+            floor = float(np.median([e for m in m_values[-3:] for e in errs[m]]))
+            over = next((queries[m] for m in m_values
+                         if math.sqrt(a * (1 - a) / queries[m]) < float(np.median(errs[m]))), 0)
+            out.append(SurvivalRow(float(p2), lam, method, floor, over))
+    return out
+
+
+def main(argv=None) -> None:
+    """Print the survival table for the paper's problem (n = 7 index qubits)."""
+    import argparse
+
+    parser = argparse.ArgumentParser(description="where QAE's speedup survives gate noise (MLAE)")
+    parser.add_argument("--two-qubit-errors", type=float, nargs="+", default=[1e-5, 1e-4, 1e-3, 1e-2])
+    parser.add_argument("--shots", type=int, default=100)
+    parser.add_argument("--seeds", type=int, default=20)
+    parser.add_argument("--max-m", type=int, default=11, help="schedules m = 2..max-m")
+    args = parser.parse_args(argv)
+    problem = FPProblem.paper()
+    counts = count_ops_transpiled(grover_operator(problem), ("cx", "u"))
+    print(f"paper problem: a = {problem.amplitude:.6f}; one Q in {{cx, u}}: {counts}")
+    print(f"{'p2':>8} {'lambda/Q':>9} {'method':>12} {'floor':>10} {'MC overtakes at (queries)':>26}")
+    for r in speedup_survival(problem, args.two_qubit_errors, range(2, args.max_m + 1), args.shots,
+                              range(args.seeds)):
+        over = r.mc_overtakes_at or "not within the schedules"
+        print(f"{r.two_qubit_error:>8.0e} {r.lam:>9.4f} {r.method:>12} {r.floor:>10.2e} {over:>26}")
+
+
+if __name__ == "__main__":
+    main()

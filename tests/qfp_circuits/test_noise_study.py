@@ -65,3 +65,17 @@ def test_bad_study_input():
         ns.noisy_mlae_trials(1.2, 0.1, [3])
     with pytest.raises(ValueError, match="lam"):
         ns.noisy_mlae_trials(0.3, -0.1, [3])
+
+
+def test_speedup_survival_rows():
+    """Without noise Monte Carlo never overtakes MLAE within the schedules; at a 1e-2 two-qubit error
+    (lambda ~ 0.35 per Q here) it does, and the noise-aware floor is well above the noiseless one."""
+    problem = FPProblem("0.5*(x**2-2)**2 + 0.3*sin(3*x)", 0.3, (-3.0, 3.0), 3)
+    rows = ns.speedup_survival(problem, [0.0, 1e-2], m_values=range(2, 7), shots=50, seeds=range(4))
+    assert [(r.two_qubit_error, r.method) for r in rows] == [
+        (0.0, "mlae"), (0.0, "noise_aware"), (1e-2, "mlae"), (1e-2, "noise_aware")]
+    assert rows[0].lam == 0.0 and rows[0].mc_overtakes_at == rows[1].mc_overtakes_at == 0
+    assert rows[0].floor == pytest.approx(rows[1].floor, rel=1e-8)  # the two likelihoods agree at lambda 0
+    noisy = rows[3]
+    assert noisy.lam > 0.3 and 0 < noisy.mc_overtakes_at <= 50 * sum(2 * k + 1 for k in (0, 1, 2, 4, 8, 16))
+    assert noisy.floor > 2 * rows[1].floor
