@@ -34,7 +34,7 @@ from .problem import FPProblem
 
 __all__ = ["depolarizing_rate", "grover_depolarizing_rate", "noisy_good_probability",
            "noisy_log_likelihood", "noise_aware_theta_mle", "NoisyTrial", "noisy_mlae_trials",
-           "SurvivalRow", "speedup_survival"]
+           "SurvivalRow", "speedup_survival", "median_curves", "plot_curves"]
 
 
 def _error_value(p, what: str) -> float:
@@ -126,12 +126,24 @@ def noisy_mlae_trials(a: float, lam: float, m_values, shots: int = 100, seeds=ra
     return out
 
 
+def median_curves(trials: list[NoisyTrial]) -> dict[str, list[tuple[int, float]]]:
+    """Per likelihood ("mlae", "noise_aware"): ``[(oracle queries, median |error|), ...]`` by schedule."""
+    out = {}
+    for method, attr in (("mlae", "mlae_estimate"), ("noise_aware", "noise_aware_estimate")):
+        errs: dict[int, list[float]] = {}
+        for t in trials:
+            errs.setdefault(t.oracle_queries, []).append(abs(getattr(t, attr) - t.a_exact))
+        out[method] = sorted((q, float(np.median(e))) for q, e in errs.items())
+    return out
+
+
 @dataclass(frozen=True)
 class SurvivalRow:
     """Where the speedup survives at one gate error, for one likelihood: the error floor (the median
     error pooled over the three longest schedules, where the curve has flattened), and the first
-    schedule's query count at which Monte Carlo's RMS error ``sqrt(a(1-a)/N)`` with the same N
-    queries is below the median QAE error (0: not within the schedules tried)."""
+    schedule's query count at which Monte Carlo with the same N queries (samples of p_i, standard
+    error ``sqrt(Var(p)/N)``, Theorem 1 Part 1) is more precise than the median QAE error (0: not
+    within the schedules tried)."""
 
     two_qubit_error: float
     lam: float
@@ -141,24 +153,50 @@ class SurvivalRow:
 
 
 def speedup_survival(problem: FPProblem, two_qubit_errors, m_values=range(2, 12), shots: int = 100,
-                     seeds=range(20)) -> list[SurvivalRow]:
-    """:class:`SurvivalRow` per gate error and likelihood ("mlae", "noise_aware") for ``problem``."""
-    a = problem.amplitude
+                     seeds=range(20), curves: dict | None = None) -> list[SurvivalRow]:
+    """:class:`SurvivalRow` per gate error and likelihood ("mlae", "noise_aware") for ``problem``;
+    ``curves``, if given, receives ``{(p2, method): median_curves(...)[method]}``."""
+    a, sd = problem.amplitude, float(np.sqrt(problem.p.var()))
     m_values = sorted(m_values)
     out = []
     for p2 in two_qubit_errors:
         lam = grover_depolarizing_rate(problem, p2)
         trials = noisy_mlae_trials(a, lam, m_values, shots, seeds)
-        for method, attr in (("mlae", "mlae_estimate"), ("noise_aware", "noise_aware_estimate")):
-            errs, queries = {}, {}
-            for t in trials:
-                errs.setdefault(t.m, []).append(abs(getattr(t, attr) - a))
-                queries[t.m] = t.oracle_queries
-            floor = float(np.median([e for m in m_values[-3:] for e in errs[m]]))
-            over = next((queries[m] for m in m_values
-                         if math.sqrt(a * (1 - a) / queries[m]) < float(np.median(errs[m]))), 0)
+        for method, curve in median_curves(trials).items():
+            floor = float(np.median([abs(getattr(t, method + "_estimate") - a)
+                                     for t in trials if t.m in m_values[-3:]]))
+            over = next((q for q, e in curve if sd / math.sqrt(q) < e), 0)
             out.append(SurvivalRow(float(p2), lam, method, floor, over))
+            if curves is not None:
+                curves[(float(p2), method)] = curve
     return out
+
+
+def plot_curves(curves: dict, problem: FPProblem, path) -> None:
+    """Median |error| against oracle queries per gate error (noise-aware MLAE solid, noiseless MLAE
+    dotted), with Monte Carlo's standard error and the noiseless 1/N line."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6.4, 4.6))
+    errors = sorted({p2 for p2, _ in curves})
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    qs = np.array([q for c in curves.values() for q, _ in c], float)
+    for color, p2 in zip(colors, errors):
+        for method, style in (("noise_aware", "o-"), ("mlae", ":")):
+            q, e = zip(*curves[(p2, method)])
+            label = f"p2 = {p2:g}" + (" (noise-aware MLE)" if method == "noise_aware" else " (noiseless MLE)")
+            ax.plot(q, np.maximum(e, 1e-9), style, color=color, ms=3, label=label)
+    xs = np.geomspace(qs.min(), qs.max(), 50)
+    ax.plot(xs, np.sqrt(problem.p.var() / xs), "k--", lw=1, label=r"Monte Carlo $\sqrt{\mathrm{Var}(p)/N}$")
+    ax.set(xscale="log", yscale="log", xlabel="oracle queries N", ylabel="median |a_hat - a|",
+           title=f"MLAE under gate noise, paper problem (a = {problem.amplitude:.4f})")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
 
 
 def main(argv=None) -> None:
@@ -170,15 +208,33 @@ def main(argv=None) -> None:
     parser.add_argument("--shots", type=int, default=100)
     parser.add_argument("--seeds", type=int, default=20)
     parser.add_argument("--max-m", type=int, default=11, help="schedules m = 2..max-m")
+    parser.add_argument("--out", help="directory for survival.csv, curves.csv and curves.png")
     args = parser.parse_args(argv)
     problem = FPProblem.paper()
     counts = count_ops_transpiled(grover_operator(problem), ("cx", "u"))
     print(f"paper problem: a = {problem.amplitude:.6f}; one Q in {{cx, u}}: {counts}")
     print(f"{'p2':>8} {'lambda/Q':>9} {'method':>12} {'floor':>10} {'MC overtakes at (queries)':>26}")
-    for r in speedup_survival(problem, args.two_qubit_errors, range(2, args.max_m + 1), args.shots,
-                              range(args.seeds)):
+    curves: dict = {}
+    rows = speedup_survival(problem, args.two_qubit_errors, range(2, args.max_m + 1), args.shots,
+                            range(args.seeds), curves)
+    for r in rows:
         over = r.mc_overtakes_at or "not within the schedules"
         print(f"{r.two_qubit_error:>8.0e} {r.lam:>9.4f} {r.method:>12} {r.floor:>10.2e} {over:>26}")
+    if args.out:
+        import csv
+        from pathlib import Path
+
+        out = Path(args.out)
+        out.mkdir(parents=True, exist_ok=True)
+        with open(out / "survival.csv", "w", newline="") as fh:
+            w = csv.writer(fh)
+            w.writerow(["two_qubit_error", "lambda_per_Q", "method", "floor", "mc_overtakes_at"])
+            w.writerows([r.two_qubit_error, r.lam, r.method, r.floor, r.mc_overtakes_at] for r in rows)
+        with open(out / "curves.csv", "w", newline="") as fh:
+            w = csv.writer(fh)
+            w.writerow(["two_qubit_error", "method", "oracle_queries", "median_abs_error"])
+            w.writerows([p2, method, q, e] for (p2, method), c in curves.items() for q, e in c)
+        plot_curves(curves, problem, out / "curves.png")
 
 
 if __name__ == "__main__":

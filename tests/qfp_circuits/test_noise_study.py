@@ -79,3 +79,12 @@ def test_speedup_survival_rows():
     noisy = rows[3]
     assert noisy.lam > 0.3 and 0 < noisy.mc_overtakes_at <= 50 * sum(2 * k + 1 for k in (0, 1, 2, 4, 8, 16))
     assert noisy.floor > 2 * rows[1].floor
+
+
+def test_main_writes_table_csv_and_figure(tmp_path, capsys):
+    ns.main(["--two-qubit-errors", "1e-3", "--seeds", "2", "--max-m", "4", "--out", str(tmp_path)])
+    assert "noise_aware" in capsys.readouterr().out
+    lines = (tmp_path / "survival.csv").read_text().splitlines()
+    assert lines[0].startswith("two_qubit_error") and len(lines) == 3
+    assert len((tmp_path / "curves.csv").read_text().splitlines()) == 1 + 2 * 3
+    assert (tmp_path / "curves.png").stat().st_size > 1000
