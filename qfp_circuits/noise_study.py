@@ -34,7 +34,7 @@ from .problem import FPProblem
 
 __all__ = ["depolarizing_rate", "grover_depolarizing_rate", "noisy_good_probability",
            "noisy_log_likelihood", "noise_aware_theta_mle", "NoisyTrial", "noisy_mlae_trials",
-           "SurvivalRow", "speedup_survival", "median_curves", "plot_curves"]
+           "SurvivalRow", "speedup_survival", "error_curves", "plot_curves"]
 
 
 def _error_value(p, what: str) -> float:
@@ -126,24 +126,30 @@ def noisy_mlae_trials(a: float, lam: float, m_values, shots: int = 100, seeds=ra
     return out
 
 
-def median_curves(trials: list[NoisyTrial]) -> dict[str, list[tuple[int, float]]]:
-    """Per likelihood ("mlae", "noise_aware"): ``[(oracle queries, median |error|), ...]`` by schedule."""
+def _rms(errors) -> float:
+    return float(np.sqrt(np.mean(np.square(errors))))
+
+
+def error_curves(trials: list[NoisyTrial]) -> dict[str, list[tuple[int, float]]]:
+    """Per likelihood ("mlae", "noise_aware"): ``[(oracle queries, RMS error), ...]`` by schedule. RMS,
+    not median: the noiseless likelihood under decay is usually close and sometimes far off, which
+    a median hides; and Monte Carlo's standard error, the yardstick, is an RMS error too."""
     out = {}
     for method, attr in (("mlae", "mlae_estimate"), ("noise_aware", "noise_aware_estimate")):
         errs: dict[int, list[float]] = {}
         for t in trials:
             errs.setdefault(t.oracle_queries, []).append(abs(getattr(t, attr) - t.a_exact))
-        out[method] = sorted((q, float(np.median(e))) for q, e in errs.items())
+        out[method] = sorted((q, _rms(e)) for q, e in errs.items())
     return out
 
 
 @dataclass(frozen=True)
 class SurvivalRow:
-    """Where the speedup survives at one gate error, for one likelihood: the error floor (the median
+    """Where the speedup survives at one gate error, for one likelihood: the error floor (the RMS
     error pooled over the three longest schedules, where the curve has flattened), and the first
     schedule's query count at which Monte Carlo with the same N queries (samples of p_i, standard
-    error ``sqrt(Var(p)/N)``, Theorem 1 Part 1) is more precise than the median QAE error (0: not
-    within the schedules tried)."""
+    error ``sqrt(Var(p)/N)``, Theorem 1 Part 1) is more precise than QAE's RMS error (0: not within
+    the schedules tried)."""
 
     two_qubit_error: float
     lam: float
@@ -155,16 +161,15 @@ class SurvivalRow:
 def speedup_survival(problem: FPProblem, two_qubit_errors, m_values=range(2, 12), shots: int = 100,
                      seeds=range(20), curves: dict | None = None) -> list[SurvivalRow]:
     """:class:`SurvivalRow` per gate error and likelihood ("mlae", "noise_aware") for ``problem``;
-    ``curves``, if given, receives ``{(p2, method): median_curves(...)[method]}``."""
+    ``curves``, if given, receives ``{(p2, method): error_curves(...)[method]}``."""
     a, sd = problem.amplitude, float(np.sqrt(problem.p.var()))
     m_values = sorted(m_values)
     out = []
     for p2 in two_qubit_errors:
         lam = grover_depolarizing_rate(problem, p2)
         trials = noisy_mlae_trials(a, lam, m_values, shots, seeds)
-        for method, curve in median_curves(trials).items():
-            floor = float(np.median([abs(getattr(t, method + "_estimate") - a)
-                                     for t in trials if t.m in m_values[-3:]]))
+        for method, curve in error_curves(trials).items():
+            floor = _rms([getattr(t, method + "_estimate") - a for t in trials if t.m in m_values[-3:]])
             over = next((q for q, e in curve if sd / math.sqrt(q) < e), 0)
             out.append(SurvivalRow(float(p2), lam, method, floor, over))
             if curves is not None:
@@ -173,7 +178,7 @@ def speedup_survival(problem: FPProblem, two_qubit_errors, m_values=range(2, 12)
 
 
 def plot_curves(curves: dict, problem: FPProblem, path) -> None:
-    """Median |error| against oracle queries per gate error (noise-aware MLAE solid, noiseless MLAE
+    """RMS error against oracle queries per gate error (noise-aware MLAE solid, noiseless MLAE
     dotted), with Monte Carlo's standard error and the noiseless 1/N line."""
     import matplotlib
 
@@ -191,7 +196,7 @@ def plot_curves(curves: dict, problem: FPProblem, path) -> None:
             ax.plot(q, np.maximum(e, 1e-9), style, color=color, ms=3, label=label)
     xs = np.geomspace(qs.min(), qs.max(), 50)
     ax.plot(xs, np.sqrt(problem.p.var() / xs), "k--", lw=1, label=r"Monte Carlo $\sqrt{\mathrm{Var}(p)/N}$")
-    ax.set(xscale="log", yscale="log", xlabel="oracle queries N", ylabel="median |a_hat - a|",
+    ax.set(xscale="log", yscale="log", xlabel="oracle queries N", ylabel="RMS error of a_hat",
            title=f"MLAE under gate noise, paper problem (a = {problem.amplitude:.4f})")
     ax.legend(fontsize=7)
     fig.tight_layout()
@@ -232,7 +237,7 @@ def main(argv=None) -> None:
             w.writerows([r.two_qubit_error, r.lam, r.method, r.floor, r.mc_overtakes_at] for r in rows)
         with open(out / "curves.csv", "w", newline="") as fh:
             w = csv.writer(fh)
-            w.writerow(["two_qubit_error", "method", "oracle_queries", "median_abs_error"])
+            w.writerow(["two_qubit_error", "method", "oracle_queries", "rms_error"])
             w.writerows([p2, method, q, e] for (p2, method), c in curves.items() for q, e in c)
         plot_curves(curves, problem, out / "curves.png")
 
