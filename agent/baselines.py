@@ -64,10 +64,14 @@ def _rows(env_r, glob, loc, ent, seed, episode, wall):
 
 class SB3Agent:
     """SAC or DDPG from stable-baselines3 behind the episode API. ``overrides`` go to the SB3 constructor
-    (e.g. ``learning_starts`` for tiny test budgets) and are recorded in ``hyperparameters``."""
+    (e.g. ``learning_starts`` for tiny test budgets) and are recorded in ``hyperparameters``.
+
+    ``"sac-fp"`` is SAC trained on ``agent.fp_bonus.FPBonusReward``: the reward plus the paper's FP
+    bonus alpha log(1/rho*(x_1)) from the config's density backend (``backend`` overrides it);
+    env returns, rates and visitation are the environment's, the bonus goes to the ``bonus`` column."""
 
     def __init__(self, name: str, env, config: QuantFPFlowConfig | None = None, seed: int = 0,
-                 torch_threads: int | None = 1, **overrides):
+                 torch_threads: int | None = 1, backend=None, **overrides):
         import torch
         from stable_baselines3 import DDPG, SAC
         from stable_baselines3.common.noise import OrnsteinUhlenbeckActionNoise
@@ -77,7 +81,13 @@ class SB3Agent:
         self.config = config if config is not None else QuantFPFlowConfig()
         self.name, self.seed, self.env = name, int(seed), env
         m = self.config.action_dim
-        if name == "sac":
+        self.fp_bonus = None
+        if name == "sac-fp":
+            from agent.fp_bonus import FPBonus, FPBonusReward
+
+            self.fp_bonus = FPBonus(self.config, self.seed, backend=backend)
+            env = FPBonusReward(env, self.fp_bonus)
+        if name in ("sac", "sac-fp"):
             self.hyperparameters = {**SAC_KWARGS, **overrides}
             self.model = SAC("MlpPolicy", env, seed=self.seed, device="cpu", **self.hyperparameters)
         elif name == "ddpg":
@@ -88,7 +98,7 @@ class SB3Agent:
             kwargs = {k: v for k, v in self.hyperparameters.items() if not k.startswith("ou_")}
             self.model = DDPG("MlpPolicy", env, action_noise=noise, seed=self.seed, device="cpu", **kwargs)
         else:
-            raise ValueError(f"SB3 agent name must be 'sac' or 'ddpg', but is {name!r}")
+            raise ValueError(f"SB3 agent name must be 'sac', 'sac-fp' or 'ddpg', but is {name!r}")
         self.episodes_done = 0
         self._entropy_rng = np.random.default_rng(np.random.SeedSequence([self.seed, 11]))
 
@@ -103,17 +113,18 @@ class SB3Agent:
 
         class _Episodes(BaseCallback):
             def _on_training_start(self) -> None:
-                self.buf: dict[str, list] = {k: [] for k in ("r", "g", "l", "x1", "ent", "var")}
+                self.buf: dict[str, list] = {k: [] for k in ("r", "bonus", "g", "l", "x1", "ent", "var")}
                 self.t0 = time.perf_counter()
 
             def _on_step(self) -> bool:
                 info = self.locals["infos"][0]
                 b = self.buf
                 b["r"].append(info["env_reward"])
+                b["bonus"].append(info.get("fp_bonus", 0.0))
                 b["g"].append(info["in_global"])
                 b["l"].append(info["in_local"])
                 b["x1"].append(info["x1"])
-                if outer.name == "sac" and (len(b["r"]) - 1) % ENTROPY_EVERY == 0:
+                if outer.name != "ddpg" and (len(b["r"]) - 1) % ENTROPY_EVERY == 0:
                     h, var = outer._sac_entropy(self.model._last_obs)
                     b["ent"].append(h)
                     b["var"].append(var)
@@ -155,19 +166,22 @@ class SB3Agent:
     def _end_episode(self, cb, callback) -> bool:
         b = cb.buf
         n = len(b["r"])
-        if self.name == "sac":
+        if self.name != "ddpg":
             ent, var = float(np.mean(b["ent"])), float(np.mean(b["var"]))
         else:
             ent = ou_stationary_entropy(np.full(self.config.action_dim, OU_SIGMA), OU_THETA, OU_DT)
             var = OU_SIGMA**2 / (2 * OU_THETA - OU_THETA**2 * OU_DT)
         now = time.perf_counter()
-        metrics = _rows(b["r"], b["g"], b["l"], np.full(n, ent), self.seed, self.episodes_done, now - cb.t0)
+        metrics = EpisodeMetrics.from_steps(self.seed, self.episodes_done, np.asarray(b["r"]),
+                                            np.asarray(b["bonus"]), np.asarray(b["g"]), np.asarray(b["l"]),
+                                            np.full(n, ent), now - cb.t0)
         if not self._finite():
             raise self._stopped(n - 1)
         self.episodes_done += 1
         cb.buf = {k: [] for k in b}
         cb.t0 = now
-        extra = {"oracle_queries": 0, "out_of_domain_steps": 0, "sigma_sq": var,
+        queries, ood = self.fp_bonus.take_counts() if self.fp_bonus is not None else (0, 0)
+        extra = {"oracle_queries": queries, "out_of_domain_steps": ood, "sigma_sq": var,
                  "x1": tuple(float(v) for v in b["x1"])}
         return callback is None or callback(metrics, extra) is not False
 

@@ -43,7 +43,7 @@ OnSeedEnd = Callable[[int, dict], None]
 
 
 def _one_torch_thread(agent_name: str) -> None:
-    if agent_name in ("sac", "ddpg") or "torch" in sys.modules:
+    if agent_name in ("sac", "ddpg", "sac-fp") or "torch" in sys.modules:
         import torch
 
         torch.set_num_threads(1)

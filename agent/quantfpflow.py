@@ -76,7 +76,7 @@ from qfp_circuits.backends import DensityBackend, make_backend
 from qfp_circuits.problem import PAPER_POTENTIAL, FPProblem
 
 __all__ = ["QuantFPFlow", "TrainingStopped", "actor_gradient", "fp_consistency_step", "fp_potential",
-           "EXTRA_KEYS"]
+           "fp_problem", "EXTRA_KEYS"]
 
 EXTRA_KEYS = ("oracle_queries", "out_of_domain_steps", "sigma_sq")
 """Columns every agent reports per episode besides EpisodeMetrics' (sigma_sq: mean sigma^2 at the end).
@@ -160,6 +160,19 @@ def fp_potential(name: str, phi1: float = 0.0) -> tuple[Callable, Callable]:
     return V, f
 
 
+def fp_problem(config: QuantFPFlowConfig, phi1: float = 0.0) -> FPProblem:
+    """The FP problem QAE(V_FP, beta) whose rho* the bonus alpha log(1/rho*(x_1)) uses (eq. (bonus)):
+    V_FP of ``config.fp_potential`` (``phi1`` for "critic") on the 1-D grid of 2^n points on
+    ``config.fp_domain``, shifted to min 0 on the grid unless it is the paper's double well."""
+    if config.fp_potential == "double_well":
+        potential = PAPER_POTENTIAL
+    else:
+        V, _ = fp_potential(config.fp_potential, phi1)
+        vmin = float(np.min(V(np.linspace(*config.fp_domain, 2**config.index_qubits))))
+        potential = lambda x: V(x) - vmin
+    return FPProblem.from_beta(potential, config.beta, config.fp_domain, config.index_qubits)
+
+
 # ---------------------------------------------------------------------------------------------- agent
 
 
@@ -221,14 +234,7 @@ class QuantFPFlow:
 
     # ------------------------------------------------------------------ density and bonus
     def _problem(self, phi1: float) -> FPProblem:
-        cfg = self.config
-        if cfg.fp_potential == "double_well":
-            potential = PAPER_POTENTIAL
-        else:
-            V, _ = fp_potential(cfg.fp_potential, phi1)
-            vmin = float(np.min(V(self._axis)))
-            potential = lambda x: V(x) - vmin
-        return FPProblem.from_beta(potential, cfg.beta, cfg.fp_domain, cfg.index_qubits)
+        return fp_problem(self.config, phi1)
 
     def refresh_density(self) -> None:
         """Re-estimate rho* (one backend call) and cache the bonus alpha log(1/rho*) on the grid."""

@@ -74,9 +74,11 @@ from qfp_circuits.backends import make_backend
 __all__ = ["AGENTS", "CSV_COLUMNS", "VISITATION", "VISITATION_COLUMNS", "make_agent", "make_env",
            "read_episodes", "read_visitation", "train", "train_seed", "visitation_counts"]
 
-AGENTS = ("quantfpflow", "sac", "ddpg", "random")
+AGENTS = ("quantfpflow", "sac", "ddpg", "random", "sac-fp")
 CSV_COLUMNS = (*ROW_KEYS, *EXTRA_KEYS)
 RESUMABLE = ("quantfpflow", "random")
+SB3_AGENTS = ("sac", "ddpg", "sac-fp")
+"""Agents built on stable-baselines3 (not resumed mid-seed; ``agent_kwargs`` go to SB3)."""
 FINAL_EPISODES = 80
 """Table 1 averages over the final 80 episodes (fewer if a seed has fewer)."""
 VISITATION = {"low": -3.0, "high": 3.0, "bins": 60}
@@ -98,8 +100,8 @@ def make_agent(agent_name: str, env, config: QuantFPFlowConfig, seed: int, backe
     the config); ``agent_kwargs`` go to the SB3 constructor (sac/ddpg only)."""
     if agent_name not in AGENTS:
         raise ValueError(f"unknown agent {agent_name!r}; choose one of {AGENTS}")
-    if agent_kwargs and agent_name not in ("sac", "ddpg"):
-        raise ValueError(f"agent_kwargs are for sac/ddpg only, but got {sorted(agent_kwargs)} "
+    if agent_kwargs and agent_name not in SB3_AGENTS:
+        raise ValueError(f"agent_kwargs are for {'/'.join(SB3_AGENTS)} only, but got {sorted(agent_kwargs)} "
                          f"for {agent_name!r}")
     if agent_name == "quantfpflow":
         return QuantFPFlow(env, config, seed=seed, backend=backend)
@@ -107,7 +109,7 @@ def make_agent(agent_name: str, env, config: QuantFPFlowConfig, seed: int, backe
 
     if agent_name == "random":
         return RandomAgent(env, config, seed=seed)
-    return SB3Agent(agent_name, env, config, seed=seed, **agent_kwargs)
+    return SB3Agent(agent_name, env, config, seed=seed, backend=backend, **agent_kwargs)
 
 
 def _versions() -> dict[str, str]:
@@ -127,6 +129,10 @@ def _agent_hyperparameters(agent_name: str, config: QuantFPFlowConfig, agent_kwa
         return {"backend": config.backend, "backend_knobs": config.backend_knobs(), "variant": config.variant}
     if agent_name == "sac":
         return {**baselines.SAC_KWARGS, **agent_kwargs, "sb3_defaults": "all other SAC arguments"}
+    if agent_name == "sac-fp":
+        return {**baselines.SAC_KWARGS, **agent_kwargs, "sb3_defaults": "all other SAC arguments",
+                "fp_bonus": {"alpha": config.alpha, "backend": config.backend,
+                             "backend_knobs": config.backend_knobs(), "bonus_at": config.bonus_at}}
     if agent_name == "ddpg":
         return {"ou_sigma": baselines.OU_SIGMA, "ou_theta": baselines.OU_THETA, "ou_dt": baselines.OU_DT,
                 **agent_kwargs, "sb3_defaults": "all other DDPG arguments"}
@@ -419,7 +425,7 @@ def train(agent_name: str, config: QuantFPFlowConfig, seeds, episodes: int | Non
             # one backend for all seeds: the circuit backend simulates each distinct circuit once and
             # re-samples its shots per call with the caller's seed, so sharing it changes no result
             backend = (make_backend(config.backend, **config.backend_knobs())
-                       if agent_name == "quantfpflow" and tasks else None)
+                       if agent_name in ("quantfpflow", "sac-fp") and tasks else None)
             for task in tasks:
                 status[task.seed] = {"status": "running"}
                 _record(status, task.seed, train_seed(task, out, backend=backend, bar=bar), bar)

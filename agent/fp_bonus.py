@@ -1,0 +1,106 @@
+"""The paper's FP exploration bonus as a reward wrapper, so that any learner can use it (``sac-fp``).
+
+    r_aug = r + alpha log(1 / rho*(x_1))                                                  eq. (bonus)
+
+``FPBonus`` holds rho* on the 1-D grid of :func:`agent.quantfpflow.fp_problem` (2^n points on
+``fp_domain`` along x_1) as the density backend estimates it, and looks the bonus up at the nearest
+grid point to x_1 (the edge point outside the domain, counted as out of domain), as QuantFPFlow does.
+rho* is re-estimated every ``refresh_every`` environment steps (global step count, first at step 0),
+each call ``backend.density(problem, seed)`` with a seed derived from (agent seed, refresh index), as
+in QuantFPFlow. For a fixed potential the circuit and analytic backends only re-draw their shots, so
+between refreshes the bonus moves by the state-independent constant alpha log Z-hat (Corollary 1,
+cor:rhostar): rho*(x) = exp(-beta V(x)) / Z, and only V's shape reaches the policy.
+
+``FPBonusReward`` is a ``gymnasium.Wrapper``: ``step`` adds the bonus of x_1 of the state the action is
+taken in (Algorithm 2's rho*(s); of the next state for ``bonus_at="next"``) to the reward and reports
+it in ``info["fp_bonus"]``; ``env_reward`` (the environment's own r) passes through unchanged. The
+bonus of a "critic" potential needs a critic, so that reading is refused here.
+"""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+
+from agent.config import QuantFPFlowConfig
+from agent.quantfpflow import TrainingStopped, fp_problem
+from qfp_circuits.backends import DensityBackend, make_backend
+
+__all__ = ["FPBonus", "FPBonusReward"]
+
+
+class FPBonus:
+    """alpha log(1/rho*(x_1)) from a density backend, refreshed every ``config.refresh_every`` steps."""
+
+    def __init__(self, config: QuantFPFlowConfig, seed: int, backend: DensityBackend | None = None):
+        if config.fp_potential == "critic":
+            raise ValueError("fp_potential 'critic' needs QuantFPFlow's critic; the bonus wrapper takes "
+                             "'double_well' or 'negative_reward'")
+        self.config, self.seed = config, int(seed)
+        self.backend = backend if backend is not None else make_backend(config.backend,
+                                                                          **config.backend_knobs())
+        self.problem = fp_problem(config)
+        self.axis = np.linspace(*config.fp_domain, 2**config.index_qubits)
+        self.steps = 0
+        self.n_refresh = 0
+        self.oracle_queries = 0
+        self.out_of_domain_steps = 0
+        self.grid: np.ndarray | None = None
+
+    def take_counts(self) -> tuple[int, int]:
+        """(oracle queries, out-of-domain steps) since the last call, e.g. per episode."""
+        counts = (self.oracle_queries, self.out_of_domain_steps)
+        self.oracle_queries = self.out_of_domain_steps = 0
+        return counts
+
+    def refresh(self) -> None:
+        """One backend call; the bonus grid -alpha log rho*-hat."""
+        seed = int(np.random.SeedSequence([self.seed, 7, self.n_refresh]).generate_state(1, np.uint64)[0])
+        est = self.backend.density(self.problem, seed)
+        rho = np.asarray(est.rho, dtype=np.float64)
+        bad = np.flatnonzero(~(np.isfinite(rho) & (rho > 0)))
+        if bad.size:
+            i = int(bad[0])
+            raise TrainingStopped(
+                f"FP bonus stopped (seed {self.seed}, global step {self.steps}): backend {est.backend!r} "
+                f"returned rho*={rho[i]} at x_1={self.axis[i]}; the bonus log(1/rho*) would be infinite",
+                self.seed, -1, self.steps)
+        self.grid = -self.config.alpha * np.log(rho)
+        self.n_refresh += 1
+        self.oracle_queries += int(est.cost.oracle_queries)
+
+    def step(self, x1: float) -> float:
+        """The bonus at x_1 for this environment step (refreshing first when due); x_1 outside the
+        domain takes the edge point's bonus and is counted in ``out_of_domain_steps``."""
+        if self.steps % self.config.refresh_every == 0 or self.grid is None:
+            self.refresh()
+        self.steps += 1
+        lo, hi = self.config.fp_domain
+        if x1 < lo or x1 > hi:
+            self.out_of_domain_steps += 1
+            return float(self.grid[0] if x1 < lo else self.grid[-1])
+        return float(self.grid[int((x1 - lo) * (self.axis.size - 1) / (hi - lo) + 0.5)])
+
+
+class FPBonusReward(gym.Wrapper):
+    """r + alpha log(1/rho*(x_1 of s)), s the state the action is taken in (``config.bonus_at``);
+    ``info["fp_bonus"]``."""
+
+    def __init__(self, env: gym.Env, bonus: FPBonus):
+        super().__init__(env)
+        self.bonus = bonus
+        self._x1: float | None = None
+
+    def reset(self, *, seed=None, options=None):
+        obs, info = self.env.reset(seed=seed, options=options)
+        self._x1 = float(obs[0])
+        return obs, info
+
+    def step(self, action):
+        if self._x1 is None:
+            raise RuntimeError("call reset() before step()")
+        obs, r, terminated, truncated, info = self.env.step(action)
+        x = float(obs[0]) if self.bonus.config.bonus_at == "next" else self._x1
+        b = self.bonus.step(x)
+        self._x1 = float(obs[0])
+        return obs, float(r) + b, terminated, truncated, {**info, "fp_bonus": b}

@@ -1,0 +1,109 @@
+"""The FP bonus wrapper (sac-fp): eq. (bonus) added to the reward, refreshed like QuantFPFlow's."""
+
+import json
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+from agent.baselines import SB3Agent
+from agent.config import QuantFPFlowConfig
+from agent.env import ENV_ID
+from agent.fp_bonus import FPBonus, FPBonusReward
+from agent.quantfpflow import fp_problem
+from agent.training import read_episodes, train
+from qfp_circuits.backends import make_backend
+
+FAST = {"learning_starts": 150, "batch_size": 32}
+
+
+def _exact_bonus(cfg, x1):
+    problem = fp_problem(cfg)
+    axis = np.linspace(*cfg.fp_domain, 2**cfg.index_qubits)
+    return -cfg.alpha * np.log(problem.rho_exact[np.argmin(np.abs(axis - x1))])
+
+
+@pytest.mark.parametrize("bonus_at", ["current", "next"])
+def test_reward_is_env_reward_plus_exact_bonus_at_x1(bonus_at):
+    cfg = QuantFPFlowConfig(backend="exact", alpha=0.7, bonus_at=bonus_at)
+    env = FPBonusReward(gym.make(ENV_ID, start="deceptive"), FPBonus(cfg, seed=0))
+    obs, _ = env.reset(seed=5)
+    rng = np.random.default_rng(1)
+    for _ in range(30):
+        x_before = float(obs[0])
+        obs, r, _, _, info = env.step(rng.uniform(-1, 1, 2))
+        x = float(obs[0]) if bonus_at == "next" else x_before
+        assert info["fp_bonus"] == pytest.approx(_exact_bonus(cfg, x), rel=1e-12)
+        assert r == pytest.approx(info["env_reward"] + info["fp_bonus"], rel=1e-12)
+        assert info["fp_bonus"] != 0.0
+
+
+def test_outside_the_domain_takes_the_edge_and_is_counted():
+    cfg = QuantFPFlowConfig(backend="exact")
+    bonus = FPBonus(cfg, seed=0)
+    assert bonus.step(-7.0) == bonus.grid[0] and bonus.step(9.0) == bonus.grid[-1]
+    assert bonus.step(0.1) == pytest.approx(_exact_bonus(cfg, 0.1), rel=1e-12)
+    assert bonus.take_counts() == (0, 2) and bonus.take_counts() == (0, 0)
+
+
+def test_refresh_every_steps_with_fresh_seeds_and_counted_queries():
+    cfg = QuantFPFlowConfig(backend="circuit", refresh_every=10)
+    bonus = FPBonus(cfg, seed=3)
+    grids = []
+    for t in range(25):
+        bonus.step(0.1)
+        if t % 10 == 0:
+            grids.append(bonus.grid.copy())
+    assert bonus.n_refresh == 3
+    queries, _ = bonus.take_counts()
+    per_call = make_backend("circuit", **cfg.backend_knobs()).density(fp_problem(cfg), 0).cost.oracle_queries
+    assert per_call > 0 and queries == 3 * per_call
+    # a fixed potential: each refresh re-draws the shots, so the grid moves by a constant only
+    exact = -cfg.alpha * np.log(fp_problem(cfg).rho_exact)
+    for g in grids:
+        shift = g - exact
+        np.testing.assert_allclose(shift, shift[0], atol=1e-9)
+
+
+@pytest.mark.parametrize("name", ["circuit", "analytic", "annealed"])
+def test_backends_give_the_exact_bonus_up_to_a_constant_or_say_how_far(name):
+    """Corollary 1: the QAE backends estimate Z only, so their bonus is the exact one plus alpha log
+    (Z-hat / Z); Algorithm 1 (annealed) changes the shape, so it is not a constant shift."""
+    cfg = QuantFPFlowConfig(backend=name)
+    grid = FPBonus(cfg, seed=0)
+    grid.refresh()
+    shift = grid.grid - (-cfg.alpha * np.log(fp_problem(cfg).rho_exact))
+    if name == "annealed":
+        assert np.ptp(shift) > 1e-3
+    else:
+        assert np.ptp(shift) < 1e-9
+
+
+def test_critic_potential_is_refused():
+    with pytest.raises(ValueError, match="critic"):
+        FPBonus(QuantFPFlowConfig(fp_potential="critic"), seed=0)
+
+
+def test_sac_fp_episode_records_the_bonus_and_queries():
+    cfg = QuantFPFlowConfig(backend="circuit")
+    rows = []
+    agent = SB3Agent("sac-fp", gym.make(ENV_ID), cfg, seed=1, **FAST)
+    agent.learn(1, callback=lambda m, e: rows.append({**m.to_row(), **e}))
+    (row,) = rows
+    assert row["steps"] == 200 and row["bonus"] != 0.0
+    assert row["return"] == pytest.approx(row["env_return"] + row["bonus"], rel=1e-12)
+    per_call = make_backend("circuit", **cfg.backend_knobs()).density(fp_problem(cfg), 0).cost.oracle_queries
+    assert row["oracle_queries"] == 20 * per_call  # refresh every 10 of 200 steps
+    assert np.isfinite(row["entropy"])
+
+
+def test_sac_fp_trains_through_the_loop_deterministically(tmp_path):
+    cfg = QuantFPFlowConfig(backend="circuit", alpha=0.25)
+    for out in ("a", "b"):
+        train("sac-fp", cfg, [0], 1, tmp_path / out, progress=False, agent_kwargs=FAST)
+    rows = [read_episodes(tmp_path / out / "episodes.csv") for out in ("a", "b")]
+    for r in rows[0] + rows[1]:
+        r.pop("wall_time")
+    assert rows[0] == rows[1] and float(rows[0][0]["bonus"]) != 0.0
+    hp = json.loads((tmp_path / "a" / "config.json").read_text())["agent_hyperparameters"]
+    assert hp["fp_bonus"]["alpha"] == 0.25 and hp["fp_bonus"]["backend"] == "circuit"
