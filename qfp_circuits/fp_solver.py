@@ -34,6 +34,18 @@ In 2-D the operator is the sum of one operator per axis; each is block diagonal 
 operator per grid line.  For a separable ``V(x1, x2) = V1(x1) + V2(x2)`` this is exactly the
 Kronecker sum ``L1 (+) L2 = kron(L2, I) + kron(I, L1)`` of the 1-D operators (tested).
 
+Walls.  With ``walls="cells"`` (the default, above) the cells tile ``[a - h/2, b + h/2]``: the
+reflecting walls sit half a cell outside the grid ends, so against the continuum density on the
+stated box ``[a, b]`` the discrete stationary density converges at first order in h (its
+normalisation ``h sum_i exp(-V_i/D)`` is the midpoint rule on the extended box), and at second order
+against the continuum on the extended box.  ``walls="grid_ends"`` puts the walls at the grid ends
+(vertex-centred finite volumes, the box method): the two end cells along each axis have width h/2,
+so the cell volumes ``w_i`` are ``h`` inside and ``h/2`` at the ends, ``(L rho)_i = -(1/w_i) sum
+faces J``, the conserved mass is ``sum_i w_i rho_i`` (trapezoid weights) and the stationary density
+``rho_i = exp(-V_i/D) / sum_j w_j exp(-V_j/D)`` is second order against the continuum on ``[a,
+b]``.  The face fluxes are the same, so the zero-flux argument above holds unchanged.
+:func:`continuum_order` measures both orders (tested).
+
 Ordering: ``fp_operator`` acts on ``rho.ravel()`` of an array shaped like ``values`` (C order).
 :func:`solve_problem` reshapes the problem's flat values (dimension 0 least significant) to
 ``(N1,) * d`` in C order, so its ``rho`` vectors use the problem's flat index unchanged.
@@ -48,15 +60,19 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
+from scipy import integrate
 
 from .problem import FPProblem
 
-__all__ = ["FPSolution", "bernoulli", "crank_nicolson_max_dt", "evolve", "fp_operator", "solve_problem",
-           "stationary"]
+__all__ = ["FPSolution", "WALLS", "bernoulli", "cell_volumes", "continuum_density", "continuum_order",
+           "crank_nicolson_max_dt",
+           "evolve", "fp_operator", "solve_problem", "stationary"]
 
 _SERIES_CUTOFF = 1e-3
 MAX_DIM = 2
 METHODS = ("implicit_euler", "crank_nicolson")
+WALLS = ("cells", "grid_ends")
+"""Where the reflecting walls sit: half a cell outside the grid ends, or at the grid ends."""
 
 
 def bernoulli(z) -> np.ndarray:
@@ -94,14 +110,42 @@ def _check_spacings(h, ndim: int) -> tuple[float, ...]:
     return tuple(float(v) for v in hs)
 
 
-def fp_operator(values, h, D: float) -> sp.csr_matrix:
-    """The SG generator L of eq:fp (``d rho/dt = L rho``) for V given at the cell centres.
+def _check_walls(walls) -> str:
+    if walls not in WALLS:
+        raise ValueError(f"walls must be one of {WALLS}, got {walls!r}")
+    return walls
+
+
+def _axis_widths(n: int, hk: float, walls: str) -> np.ndarray:
+    w = np.full(n, hk)
+    if walls == "grid_ends":
+        w[[0, -1]] = hk / 2
+    return w
+
+
+def cell_volumes(shape, h, walls: str = "cells") -> np.ndarray:
+    """The cell volumes ``w_i`` of the grid of ``shape`` (flat, C order): ``prod_k h_k`` for
+    ``walls="cells"``, halved along each axis at its two end cells for ``walls="grid_ends"``."""
+    shape = tuple(int(n) for n in np.atleast_1d(shape))
+    hs = _check_spacings(h, len(shape))
+    walls = _check_walls(walls)
+    vol = np.ones(())
+    for n, hk in zip(shape, hs):
+        vol = np.multiply.outer(vol, _axis_widths(n, hk, walls))
+    return vol.ravel()
+
+
+def fp_operator(values, h, D: float, walls: str = "cells") -> sp.csr_matrix:
+    """The SG generator L of eq:fp (``d rho/dt = L rho``) for V given at the grid points.
 
     ``values``: V on the grid, shape ``(N1,)`` (1-D) or ``(N1, N2)`` (2-D), every entry finite and
-    at least 2 cells per axis.  ``h``: spacing, one number or one per axis.  ``D > 0``.  Returns a
-    CSR matrix of size ``values.size`` acting on ``rho.ravel()`` (C order); its columns sum to zero.
+    at least 2 cells per axis.  ``h``: spacing, one number or one per axis.  ``D > 0``.  ``walls``:
+    ``"cells"`` (grid points are cell centres; columns of L sum to zero) or ``"grid_ends"`` (end cells
+    of half width; ``w^T L = 0`` with ``w = cell_volumes(values.shape, h, walls)``).  Returns a CSR
+    matrix of size ``values.size`` acting on ``rho.ravel()`` (C order).
     """
     D = _check_D(D)
+    walls = _check_walls(walls)
     V = np.asarray(values, dtype=float)
     if V.ndim not in range(1, MAX_DIM + 1):
         raise ValueError(f"values must be a 1-D or 2-D array (one axis per dimension), got shape {V.shape}")
@@ -118,11 +162,14 @@ def fp_operator(values, h, D: float) -> sp.csr_matrix:
         head[axis], tail[axis] = slice(None, -1), slice(1, None)
         i, j = index[tuple(head)].ravel(), index[tuple(tail)].ravel()
         z = (V[tuple(tail)] - V[tuple(head)]).ravel() / D
-        forward = D / hk**2 * bernoulli(z)  # rate i -> j
-        backward = D / hk**2 * bernoulli(-z)  # rate j -> i
+        shape = [1] * V.ndim
+        shape[axis] = V.shape[axis]
+        width = np.broadcast_to(_axis_widths(V.shape[axis], hk, walls).reshape(shape), V.shape).ravel()
+        # face flux J = flux_i rho_i - flux_j rho_j, divided by the width of the cell it leaves or enters
+        flux_i, flux_j = D / hk * bernoulli(z), D / hk * bernoulli(-z)
         rows += [i, j, j, i]
         cols += [i, i, j, j]
-        data += [-forward, forward, -backward, backward]
+        data += [-flux_i / width[i], flux_i / width[j], -flux_j / width[j], flux_j / width[i]]
     L = sp.coo_matrix((np.concatenate(data), (np.concatenate(rows), np.concatenate(cols))),
                       shape=(V.size, V.size))
     return L.tocsr()
@@ -135,8 +182,9 @@ def _check_generator(L) -> sp.csc_matrix:
     return sp.csc_matrix(L, dtype=float)
 
 
-def stationary(L, cell_volume: float = 1.0) -> np.ndarray:
-    """The null vector of the generator L, normalised so that ``cell_volume * sum(rho) = 1``.
+def stationary(L, cell_volume=1.0) -> np.ndarray:
+    """The null vector of the generator L, normalised so that ``sum(cell_volume * rho) = 1``
+    (``cell_volume`` a number, or the array :func:`cell_volumes` gives for ``walls="grid_ends"``).
 
     One equation of ``L rho = 0`` is redundant (the rows of L sum to the zero row), so row k is
     replaced by the normalisation ``sum(rho) = 1`` and the system is solved with ``spsolve``.  The
@@ -147,11 +195,16 @@ def stationary(L, cell_volume: float = 1.0) -> np.ndarray:
     for a density.
     """
     A = _check_generator(L)
-    if not (isinstance(cell_volume, numbers.Real) and math.isfinite(cell_volume) and cell_volume > 0):
-        raise ValueError(f"cell_volume must be a finite number > 0, got {cell_volume!r}")
+    if isinstance(cell_volume, numbers.Real) and not isinstance(cell_volume, bool):
+        w = np.full(A.shape[0], float(cell_volume))
+    else:
+        w = np.asarray(cell_volume, dtype=float)
+    if w.shape != (A.shape[0],) or not (np.isfinite(w).all() and (w > 0).all()):
+        raise ValueError(f"cell_volume must be a finite number > 0 or {A.shape[0]} of them, "
+                         f"got {cell_volume!r}")
     rho = _null_vector(A, int(np.argmax(np.abs(A.diagonal()))))
     rho = _null_vector(A, int(np.argmax(rho)))
-    return rho / (cell_volume * rho.sum())
+    return rho / float(w @ rho)
 
 
 def _null_vector(A: sp.csc_matrix, k: int) -> np.ndarray:
@@ -268,3 +321,45 @@ def solve_problem(problem: FPProblem, t_final: float, n_steps: int, rho0="unifor
     times = np.linspace(0.0, float(t_final), int(n_steps) + 1)
     rho_t = evolve(start, L, times, method=method)
     return FPSolution(times, rho_t, stationary(L, cell_volume=cell), problem.h, d)
+
+
+def continuum_density(problem: FPProblem) -> tuple[np.ndarray, float]:
+    """``rho_true(x_i) = exp(-V(x_i)/D) / Z`` at the grid points of a 1-D problem, with
+    ``Z = int_a^b exp(-V/D) dx`` (``scipy.integrate.quad`` on the domain); returns ``(rho, Z)``."""
+    if problem.dim != 1:
+        raise ValueError(f"continuum_density needs a 1-D problem, got dim={problem.dim}")
+    a, b = problem.domain
+    shift = float(problem.values.min())
+
+    def weight(x: float) -> float:
+        return math.exp(-(float(problem.potential(np.array([x]))[0]) - shift) / problem.D)
+
+    z_shifted, _ = integrate.quad(weight, a, b, limit=400, epsabs=0, epsrel=1e-12)
+    rho = np.exp(-(problem.values - shift) / problem.D) / z_shifted
+    return rho, z_shifted * math.exp(-shift / problem.D)
+
+
+def continuum_order(potential, D: float, domain: tuple[float, float], num_index_qubits, walls: str = "cells"):
+    """The stationary density's error against the continuum ``exp(-V/D) / int_a^b exp(-V/D)`` on the
+    stated box ``[a, b]``, per grid ``linspace(a, b, 2^n)``, and the observed order of convergence.
+
+    Returns ``{"walls", "n", "h", "max_rel_error", "order"}``: ``max_rel_error[k]`` is the largest
+    relative error at the grid points of the solver's :func:`stationary` density at ``n[k]``, and
+    ``order[k] = log(e_{k-1} / e_k) / log(h_{k-1} / h_k)`` for k >= 1 (the first entry None).
+    ``potential``: an expression in x or a vectorised callable, as :class:`FPProblem` takes it.
+    """
+    walls = _check_walls(walls)
+    ns = [int(n) for n in num_index_qubits]
+    if len(ns) < 2 or sorted(set(ns)) != ns:
+        raise ValueError(f"num_index_qubits must be at least two increasing ints, got {num_index_qubits!r}")
+    hs, errors = [], []
+    for n in ns:
+        p = FPProblem(potential, D, domain, n)
+        L = fp_operator(p.values, p.h, p.D, walls=walls)
+        rho = stationary(L, cell_volume=cell_volumes(p.values.shape, p.h, walls))
+        truth, _ = continuum_density(p)
+        hs.append(p.h)
+        errors.append(float(np.max(np.abs(rho - truth) / truth)))
+    order = [None] + [math.log(errors[k - 1] / errors[k]) / math.log(hs[k - 1] / hs[k])
+                      for k in range(1, len(ns))]
+    return {"walls": walls, "n": ns, "h": hs, "max_rel_error": errors, "order": order}

@@ -49,13 +49,13 @@ from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import integrate, stats
+from scipy import stats
 
 from .backends import make_backend
 from .classical import ExactSum
 from .execution import AmplitudeCircuits
 from .expr import parse_potential
-from .fp_solver import fp_operator, stationary
+from .fp_solver import continuum_density, fp_operator, stationary
 from .problem import PAPER_D, PAPER_DOMAIN, PAPER_POTENTIAL, FPProblem
 
 __all__ = ["PHASE_POTENTIAL", "PhasePortrait", "continuum_density", "double_well_sum", "fit_power_law",
@@ -215,22 +215,6 @@ def scaling_exponents(rows: Sequence[dict], use: str = "median") -> list[dict]:
         out.append({"series": name, "k": k, "ci_low": lo, "ci_high": hi, "points": int(d.size),
                     "dims": " ".join(map(str, dims)), "use": use})
     return out
-
-
-def continuum_density(problem: FPProblem) -> tuple[np.ndarray, float]:
-    """``rho_true(x_i) = exp(-V(x_i)/D) / Z`` at the grid points of a 1-D problem, with
-    ``Z = int_a^b exp(-V/D) dx`` (``scipy.integrate.quad`` on the domain); returns ``(rho, Z)``."""
-    if problem.dim != 1:
-        raise ValueError(f"continuum_density needs a 1-D problem, got dim={problem.dim}")
-    a, b = problem.domain
-    shift = float(problem.values.min())
-
-    def weight(x: float) -> float:
-        return math.exp(-(float(problem.potential(np.array([x]))[0]) - shift) / problem.D)
-
-    z_shifted, _ = integrate.quad(weight, a, b, limit=400, epsabs=0, epsrel=1e-12)
-    rho = np.exp(-(problem.values - shift) / problem.D) / z_shifted
-    return rho, z_shifted * math.exp(-shift / problem.D)
 
 
 def qubit_ablation(n_values: Iterable[int] = range(3, 11),

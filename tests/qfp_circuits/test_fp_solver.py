@@ -6,6 +6,8 @@ import scipy.sparse as sp
 
 from qfp_circuits.fp_solver import (
     bernoulli,
+    cell_volumes,
+    continuum_order,
     crank_nicolson_max_dt,
     evolve,
     fp_operator,
@@ -169,3 +171,39 @@ def test_bad_inputs_raise_value_error():
         evolve(np.ones(16), L, [0.0, 1.0, 1.0])
     with pytest.raises(ValueError, match="method"):
         evolve(np.ones(16), L, [0.0, 1.0], method="rk4")
+
+
+@pytest.mark.parametrize("walls, order", [("cells", 1.0), ("grid_ends", 2.0)])
+def test_observed_order_against_the_continuum_on_the_stated_box(walls, order):
+    """Walls half a cell outside the grid ends: first order on [a, b]; at the grid ends: second."""
+    for V, D, box in (("x", 0.5, (0.0, 1.0)), ("0.5*(x**2-2)**2 + 0.3*sin(3*x)", 0.3, (-1.0, 2.0))):
+        res = continuum_order(V, D, box, [4, 5, 6, 7], walls=walls)
+        assert res["order"][0] is None
+        assert res["order"][-1] == pytest.approx(order, abs=0.05)
+        assert res["max_rel_error"][-1] < res["max_rel_error"][0]
+
+
+def test_grid_end_walls_conserve_the_trapezoid_mass_and_keep_the_boltzmann_state():
+    problem = FPProblem("0.5*(x**2-2)**2 + 0.3*sin(3*x)", 0.3, (-1.0, 2.0), 5)
+    w = cell_volumes(problem.values.shape, problem.h, "grid_ends")
+    assert w[0] == w[-1] == problem.h / 2 and np.all(w[1:-1] == problem.h)
+    L = fp_operator(problem.values, problem.h, problem.D, walls="grid_ends")
+    np.testing.assert_allclose(w @ L.toarray(), 0.0, atol=1e-9)
+    rho = stationary(L, cell_volume=w)
+    boltzmann = np.exp(-(problem.values - problem.values.min()) / problem.D)
+    np.testing.assert_allclose(rho, boltzmann / (w @ boltzmann), rtol=1e-9)
+    rho_t = evolve(np.ones(problem.N) / w.sum(), L, [0.0, 0.5, 1.0])
+    np.testing.assert_allclose(rho_t @ w, 1.0, rtol=1e-12)
+    assert (rho_t >= 0).all()
+    # 2-D: the box method halves the end cells along each axis
+    L2 = fp_operator(np.add.outer(problem.values, problem.values), problem.h, problem.D, walls="grid_ends")
+    w2 = cell_volumes((problem.N, problem.N), problem.h, "grid_ends")
+    assert w2[0] == problem.h**2 / 4
+    np.testing.assert_allclose(w2 @ L2.toarray(), 0.0, atol=1e-8)
+
+
+def test_bad_walls_are_refused():
+    with pytest.raises(ValueError, match="walls must be one of"):
+        fp_operator(np.zeros(4), 0.1, 1.0, walls="outside")
+    with pytest.raises(ValueError, match="two increasing"):
+        continuum_order("x", 1.0, (0.0, 1.0), [5])
