@@ -27,12 +27,17 @@ def _check_knobs(n_anneal, n_grover, beta_start_fraction) -> None:
 
 
 def annealed_qae(values, beta: float, n_anneal: int = 6, n_grover: int = 5,
-                 beta_start_fraction: float = 0.3) -> np.ndarray:
+                 beta_start_fraction: float = 0.3, shift: bool = True) -> np.ndarray:
     """Algorithm 1 applied to potential values ``V`` on the grid; returns masses (sum 1).
 
     Defaults are the paper's: schedule ``linspace(0.3 beta, beta, 6)`` and 5 inner iterations.
-    ``V - min(V)`` is used in place of V: it leaves ``a`` unchanged after normalisation and keeps
-    ``exp(-beta V / 2)`` from overflowing.  Raises ``FloatingPointError`` if clipping leaves an
+    ``V - min(V)`` is used in place of V (``shift=True``): it leaves ``a`` unchanged after
+    normalisation and keeps ``exp(-beta V / 2)`` from overflowing. It changes only rounding: where an
+    inversion ``2 mean(a) - a`` lands at zero in exact arithmetic, the shifted vector clips to exactly 0
+    and the unshifted one (``shift=False``, the literal transcription) may keep a residue ~1e-34, so
+    KL(exact || Algorithm 1) is inf with the shift and ~55 nats without it on the paper's problem
+    (TV identical); neither is a property of the algorithm beyond "no mass in the wells".
+    Raises ``FloatingPointError`` if clipping leaves an
     all-zero vector (the normalisation would divide by zero); for a non-negative, non-zero ``a``
     this cannot happen in exact arithmetic (it would need every ``a_i >= 2 mean(a)``), so the
     check guards only against floating-point surprises.
@@ -43,7 +48,10 @@ def annealed_qae(values, beta: float, n_anneal: int = 6, n_grover: int = 5,
     V = np.asarray(values, dtype=float)
     if V.ndim != 1 or V.size == 0 or not np.isfinite(V).all():
         raise ValueError(f"values must be a non-empty finite 1-D array, got shape {V.shape}")
-    V = V - V.min()
+    if shift:
+        V = V - V.min()
+    elif np.any(-beta * V / 2 > 700):
+        raise ValueError("shift=False: exp(-beta V / 2) overflows float for this V; use shift=True")
     rho_acc = np.zeros_like(V)  # line 2
     for step, beta_i in enumerate(np.linspace(beta_start_fraction * beta, beta, n_anneal)):  # line 3
         a = np.exp(-beta_i * V / 2)  # line 4

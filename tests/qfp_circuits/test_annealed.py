@@ -103,3 +103,18 @@ def test_divergences():
         total_variation([0.5, 0.4], [0.5, 0.5])
     with pytest.raises(ValueError, match="equal length"):
         kl_divergence([1.0], [0.5, 0.5])
+
+
+def test_kl_inf_of_the_paper_setting_is_a_rounding_outcome_of_the_shift():
+    """The V - min V shift changes only rounding: exact zeros in the wells with it, ~1e-34 residues
+    and KL(exact || Alg. 1) ~ 55 nats without it; TV and the reverse KL are the same."""
+    p = FPProblem.paper()
+    shifted = annealed_qae(p.values, 1 / p.D)
+    literal = annealed_qae(p.values, 1 / p.D, shift=False)
+    exact = p.masses_exact
+    assert kl_divergence(exact, shifted) == np.inf
+    assert kl_divergence(exact, literal) == pytest.approx(55.0, abs=0.05)
+    assert total_variation(shifted, exact) == pytest.approx(total_variation(literal, exact), abs=1e-12)
+    assert kl_divergence(shifted, exact) == pytest.approx(kl_divergence(literal, exact), rel=1e-9)
+    with pytest.raises(ValueError, match="overflows"):
+        annealed_qae(np.array([-1e4, 0.0]), 1.0, shift=False)
