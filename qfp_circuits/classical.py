@@ -20,7 +20,7 @@ from .problem import FPProblem
 from .results import AmplitudeResult, Cost
 from .rng import as_generator
 
-__all__ = ["ExactSum", "MonteCarlo", "QuasiMonteCarlo", "Quadrature"]
+__all__ = ["AdaptiveQuadrature", "ExactSum", "MonteCarlo", "QuasiMonteCarlo", "Quadrature"]
 
 _Z95 = float(stats.norm.ppf(0.975))
 
@@ -161,6 +161,41 @@ class Quadrature:
         evaluations = self.points**problem.dim
         return AmplitudeResult("quadrature", est, None, _classical_cost(evaluations),
                                problem.Z_from_amplitude(est), {"points": self.points})
+
+
+@dataclass(frozen=True)
+class AdaptiveQuadrature:
+    """:class:`Quadrature` sized by its own error estimate, with no knowledge of ``a``.
+
+    Level j = 1, 2, ... uses ``min(2^j + 1, N1)`` nodes per dimension; it stops at the first level
+    whose estimate differs from the previous level's by at most ``eps`` (the usual a-posteriori
+    estimate of a refinement sequence), or at ``N1`` nodes (the exact sum). The cost is every distinct
+    grid point evaluated over all levels (points shared between levels are evaluated once).
+    """
+
+    eps: float
+    """Target additive precision in a, in (0, 1)."""
+
+    def __post_init__(self):
+        if isinstance(self.eps, bool) or not isinstance(self.eps, numbers.Real) or not 0 < self.eps < 1:
+            raise ValueError(f"eps must be a number in (0, 1), got {self.eps!r}")
+
+    def estimate(self, problem: FPProblem, seed=None) -> AmplitudeResult:
+        """``seed`` is accepted for a uniform interface and ignored (deterministic)."""
+        n1 = 2**problem.num_index_qubits
+        seen: set[int] = set()
+        previous, j = None, 1
+        while True:
+            points = min(2**j + 1, n1)
+            est = Quadrature(points).estimate(problem).estimate
+            nodes = np.round(np.linspace(0, n1 - 1, points)).astype(np.int64)
+            grids = np.meshgrid(*([nodes] * problem.dim), indexing="ij")
+            seen.update(_flat_index(np.stack([g.ravel() for g in grids], axis=-1), n1).tolist())
+            if points == n1 or (previous is not None and abs(est - previous) <= self.eps):
+                break
+            previous, j = est, j + 1
+        return AmplitudeResult("quadrature_adaptive", est, None, _classical_cost(len(seen)),
+                               problem.Z_from_amplitude(est), {"points": points, "levels": j})
 
 
 @dataclass(frozen=True)

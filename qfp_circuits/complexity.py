@@ -13,13 +13,20 @@ method gets the same oracle knowledge, so the comparison is of scaling, not of t
   ``2 pi sqrt(a(1-a))/M + pi^2/M^2 <= eps``; grid estimate ``sin^2(pi y/M)``.
 * ``canonical_mle``: 16 shots, maximum-likelihood refinement; the smallest ``m`` whose BHMT bound
   divided by ``sqrt(16)`` is ``<= eps``.
+* ``canonical_median``: the ``canonical`` circuit run R = ``median_repetitions(0.95)`` = 7 times, the
+  median of the R grid estimates: the BHMT bound then holds with probability 0.972 >= 95 %, the
+  guarantee Monte Carlo, IQAE and MLAE are sized to (one-shot ``canonical`` promises only 8/pi^2 =
+  81 %). The queries of all R runs are counted.
 * ``iqae``: Grinko et al. 2021 with ``epsilon = eps``, ``alpha = 0.05``, 100 shots per round.
 * ``mlae``: Suzuki et al. 2020, 100 shots per circuit, the smallest ``m`` whose 95 % Fisher
   half-width ``1.96 |sin 2 theta| / sqrt(4 N sum_k (2k+1)^2)`` is ``<= eps``.
 * ``monte_carlo``: ``k = ceil(1.96^2 Var(p) / eps^2)`` samples (CLT half-width eps at 95 %).
 * ``quasi_monte_carlo``: the same ``k``, capped at ``QMC_MAX_SAMPLES`` (memory); one scramble.
 * ``quadrature``: the smallest number of nodes in ``2..N1`` whose error is ``<= eps``
-  (deterministic, so one trial per ``eps``).
+  (deterministic, so one trial per ``eps``). Sized with knowledge of its true error: a lower bound on
+  what quadrature costs, not a method a user could run.
+* ``quadrature_adaptive``: :class:`~qfp_circuits.classical.AdaptiveQuadrature`, which doubles its
+  nodes until two successive estimates agree to ``eps`` (no knowledge of ``a``); one trial per eps.
 
 Quantum methods run their circuits on our simulator (``source="circuit"``), sharing one
 :class:`~qfp_circuits.execution.AmplitudeCircuits` per problem, so every distinct circuit is
@@ -46,20 +53,28 @@ from pathlib import Path
 import numpy as np
 from scipy import stats
 
-from .classical import MonteCarlo, Quadrature, QuasiMonteCarlo
+from .classical import AdaptiveQuadrature, MonteCarlo, Quadrature, QuasiMonteCarlo
 from .estimators import CanonicalQAE, IterativeQAE, MaximumLikelihoodQAE
 from .execution import AmplitudeCircuits
 from .problem import FPProblem
-from .theory import bhmt_error_bound
+from .theory import bhmt_error_bound, median_repetitions
 
 __all__ = [
-    "COLUMNS", "METHODS", "PROBLEMS", "QUANTUM_METHODS", "StudyConfig", "canonical_eval_qubits",
+    "COLUMNS", "CONFIDENCE", "DETERMINISTIC_METHODS", "EQUAL_GUARANTEE", "METHODS", "PROBLEMS",
+    "QUANTUM_METHODS", "StudyConfig", "canonical_eval_qubits",
     "fit_slope", "make_problem", "mc_samples", "mlae_eval_qubits", "plot_study", "quadrature_points",
     "read_rows", "run_study", "summarize",
 ]
 
-METHODS = ("canonical", "canonical_mle", "iqae", "mlae", "monte_carlo", "quasi_monte_carlo", "quadrature")
-QUANTUM_METHODS = ("canonical", "canonical_mle", "iqae", "mlae")
+METHODS = ("canonical", "canonical_mle", "canonical_median", "iqae", "mlae", "monte_carlo",
+           "quasi_monte_carlo", "quadrature", "quadrature_adaptive")
+QUANTUM_METHODS = ("canonical", "canonical_mle", "canonical_median", "iqae", "mlae")
+DETERMINISTIC_METHODS = ("quadrature", "quadrature_adaptive")
+"""One trial per eps."""
+CONFIDENCE = 0.95
+"""The guarantee MC, IQAE (alpha = 0.05), MLAE (Fisher 95 %) and canonical_median are sized to."""
+EQUAL_GUARANTEE = ("canonical_median", "iqae", "mlae")
+"""Quantum methods sized to CONFIDENCE, like Monte Carlo: the ratios that compare like with like."""
 PROBLEMS = {
     "paper": ("0.5*(x**2-2)**2 + 0.3*sin(3*x)", 0.3, (-3.0, 3.0)),
     "harmonic": ("0.5*x**2", 0.5, (-4.0, 4.0)),
@@ -187,11 +202,11 @@ class _Plan:
 
     def _build(self, method: str, eps: float):
         p, cfg, a = self.problem, self.config, self.problem.amplitude
-        if method in ("canonical", "canonical_mle"):
-            shots = 1 if method == "canonical" else CANONICAL_MLE_SHOTS
-            m = canonical_eval_qubits(a, eps, shots)
+        if method in ("canonical", "canonical_mle", "canonical_median"):
+            shots, refine = {"canonical": (1, "grid"), "canonical_mle": (CANONICAL_MLE_SHOTS, "mle"),
+                             "canonical_median": (median_repetitions(CONFIDENCE), "median")}[method]
+            m = canonical_eval_qubits(a, eps, 1 if method == "canonical_median" else shots)
             source = cfg.source if m <= cfg.max_circuit_m else "analytic"
-            refine = "grid" if method == "canonical" else "mle"
             return self._share(CanonicalQAE(m, shots=shots, refine=refine, source=source)), m, source, False
         if method == "iqae":
             return self._share(IterativeQAE(eps, alpha=0.05, source=cfg.source)), 0, cfg.source, False
@@ -208,6 +223,9 @@ class _Plan:
         if method == "quadrature":
             points = quadrature_points(p, eps)
             return Quadrature(points), points, "classical", True
+        if method == "quadrature_adaptive":
+            est = AdaptiveQuadrature(eps)
+            return est, est.estimate(p).details["points"], "classical", True
         raise ValueError(f"unknown method {method!r}; choose from {METHODS}")
 
 
@@ -315,7 +333,7 @@ def run_study(config: StudyConfig, out: str | Path, progress: bool = True) -> li
     tasks = []
     for pname in config.problems:
         for method in config.methods:
-            n_trials = 1 if method == "quadrature" else config.trials
+            n_trials = 1 if method in DETERMINISTIC_METHODS else config.trials
             for eps in config.eps:
                 for t in range(n_trials):
                     if (pname, method, repr(eps), config.seed + t) not in done:
@@ -373,6 +391,7 @@ def summarize(rows: list[dict], ratio_eps: float = 1e-3) -> dict:
             points.append({
                 "eps_target": eps, "trials": len(rs),
                 "mean_oracle_queries": float(np.mean([r["oracle_queries"] for r in rs])),
+                "mean_grover_applications": float(np.mean([r["grover_applications"] for r in rs])),
                 "mean_potential_evaluations": float(np.mean([r["potential_evaluations"] for r in rs])),
                 "median_abs_error": float(np.median(err)), "rmse": float(np.sqrt(np.mean(err**2))),
                 "coverage": float(np.mean(cov)) if cov else None,
@@ -390,26 +409,37 @@ def summarize(rows: list[dict], ratio_eps: float = 1e-3) -> dict:
         }
         rs0 = next(iter(by_eps.values()))[0]
         problems.setdefault(pname, {"a_exact": rs0["a_exact"]})
+    def at_target(m, unit):
+        return _interp_loglog([p["eps_target"] for p in m["points"]], [p[unit] for p in m["points"]],
+                              ratio_eps)
+
     ratios = {}
     for pname in problems:
         entry = {}
         mc = methods.get(f"{pname}/monte_carlo")
-        for q in ("iqae", "canonical", "canonical_mle", "mlae"):
+        for q in QUANTUM_METHODS:
             qm = methods.get(f"{pname}/{q}")
             if mc is None or qm is None:
                 continue
-            at_target = [_interp_loglog([p["eps_target"] for p in m["points"]],
-                                        [p["mean_oracle_queries"] for p in m["points"]], ratio_eps)
-                         for m in (mc, qm)]
+            mc_q, q_a = at_target(mc, "mean_oracle_queries"), at_target(qm, "mean_oracle_queries")
+            q_q = at_target(qm, "mean_grover_applications")
             at_error = [None if m["slope"] in (None, 0) else
                         math.exp((math.log(ratio_eps) - m["intercept"]) / m["slope"]) for m in (mc, qm)]
             entry[f"monte_carlo/{q}"] = {
-                "at_target_eps": None if None in at_target else at_target[0] / at_target[1],
-                "mc_queries_at_target": at_target[0], "quantum_queries_at_target": at_target[1],
+                "equal_guarantee": q in EQUAL_GUARANTEE,
+                "at_target_eps": None if None in (mc_q, q_a) else mc_q / q_a,
+                "at_target_eps_grover": None if None in (mc_q, q_q) or q_q == 0 else mc_q / q_q,
+                "mc_queries_at_target": mc_q, "quantum_queries_at_target": q_a,
+                "quantum_grover_applications_at_target": q_q,
                 "at_median_error": None if None in at_error else at_error[0] / at_error[1],
             }
         ratios[pname] = entry
-    return {"methods": methods, "ratios": {"eps": ratio_eps, "paper_claim": 1000.0, "by_problem": ratios},
+    return {"methods": methods,
+            "ratios": {"eps": ratio_eps, "paper_claim": 1000.0, "confidence": CONFIDENCE,
+                       "units": {"at_target_eps": "N_A: applications of A (and A^dagger)",
+                                 "at_target_eps_grover": "N_Q: applications of Q (qiskit-algorithms' "
+                                                         "num_oracle_queries)"},
+                       "by_problem": ratios},
             "problems": problems}
 
 

@@ -22,8 +22,8 @@ from scipy.optimize import minimize_scalar
 
 __all__ = [
     "bhmt_error_bound", "estimate_distribution", "fejer_kernel", "grid_estimate", "heisenberg_limit",
-    "mc_standard_error", "mle_canonical", "qae_outcome_distribution", "success_probability_lower_bound",
-    "theta_from_amplitude",
+    "mc_standard_error", "median_confidence", "median_repetitions", "mle_canonical",
+    "qae_outcome_distribution", "success_probability_lower_bound", "theta_from_amplitude",
 ]
 
 _LOG_FLOOR = 1e-300  # probabilities below this are floored inside log-likelihoods
@@ -99,6 +99,31 @@ def bhmt_error_bound(a: float, M: int) -> float:
 def success_probability_lower_bound() -> float:
     """``8/pi^2``: the success probability in BHMT Theorem 12 and thm:complexity."""
     return 8 / math.pi**2
+
+
+def median_confidence(repetitions: int, p: float | None = None) -> float:
+    """``P[Binomial(R, p) >= (R + 1) / 2]``: the probability that the median of R (odd) independent
+    estimates, each within a bound with probability >= p (default 8/pi^2), is within it too (the
+    median trick of Jerrum, Valiant & Vazirani 1986, as used to boost BHMT's 8/pi^2)."""
+    if isinstance(repetitions, bool) or not isinstance(repetitions, numbers.Integral) or repetitions < 1 \
+            or repetitions % 2 == 0:
+        raise ValueError(f"repetitions must be an odd int >= 1, got {repetitions!r}")
+    p = success_probability_lower_bound() if p is None else float(p)
+    if not 0 < p < 1:
+        raise ValueError(f"p must be in (0, 1), got {p!r}")
+    R = int(repetitions)
+    return float(sum(math.comb(R, k) * p**k * (1 - p) ** (R - k) for k in range((R + 1) // 2, R + 1)))
+
+
+def median_repetitions(confidence: float, p: float | None = None) -> int:
+    """The smallest odd R whose median of R estimates holds with probability >= ``confidence``
+    (:func:`median_confidence`); 0.95 with BHMT's 8/pi^2 needs R = 7 (0.9724; R = 5 gives 0.9499)."""
+    if not (isinstance(confidence, numbers.Real) and 0 < confidence < 1):
+        raise ValueError(f"confidence must be in (0, 1), got {confidence!r}")
+    for R in range(1, 10_001, 2):
+        if median_confidence(R, p) >= confidence:
+            return R
+    raise ValueError(f"confidence {confidence!r} needs more than 10,000 repetitions at p={p!r}")
 
 
 def heisenberg_limit(a: float, n_queries: int) -> float:

@@ -11,7 +11,13 @@ from ..problem import FPProblem
 from ..qpe import check_eval_qubits
 from ..results import AmplitudeResult, Cost
 from ..rng import _require_seed, as_generator
-from ..theory import bhmt_error_bound, grid_estimate, mle_canonical, qae_outcome_distribution
+from ..theory import (
+    bhmt_error_bound,
+    grid_estimate,
+    median_confidence,
+    mle_canonical,
+    qae_outcome_distribution,
+)
 from .source import StatisticsSource
 
 __all__ = ["CanonicalQAE"]
@@ -30,20 +36,27 @@ class CanonicalQAE:
     ``estimate`` reads the evaluation register: with ``shots`` it samples that many outcomes from the
     simulated distribution (seeded) and reports the grid estimate sin^2(pi y/M) of the most frequent y
     (``refine="grid"``) or the maximum-likelihood refinement over the closed-form likelihood
-    (``refine="mle"``); with ``shots=None`` it uses the most likely outcome of the exact distribution
+    (``refine="mle"``), or, with an odd number of shots R, the median of the R one-shot grid estimates
+    (``refine="median"``: R independent runs of BHMT, the median trick that boosts the 8/pi^2 of one
+    run to ``median_confidence(R)``, e.g. 0.972 for R = 7); with ``shots=None`` it uses the most likely
+    outcome of the exact distribution
     (one circuit run is charged, and the refinement uses that one outcome only).
     ``source="analytic"`` draws the same statistics from the closed-form distribution (no circuit is
     simulated; the queries charged are those the circuit would use: 1 + 2 (2^m - 1) A's per shot).
 
     The confidence interval is the BHMT interval a_est +- (2 pi sqrt(a(1-a))/M + pi^2/M^2), which holds
-    with probability >= 8/pi^2 per shot (thm:complexity Part 2).
+    with probability >= 8/pi^2 per shot (thm:complexity Part 2), and >= ``median_confidence(R)`` for
+    the median of R shots (if more than half of the runs are within the bound, so is their median);
+    ``details["confidence_level"]`` states which.
     """
 
     def __init__(self, m: int, shots: int | None = None, refine: str = "grid", source: str = "circuit"):
         self.m = check_eval_qubits(m)
         self.shots = _check_shots(shots)
-        if refine not in ("grid", "mle"):
-            raise ValueError(f"refine must be 'grid' or 'mle', got {refine!r}")
+        if refine not in ("grid", "mle", "median"):
+            raise ValueError(f"refine must be 'grid', 'mle' or 'median', got {refine!r}")
+        if refine == "median" and (self.shots is None or self.shots % 2 == 0):
+            raise ValueError(f"refine='median' needs an odd number of shots, got shots={shots!r}")
         self.refine, self.source = refine, source
         self._stats = StatisticsSource(source)
 
@@ -91,6 +104,11 @@ class CanonicalQAE:
         # return the true amplitude at the cost of one run, the "exact mode" trap)
         a_mle = float(mle_canonical(counts if counts is not None else {y_best: 1}, self.m))
         a_hat = a_mle if self.refine == "mle" else a_grid
+        level = 8 / math.pi ** 2
+        if self.refine == "median":
+            ys = np.repeat(np.arange(M), counts)  # the R outcomes; sin^2(pi y/M) is monotone in min(y, M-y)
+            a_hat = float(np.median(grid_estimate(ys, self.m)))
+            level = median_confidence(self.shots)
         half = bhmt_error_bound(a_hat, M)
         return AmplitudeResult(
             method="canonical",
@@ -101,5 +119,5 @@ class CanonicalQAE:
             Z_estimate=problem.Z_from_amplitude(a_hat),
             details={"m": self.m, "y": y_best, "grid_estimate": a_grid, "mle_estimate": a_mle,
                      "source": self.source, "exact_distribution": self.shots is None,
-                     "confidence_level": 8 / math.pi ** 2},
+                     "confidence_level": level},
         )

@@ -216,3 +216,40 @@ def test_bad_inputs_name_the_value(make, value):
 def test_sampled_estimate_needs_seed(small, est):
     with pytest.raises(ValueError, match="None"):
         est.estimate(small, seed=None)
+
+
+def test_canonical_median_of_seven_runs_covers_at_95_percent():
+    """The median of R = 7 one-shot BHMT runs is within the bound in >= 97 % of trials (8/pi^2 for one)."""
+    problem = FPProblem("0.5*x**2", 0.5, (-4.0, 4.0), 4)
+    one = CanonicalQAE(4, shots=1, refine="grid", source="analytic")
+    med = CanonicalQAE(4, shots=7, refine="median", source="analytic")
+    a = problem.amplitude
+    half = bhmt_error_bound(a, 16)
+    hits = {name: 0 for name in ("one", "med")}
+    trials = 2000
+    for t in range(trials):
+        hits["one"] += abs(one.estimate(problem, seed=t).estimate - a) <= half
+        res = med.estimate(problem, seed=t)
+        hits["med"] += abs(res.estimate - a) <= half
+    assert res.cost.oracle_queries == 7 * (1 + 2 * 15) and res.details["confidence_level"] > 0.97
+    # binomial 4-sigma margins below the promised levels
+    assert hits["one"] / trials >= 8 / math.pi**2 - 4 * math.sqrt(0.81 * 0.19 / trials)
+    assert hits["med"] / trials >= 0.9724 - 4 * math.sqrt(0.9724 * 0.0276 / trials)
+    assert hits["med"] > hits["one"]
+    with pytest.raises(ValueError, match="odd number of shots"):
+        CanonicalQAE(4, shots=6, refine="median")
+
+
+def test_adaptive_quadrature_stops_on_its_own_error_estimate():
+    from qfp_circuits.classical import AdaptiveQuadrature, Quadrature
+
+    problem = FPProblem.paper()
+    for eps in (1e-2, 1e-4, 1e-7):
+        res = AdaptiveQuadrature(eps).estimate(problem)
+        pts = res.details["points"]
+        prev = Quadrature(max(2, (pts - 1) // 2 + 1)).estimate(problem).estimate
+        assert pts == 2**problem.num_index_qubits or abs(res.estimate - prev) <= eps
+        assert res.cost.oracle_queries >= pts and res.cost.oracle_queries <= 2 * pts + 2
+    assert AdaptiveQuadrature(1e-15).estimate(problem).estimate == pytest.approx(problem.amplitude, abs=1e-15)
+    with pytest.raises(ValueError, match="eps"):
+        AdaptiveQuadrature(0.0)

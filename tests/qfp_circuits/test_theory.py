@@ -149,3 +149,16 @@ def test_scalar_formulas():
     assert bhmt_error_bound(0.5, 4) == pytest.approx(2 * math.pi * 0.5 / 4 + math.pi**2 / 16)
     assert heisenberg_limit(0.5, 10) == pytest.approx(math.pi * 0.5 / 10)
     assert mc_standard_error(0.04, 100) == pytest.approx(0.02)
+
+
+def test_median_trick_boosts_bhmt_to_95_percent_at_seven_runs():
+    from qfp_circuits.theory import median_confidence, median_repetitions
+
+    assert median_confidence(1) == pytest.approx(8 / math.pi**2)
+    p = 8 / math.pi**2
+    assert median_confidence(3) == pytest.approx(p**3 + 3 * p**2 * (1 - p))
+    assert median_confidence(5) < 0.95 < median_confidence(7)
+    assert median_repetitions(0.95) == 7 and median_repetitions(0.5) == 1
+    assert median_repetitions(0.99, p=0.9) == 5  # P[Bin(3, .9) >= 2] = 0.972, P[Bin(5, .9) >= 3] = 0.991
+    with pytest.raises(ValueError, match="odd"):
+        median_confidence(4)
