@@ -61,7 +61,7 @@ from .theory import bhmt_error_bound, median_repetitions
 
 __all__ = [
     "COLUMNS", "CONFIDENCE", "DETERMINISTIC_METHODS", "EQUAL_GUARANTEE", "METHODS", "PROBLEMS",
-    "QUANTUM_METHODS", "StudyConfig", "canonical_eval_qubits",
+    "QUANTUM_METHODS", "ROW_SETTINGS", "StudyConfig", "canonical_eval_qubits",
     "fit_slope", "make_problem", "mc_samples", "mlae_eval_qubits", "plot_study", "quadrature_points",
     "read_rows", "run_study", "summarize",
 ]
@@ -322,21 +322,62 @@ class _RowWriter:
         self.n += 1
 
 
+ROW_SETTINGS = ("source", "max_circuit_m", "num_index_qubits")
+"""StudyConfig fields that change a row without changing its key (problem, method, eps, seed)."""
+
+
+def _check_settings(out: Path, config: StudyConfig) -> None:
+    """Refuse to resume rows written under other ROW_SETTINGS; record them for a new output.
+
+    They are kept in ``complexity_study.json``; an output written before that file existed is
+    checked against its ``complexity_summary.json``'s ``config``.
+    """
+    wanted = {k: getattr(config, k) for k in ROW_SETTINGS}
+    path, summary = out / "complexity_study.json", out / "complexity_summary.json"
+    old = None
+    for source in (path, summary):
+        if source.exists():
+            try:
+                data = json.loads(source.read_text())
+            except (OSError, ValueError) as exc:
+                raise ValueError(f"cannot read {source}: {exc}") from exc
+            old = data if source == path else data.get("config")
+            break
+    if old is None and (out / "complexity_trials.csv").exists() and read_rows(out / "complexity_trials.csv"):
+        raise ValueError(f"{out} holds trials but no complexity_study.json saying how they were run; "
+                         f"use another --out")
+    if old is not None:
+        diff = [f"{k} ({old.get(k)!r} there, {v!r} now)" for k, v in wanted.items() if old.get(k) != v]
+        if diff:
+            raise ValueError(f"cannot resume {out}: its trials were run with other settings: "
+                             f"{', '.join(diff)}; use another --out")
+    out.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_suffix(".json.tmp")
+    tmp.write_text(json.dumps(wanted, indent=1) + "\n")
+    os.replace(tmp, path)
+
+
 def run_study(config: StudyConfig, out: str | Path, progress: bool = True) -> list[dict]:
-    """Run (or resume) the study under ``out``; return all rows of this config (old and new)."""
+    """Run (or resume) the study under ``out``; return the rows of this config (old and new): exactly
+    its (problem, method, eps, seed) keys, so a resumed output with more trials or other seeds does
+    not leak into the result. Refuses (ValueError naming the fields) an ``out`` whose rows were run
+    with other ``ROW_SETTINGS``."""
     from tqdm import tqdm
 
     out = Path(out)
+    _check_settings(out, config)
     rows = read_rows(out / "complexity_trials.csv")
     done = {_key(r) for r in rows}
     writer = _RowWriter(out, rows)
-    tasks = []
+    tasks, keys = [], set()
     for pname in config.problems:
         for method in config.methods:
             n_trials = 1 if method in DETERMINISTIC_METHODS else config.trials
             for eps in config.eps:
                 for t in range(n_trials):
-                    if (pname, method, repr(eps), config.seed + t) not in done:
+                    key = (pname, method, repr(eps), config.seed + t)
+                    keys.add(key)
+                    if key not in done:
                         tasks.append((pname, method, eps, config.seed + t))
     problems, plans = {}, {}
     for pname, method, eps, seed in tqdm(tasks, desc="complexity", disable=not progress, unit="trial"):
@@ -348,9 +389,7 @@ def run_study(config: StudyConfig, out: str | Path, progress: bool = True) -> li
         row = _row(pname, method, eps, seed, problems[pname], result, source, size)
         writer.append(row)
         rows.append(row)
-    wanted = {(p, m) for p in config.problems for m in config.methods}
-    eps_set = {repr(e) for e in config.eps}
-    return [r for r in rows if (r["problem"], r["method"]) in wanted and repr(r["eps_target"]) in eps_set]
+    return [r for r in rows if _key(r) in keys]
 
 
 # --- statistics -----------------------------------------------------------------------------------

@@ -57,6 +57,34 @@ def test_resume_skips_done_rows_and_reproduces_values(tmp_path):
     assert len(json.loads((tmp_path / "complexity_trials.json").read_text())) == len(lines) - 1
 
 
+def test_resume_under_other_row_settings_is_refused_naming_them(tmp_path):
+    run_study(StudyConfig(**TINY), tmp_path, progress=False)
+    first = (tmp_path / "complexity_trials.csv").read_text()
+    with pytest.raises(ValueError, match=r"source \('circuit' there, 'analytic' now\)"):
+        run_study(StudyConfig(**TINY, source="analytic"), tmp_path, progress=False)
+    with pytest.raises(ValueError, match=r"max_circuit_m \(13 there, 5 now\)"):
+        run_study(StudyConfig(**TINY, max_circuit_m=5), tmp_path, progress=False)
+    assert (tmp_path / "complexity_trials.csv").read_text() == first  # nothing written
+    # an output from before complexity_study.json: checked against its summary's config
+    (tmp_path / "complexity_study.json").unlink()
+    (tmp_path / "complexity_summary.json").write_text(json.dumps(
+        {"config": {"source": "circuit", "max_circuit_m": 13, "num_index_qubits": 6}}))
+    with pytest.raises(ValueError, match="num_index_qubits"):
+        run_study(StudyConfig(**TINY), tmp_path, progress=False)
+    (tmp_path / "complexity_summary.json").unlink()
+    with pytest.raises(ValueError, match="no complexity_study.json"):
+        run_study(StudyConfig(**TINY), tmp_path, progress=False)
+
+
+def test_resume_with_fewer_trials_or_other_seeds_returns_only_those(tmp_path):
+    run_study(StudyConfig(**TINY), tmp_path, progress=False)
+    fewer = run_study(StudyConfig(**{**TINY, "trials": 2}), tmp_path, progress=False)
+    assert len(fewer) == 3 * 2 * 2 and {r["seed"] for r in fewer} == {0, 1}
+    shifted = run_study(StudyConfig(**{**TINY, "seed": 2}), tmp_path, progress=False)
+    assert {r["seed"] for r in shifted} == {2, 3, 4} and len(shifted) == 3 * 3 * 2
+    assert len(read_rows(tmp_path / "complexity_trials.csv")) == 3 * 5 * 2  # seeds 0..4 on disk
+
+
 def test_summary_has_slopes_and_ratios(tmp_path):
     rows = run_study(StudyConfig(**TINY), tmp_path, progress=False)
     summary = summarize(rows, ratio_eps=0.04)
