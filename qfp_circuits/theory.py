@@ -22,7 +22,8 @@ from scipy.optimize import minimize_scalar
 
 __all__ = [
     "bhmt_error_bound", "estimate_distribution", "fejer_kernel", "grid_estimate", "heisenberg_limit",
-    "mc_standard_error", "median_confidence", "median_repetitions", "mle_canonical",
+    "depolarized_good_probability", "mc_standard_error", "median_confidence", "median_repetitions",
+    "mle_canonical", "mle_depolarized",
     "qae_outcome_distribution", "success_probability_lower_bound", "theta_from_amplitude",
 ]
 
@@ -191,3 +192,72 @@ def mle_canonical(counts, m: int) -> float:
                           bounds=(lo, hi), method="bounded", options={"xatol": 1e-12})
     theta = float(res.x) if -res.fun >= dense_ll[i] else float(dense[i])
     return math.sin(theta) ** 2
+
+
+def depolarized_good_probability(a: float, k, lam: float) -> np.ndarray | float:
+    """P(good) of ``Q^k A|0>`` under global depolarising noise of rate ``lam`` per Grover operator
+    (Tanaka et al. 2021, "Amplitude estimation via maximum likelihood on noisy quantum computer",
+    Quantum Inf. Process. 20:293): ``e^{-lam k} sin^2((2k+1) theta) + (1 - e^{-lam k}) / 2``."""
+    theta = theta_from_amplitude(a)
+    if not (isinstance(lam, numbers.Real) and math.isfinite(lam) and lam >= 0):
+        raise ValueError(f"depolarising rate lam must be a finite number >= 0, got {lam!r}")
+    k = np.asarray(k, dtype=float)
+    f = np.exp(-lam * k)
+    out = f * np.sin((2 * k + 1) * theta) ** 2 + (1 - f) / 2
+    return float(out) if out.ndim == 0 else out
+
+
+def _depolarized_log_likelihood(theta, f, powers, ones, shots) -> np.ndarray:
+    """sum_k h_k log P_k + (N_k - h_k) log(1 - P_k), P_k = f^k (sin^2((2k+1) theta) - 1/2) + 1/2,
+    broadcast over theta[..., None, None] and f[..., None]."""
+    k = np.asarray(powers, dtype=float)
+    s = np.sin(np.multiply.outer(np.asarray(theta, float), 2 * k + 1)) ** 2  # (..., K)
+    fk = np.power.outer(np.asarray(f, float), k)  # (F, K)
+    P = np.clip(fk * (s[..., None, :] - 0.5) + 0.5, _LOG_FLOOR, 1 - 1e-16)
+    h, n = np.asarray(ones, float), np.asarray(shots, float)
+    return np.sum(h * np.log(P) + (n - h) * np.log1p(-P), axis=-1)
+
+
+def mle_depolarized(powers, ones, shots, grid: int | None = None) -> tuple[float, float]:
+    """Maximum-likelihood ``(a, lam)`` from ``ones[j]`` good outcomes in ``shots[j]`` runs of
+    ``Q^{powers[j]} A|0>`` under the global-depolarising model of :func:`depolarized_good_probability`
+    (Tanaka et al. 2021): the amplitude and the decay are fitted together, so a decaying contrast is
+    not read as a smaller amplitude.
+
+    The likelihood is maximised over theta in [0, pi/2] and the per-Q fidelity f = e^{-lam} in (0, 1]
+    on a grid (theta spacing fine enough for the largest power: ``grid`` points, default
+    ``16 (2 k_max + 1)``, i.e. 32 per period of the most oscillating term, at least 2049; 32 values of
+    f), then refined with Nelder-Mead from the best
+    grid point. A schedule of only k = 0 carries no information on lam: it returns lam = 0.
+    """
+    powers = np.asarray(powers)
+    ones, shots = np.asarray(ones, float), np.asarray(shots, float)
+    if powers.ndim != 1 or powers.size == 0 or ones.shape != powers.shape or shots.shape != powers.shape:
+        raise ValueError(f"powers, ones and shots must be 1-D of one length, got shapes {powers.shape}, "
+                         f"{ones.shape}, {shots.shape}")
+    if np.any(powers < 0) or np.any(shots < 1) or np.any(ones < 0) or np.any(ones > shots):
+        raise ValueError("need powers >= 0, shots >= 1 and 0 <= ones <= shots")
+    kmax = int(powers.max())
+    n_theta = grid if grid is not None else max(2049, 16 * (2 * kmax + 1))
+    thetas = np.linspace(0.0, math.pi / 2, n_theta)
+    fs = np.linspace(0.0, 1.0, 33)[1:] if kmax > 0 else np.array([1.0])
+    best_ll, best = -np.inf, (0.0, 1.0)
+    for chunk in np.array_split(thetas, max(1, n_theta * fs.size * powers.size // 4_000_000)):
+        ll = _depolarized_log_likelihood(chunk, fs, powers, ones, shots)
+        i, j = np.unravel_index(int(np.argmax(ll)), ll.shape)
+        if ll[i, j] > best_ll:
+            best_ll, best = float(ll[i, j]), (float(chunk[i]), float(fs[j]))
+    if kmax == 0:
+        return math.sin(best[0]) ** 2, 0.0
+    from scipy.optimize import minimize
+
+    def neg(x):
+        th, f = x
+        if not (0 <= th <= math.pi / 2 and 0 < f <= 1):
+            return np.inf
+        return -float(_depolarized_log_likelihood(np.array(th), np.array([f]), powers, ones, shots)[0])
+
+    res = minimize(neg, np.array(best), method="Nelder-Mead",
+                   options={"xatol": 1e-12, "fatol": 1e-12, "maxiter": 4000})
+    th, f = (res.x if res.fun <= -best_ll else best)
+    return math.sin(th) ** 2, -math.log(f)

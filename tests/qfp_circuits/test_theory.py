@@ -162,3 +162,48 @@ def test_median_trick_boosts_bhmt_to_95_percent_at_seven_runs():
     assert median_repetitions(0.99, p=0.9) == 5  # P[Bin(3, .9) >= 2] = 0.972, P[Bin(5, .9) >= 3] = 0.991
     with pytest.raises(ValueError, match="odd"):
         median_confidence(4)
+
+
+def test_depolarized_closed_form():
+    from qfp_circuits.theory import depolarized_good_probability
+
+    a, k = 0.2, np.arange(6)
+    theta = math.asin(math.sqrt(a))
+    np.testing.assert_allclose(depolarized_good_probability(a, k, 0.0), np.sin((2 * k + 1) * theta) ** 2)
+    lam = 0.3
+    expect = np.exp(-lam * k) * np.sin((2 * k + 1) * theta) ** 2 + (1 - np.exp(-lam * k)) / 2
+    np.testing.assert_allclose(depolarized_good_probability(a, k, lam), expect, rtol=1e-14)
+    assert depolarized_good_probability(a, 10_000, 0.5) == pytest.approx(0.5)
+    with pytest.raises(ValueError, match="lam"):
+        depolarized_good_probability(a, 1, -0.1)
+
+
+def test_noise_aware_mle_recovers_amplitude_and_decay_where_plain_mlae_is_biased():
+    """Tanaka et al. 2021: fitting the decay with the amplitude removes the bias that a decaying
+    contrast gives the noiseless likelihood."""
+    from qfp_circuits.estimators.mlae import log_likelihood
+    from qfp_circuits.theory import depolarized_good_probability, mle_depolarized
+
+    a, lam = 0.0885, 0.03
+    ks = np.array([0, 1, 2, 4, 8, 16, 32])
+    N = np.full(ks.size, 2000)
+    rng = np.random.default_rng(7)
+    aware, plain, lams = [], [], []
+    grid = np.linspace(0, math.pi / 2, 200_001)
+    for _ in range(12):
+        h = rng.binomial(N, depolarized_good_probability(a, ks, lam))
+        a_hat, lam_hat = mle_depolarized(ks, h, N)
+        aware.append(a_hat)
+        lams.append(lam_hat)
+        plain.append(math.sin(grid[int(np.argmax(log_likelihood(grid, ks, h, N)))]) ** 2)
+    aware, plain = np.array(aware), np.array(plain)
+    # the noise-aware estimate is unbiased within its spread; 4 standard errors
+    assert abs(aware.mean() - a) < 4 * aware.std(ddof=1) / math.sqrt(aware.size) + 1e-5
+    assert abs(np.mean(lams) - lam) < 4 * np.std(lams, ddof=1) / math.sqrt(len(lams)) + 1e-4
+    # the noiseless likelihood reads the decay as a larger amplitude: a bias of several standard errors
+    assert plain.mean() - a > 4 * plain.std(ddof=1) / math.sqrt(plain.size)
+    assert plain.mean() - a > 4 * abs(aware.mean() - a)
+    # no noise: lam = 0 within the estimator's resolution, a unchanged
+    h0 = rng.binomial(N, depolarized_good_probability(a, ks, 0.0))
+    a0, lam0 = mle_depolarized(ks, h0, N)
+    assert lam0 < 5e-3 and abs(a0 - a) < 2e-3
