@@ -350,16 +350,20 @@ def train(agent_name: str, config: QuantFPFlowConfig, seeds, episodes: int | Non
         config = dataclasses.replace(config, episodes=episodes)
     agent_kwargs = dict(agent_kwargs or {})
     out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    (out / "checkpoints").mkdir(exist_ok=True)
+    if out.exists() and not out.is_dir():
+        raise ValueError(f"output directory {out} is a file; choose a directory")
     run = {"agent": agent_name, "seeds": seeds, "config": config.to_dict(),
            "agent_hyperparameters": _agent_hyperparameters(agent_name, config, agent_kwargs),
            "env": {"id": ENV_ID, "d": config.state_dim, "m": config.action_dim, "start": config.start,
                    "max_episode_steps": config.horizon},
            "visitation": dict(VISITATION)}
     cfg_path, csv_path, vis_path = out / "config.json", out / "episodes.csv", out / "visitation.csv"
+    if not cfg_path.exists() and any(p.exists() for p in (csv_path, vis_path, out / "checkpoints")):
+        raise ValueError(f"{out} holds episodes or checkpoints but no config.json saying what run they "
+                         f"belong to; choose another output directory")
+    created = [p for p in (out, out / "checkpoints") if not p.exists()]
     if cfg_path.exists():
-        old = json.loads(cfg_path.read_text())
+        old = read_json(cfg_path)
         old.pop("versions", None)
         if not resume:
             raise ValueError(f"{out} already holds a run (config.json); pass resume=True (--resume) to "
@@ -373,7 +377,50 @@ def train(agent_name: str, config: QuantFPFlowConfig, seeds, episodes: int | Non
             diff = []  # the same run extended by more seeds: the finished ones are kept
         if diff:
             raise ValueError(f"cannot resume {out}: its config.json differs from this run in {diff}")
-    _atomic_write(cfg_path, json.dumps({**run, "versions": _versions()}, indent=2))
+    else:  # a new run: fail here, before anything is written, if the first seed cannot even be built
+        _check_buildable(agent_name, config, seeds[0], agent_kwargs)
+    fresh = not cfg_path.exists()
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "checkpoints").mkdir(exist_ok=True)
+        _atomic_write(cfg_path, json.dumps({**run, "versions": _versions()}, indent=2))
+        return _train_into(out, agent_name, config, seeds, resume, progress, agent_kwargs, jobs, ray_address)
+    except BaseException:
+        staged = [f for f in (out / STAGING).glob("seed_*/episodes.csv")] if (out / STAGING).exists() else []
+        if fresh and not _read_csv(csv_path) and not any(_read_csv(f) for f in staged):
+            # nothing was trained: leave nothing that would make a corrected command "resume" this one
+            for path in (cfg_path, csv_path, vis_path, out / "summary.json"):
+                path.unlink(missing_ok=True)
+            shutil.rmtree(out / "checkpoints", ignore_errors=True)
+            shutil.rmtree(out / STAGING, ignore_errors=True)
+            for path in reversed(created):
+                if path.exists() and not any(path.iterdir()):
+                    path.rmdir()
+        raise
+
+
+def _check_buildable(agent_name: str, config: QuantFPFlowConfig, seed: int, agent_kwargs: dict) -> None:
+    """Build the env and the agent of one seed once and throw them away: bad knobs, a missing extra or
+    a density backend over the memory limit fail before a run directory is written."""
+    env = make_env(config)
+    try:
+        make_agent(agent_name, env, config, seed, **agent_kwargs)
+    finally:
+        env.close()
+
+
+def read_json(path) -> Any:
+    """A JSON file of a run directory; ValueError naming the file if it is unreadable or not JSON."""
+    path = Path(path)
+    try:
+        return json.loads(path.read_text())
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise ValueError(f"cannot read {path}: {exc}") from exc
+
+
+def _train_into(out: Path, agent_name: str, config: QuantFPFlowConfig, seeds: list[int], resume: bool,
+                progress: bool, agent_kwargs: dict, jobs: int, ray_address: str | None) -> dict[str, Any]:
+    csv_path, vis_path = out / "episodes.csv", out / "visitation.csv"
 
     # ---- reconcile what is on disk (including a killed parallel run's staging rows) with the checkpoints
     status: dict[int, dict] = {}
@@ -381,7 +428,7 @@ def train(agent_name: str, config: QuantFPFlowConfig, seeds, episodes: int | Non
     done: dict[int, int] = {}
     for seed in seeds:
         ck_path = out / "checkpoints" / f"seed_{seed}.json"
-        ck = json.loads(ck_path.read_text()) if (resume and ck_path.exists()) else None
+        ck = read_json(ck_path) if (resume and ck_path.exists()) else None
         if ck is None:
             done[seed] = 0
         elif ck["status"] in ("finished", "stopped") or agent_name in RESUMABLE:
@@ -399,6 +446,12 @@ def train(agent_name: str, config: QuantFPFlowConfig, seeds, episodes: int | Non
         shutil.rmtree(out / STAGING, ignore_errors=True)
     merge_rows(out, seeds, done)
     keys = [[(r["seed"], r["episode"]) for r in _read_csv(p)] for p in (csv_path, vis_path)]
+    for seed in seeds:
+        have = sum(1 for s, _ in keys[0] if s == str(seed))
+        if have < done[seed]:
+            raise ValueError(f"cannot resume {out}: checkpoints/seed_{seed}.json says {done[seed]} episodes "
+                             f"are done but episodes.csv holds {have} of seed {seed}; a file was edited or "
+                             f"lost, so start the run afresh in another directory")
     if keys[0] != keys[1]:
         raise ValueError(f"cannot resume {out}: episodes.csv and visitation.csv hold different episodes "
                          f"below the checkpoints ({len(keys[0])} and {len(keys[1])} rows); a file was edited "

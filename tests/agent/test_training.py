@@ -298,3 +298,60 @@ def test_resume_of_a_run_written_before_a_config_field_existed(tmp_path, monkeyp
     with pytest.raises(ValueError, match=r"\['config.policy_bias'\]"):
         train("quantfpflow", dataclasses.replace(cfg, policy_bias=True), [0], 4, part, resume=True,
               progress=False)
+
+
+def test_a_run_refused_before_its_first_episode_leaves_nothing_behind(tmp_path, monkeypatch):
+    """A late refusal (here: the density backend runs out of memory at its first call) must not leave a
+    config.json that makes the corrected command "already hold a run"."""
+    out = tmp_path / "new" / "run"
+
+    def no_memory(self):
+        raise MemoryError("the density needs 40 GiB, 20 GiB available")
+
+    monkeypatch.setattr(QuantFPFlow, "refresh_density", no_memory)
+    with pytest.raises(MemoryError, match="40 GiB"):
+        train("quantfpflow", CFG, [0, 1], 2, out, progress=False)
+    assert not out.exists() and (tmp_path / "new").is_dir()
+    monkeypatch.undo()
+    train("quantfpflow", CFG, [0, 1], 2, out, progress=False)  # the corrected command, no --resume
+    assert len(read_episodes(out / "episodes.csv")) == 4
+    # an existing empty directory stays, emptied of what the failed call wrote
+    (tmp_path / "empty").mkdir()
+    monkeypatch.setattr(QuantFPFlow, "refresh_density", no_memory)
+    with pytest.raises(MemoryError):
+        train("quantfpflow", CFG, [0], 2, tmp_path / "empty", progress=False)
+    assert (tmp_path / "empty").is_dir() and not any((tmp_path / "empty").iterdir())
+
+
+def test_bad_knobs_fail_before_the_run_directory_is_written(tmp_path):
+    with pytest.raises(TypeError, match="no_such_argument"):
+        train("sac", CFG, [0], 1, tmp_path / "run", progress=False, agent_kwargs={"no_such_argument": 1})
+    assert not (tmp_path / "run").exists()
+
+
+def test_resume_refuses_a_checkpoint_ahead_of_the_csv_naming_both_counts(tmp_path):
+    train("random", CFG, [0, 1], 3, tmp_path, progress=False)
+    lines = (tmp_path / "episodes.csv").read_text().splitlines(keepends=True)
+    (tmp_path / "episodes.csv").write_text("".join(lines[:-1]))  # seed 1 lost its last row
+    with pytest.raises(ValueError, match=r"seed_1\.json says 3 episodes are done but episodes\.csv holds 2"):
+        train("random", CFG, [0, 1], 3, tmp_path, resume=True, progress=False)
+
+
+def test_unreadable_run_files_are_named(tmp_path):
+    train("random", CFG, [0], 2, tmp_path, progress=False)
+    ck = tmp_path / "checkpoints" / "seed_0.json"
+    ck.write_text(ck.read_text()[:10])
+    with pytest.raises(ValueError, match=r"cannot read .*seed_0\.json"):
+        train("random", CFG, [0], 2, tmp_path, resume=True, progress=False)
+    (tmp_path / "config.json").write_text('{"agent": "ran')
+    with pytest.raises(ValueError, match=r"cannot read .*config\.json"):
+        train("random", CFG, [0], 2, tmp_path, resume=True, progress=False)
+
+
+def test_out_that_is_a_file_or_holds_orphan_checkpoints_is_refused(tmp_path):
+    (tmp_path / "f").write_text("x")
+    with pytest.raises(ValueError, match="is a file"):
+        train("random", CFG, [0], 1, tmp_path / "f", progress=False)
+    (tmp_path / "orphan" / "checkpoints").mkdir(parents=True)
+    with pytest.raises(ValueError, match="no config.json"):
+        train("random", CFG, [0], 1, tmp_path / "orphan", resume=True, progress=False)
