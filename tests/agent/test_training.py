@@ -355,3 +355,49 @@ def test_out_that_is_a_file_or_holds_orphan_checkpoints_is_refused(tmp_path):
     (tmp_path / "orphan" / "checkpoints").mkdir(parents=True)
     with pytest.raises(ValueError, match="no config.json"):
         train("random", CFG, [0], 1, tmp_path / "orphan", resume=True, progress=False)
+
+
+@pytest.mark.slow
+def test_sigkill_at_random_moments_and_resume_equals_uninterrupted(tmp_path):
+    """A real kill (SIGKILL of a training process at seeded random moments, no handler runs), resumed
+    each time, ends with the rows of an uninterrupted run."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    cfg = dataclasses.replace(CFG, backend="exact")
+    train("quantfpflow", cfg, [0, 1], 30, tmp_path / "full", progress=False)
+    out = tmp_path / "killed"
+    script = ("import sys; from agent.config import QuantFPFlowConfig; from agent.training import train; "
+              "train('quantfpflow', QuantFPFlowConfig.from_dict(__import__('json').loads(sys.argv[2])), "
+              "[0, 1], 30, sys.argv[1], resume=True, progress=False)")
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([os.getcwd(), os.environ.get("PYTHONPATH", "")])}
+    rng = np.random.default_rng(2024)
+    kills, seen = 0, []
+
+    def launch():
+        return subprocess.Popen([sys.executable, "-c", script, str(out), json.dumps(cfg.to_dict())], env=env)
+
+    for _ in range(8):
+        proc, before = launch(), len(read_episodes(out / "episodes.csv"))
+        deadline = time.monotonic() + 120
+        # wait until this process has made progress, then kill it a seeded random moment later
+        while proc.poll() is None and len(read_episodes(out / "episodes.csv")) <= before:
+            assert time.monotonic() < deadline, "the training process made no progress in 120 s"
+            time.sleep(0.02)
+        time.sleep(float(rng.uniform(0.0, 0.3)))
+        if proc.poll() is not None:
+            break
+        os.kill(proc.pid, signal.SIGKILL)
+        proc.wait()
+        kills += 1
+        seen.append(len(read_episodes(out / "episodes.csv")))
+    else:
+        proc = launch()
+    assert proc.wait(timeout=300) == 0
+    assert kills >= 1 and any(0 < n < 60 for n in seen), seen  # at least one kill landed mid-run
+    assert _rows(out) == _rows(tmp_path / "full")
+    assert json.loads((out / "summary.json").read_text()) == json.loads(
+        (tmp_path / "full" / "summary.json").read_text())
