@@ -19,6 +19,8 @@ bonus of a "critic" potential needs a critic, so that reading is refused here.
 
 from __future__ import annotations
 
+import dataclasses
+
 import gymnasium as gym
 import numpy as np
 
@@ -26,7 +28,7 @@ from agent.config import QuantFPFlowConfig
 from agent.quantfpflow import TrainingStopped, fp_problem
 from qfp_circuits.backends import DensityBackend, make_backend
 
-__all__ = ["FPBonus", "FPBonusReward"]
+__all__ = ["FPBonus", "FPBonusReward", "bonus_by_backend"]
 
 
 class FPBonus:
@@ -104,3 +106,29 @@ class FPBonusReward(gym.Wrapper):
         b = self.bonus.step(x)
         self._x1 = float(obs[0])
         return obs, float(r) + b, terminated, truncated, {**info, "fp_bonus": b}
+
+
+def bonus_by_backend(config: QuantFPFlowConfig, backends=("exact", "circuit", "analytic", "annealed"),
+                     refreshes: int = 20, seed: int = 0) -> dict:
+    """The bonus grid each density backend gives over ``refreshes`` refreshes (as training would draw
+    them), against the exact one: ``{"x": grid, "exact": bonus, "backends": {name: {"mean": bonus
+    averaged over refreshes, "offsets": per-refresh mean of (bonus - exact), "max_shape_deviation":
+    the largest over refreshes of max - min of (bonus - exact)}}}``. A backend that only estimates Z
+    (circuit, analytic: Corollary 1) has a shape deviation at round-off, so its bonus is the exact one
+    plus a constant and cannot change which states the learner prefers; annealed changes the shape."""
+    if isinstance(refreshes, bool) or not isinstance(refreshes, int) or refreshes < 1:
+        raise ValueError(f"refreshes must be an int >= 1, got {refreshes!r}")
+    exact = -config.alpha * np.log(fp_problem(config).rho_exact)
+    out = {"x": np.linspace(*config.fp_domain, 2**config.index_qubits).tolist(), "exact": exact.tolist(),
+           "alpha": config.alpha, "beta": config.beta, "backends": {}}
+    for name in backends:
+        bonus = FPBonus(dataclasses.replace(config, backend=name), seed)
+        grids = []
+        for _ in range(refreshes):
+            bonus.refresh()
+            grids.append(bonus.grid.copy())
+        shift = np.array(grids) - exact
+        out["backends"][name] = {"mean": np.mean(grids, axis=0).tolist(),
+                                 "offsets": shift.mean(axis=1).tolist(),
+                                 "max_shape_deviation": float(np.ptp(shift, axis=1).max())}
+    return out

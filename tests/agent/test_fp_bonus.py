@@ -107,3 +107,16 @@ def test_sac_fp_trains_through_the_loop_deterministically(tmp_path):
     assert rows[0] == rows[1] and float(rows[0][0]["bonus"]) != 0.0
     hp = json.loads((tmp_path / "a" / "config.json").read_text())["agent_hyperparameters"]
     assert hp["fp_bonus"]["alpha"] == 0.25 and hp["fp_bonus"]["backend"] == "circuit"
+
+
+def test_bonus_by_backend_shows_a_constant_offset_for_the_qae_backends():
+    from agent.fp_bonus import bonus_by_backend
+
+    res = bonus_by_backend(QuantFPFlowConfig(), refreshes=5, seed=1)
+    b = res["backends"]
+    assert b["exact"]["max_shape_deviation"] == 0.0 and b["exact"]["offsets"] == [0.0] * 5
+    for name in ("circuit", "analytic"):
+        assert b[name]["max_shape_deviation"] < 1e-9
+        assert len(set(np.round(b[name]["offsets"], 12))) > 1  # the shots are re-drawn per refresh
+    assert b["annealed"]["max_shape_deviation"] > 1.0
+    assert len(res["x"]) == len(res["exact"]) == 128
