@@ -9,7 +9,8 @@ depolarising channel ``rho -> e^{-lambda} rho + (1 - e^{-lambda}) I / 2^n`` with
 
     P_k = P(good after Q^k A|0>) = e^{-lambda k} sin^2((2k+1) theta) + (1 - e^{-lambda k}) / 2
 
-when the good subspace is half of the space (here: the objective qubit reads 1). The noiseless MLE
+when the good subspace is half of the space (here: the objective qubit reads 1;
+:func:`qfp_circuits.theory.depolarized_good_probability`). The noiseless MLE
 of Suzuki et al. reads ``P_k`` as ``sin^2((2k+1) theta)`` and is biased once ``lambda k`` is not
 small; the noise-aware MLE maximises the likelihood of the formula above (``lambda`` known, as in
 Tanaka et al.'s first estimator), which removes the bias and keeps the ``1/N`` error decay until the
@@ -31,10 +32,11 @@ from statevector.decompose import count_ops_transpiled
 from .estimators import MaximumLikelihoodQAE
 from .grover import grover_operator
 from .problem import FPProblem
+from .theory import depolarized_good_probability, mle_depolarized
 
-__all__ = ["depolarizing_rate", "grover_depolarizing_rate", "noisy_good_probability",
-           "noisy_log_likelihood", "noise_aware_theta_mle", "NoisyTrial", "noisy_mlae_trials",
-           "SurvivalRow", "speedup_survival", "error_curves", "plot_curves"]
+__all__ = ["depolarizing_rate", "grover_depolarizing_rate", "noisy_log_likelihood", "noise_aware_theta_mle",
+           "NoisyTrial", "noisy_mlae_trials", "METHODS", "SurvivalRow", "speedup_survival", "error_curves",
+           "plot_curves"]
 
 
 def _error_value(p, what: str) -> float:
@@ -65,16 +67,13 @@ def grover_depolarizing_rate(problem: FPProblem, two_qubit_error: float, one_qub
                              two_qubit_error, one_qubit_error)
 
 
-def noisy_good_probability(theta, k, lam: float):
-    """``e^{-lambda k} sin^2((2k+1) theta) + (1 - e^{-lambda k}) / 2`` (vectorised)."""
-    decay = np.exp(-lam * np.asarray(k, dtype=float))
-    return decay * np.sin((2 * np.asarray(k) + 1) * theta) ** 2 + (1 - decay) / 2
-
-
 def noisy_log_likelihood(theta, powers, ones, shots, lam: float) -> np.ndarray:
-    """``sum_k h_k log P_k + (N_k - h_k) log(1 - P_k)`` with the noisy ``P_k``, vectorised in theta."""
+    """``sum_k h_k log P_k + (N_k - h_k) log(1 - P_k)`` with the noisy ``P_k`` of
+    :func:`qfp_circuits.theory.depolarized_good_probability` (``lam`` known), vectorised in theta."""
     theta = np.asarray(theta, dtype=float)[..., None]
-    p = np.clip(noisy_good_probability(theta, np.asarray(powers), lam), 1e-300, 1 - 1e-16)
+    k = np.asarray(powers, dtype=float)
+    decay = np.exp(-lam * k)
+    p = np.clip(decay * (np.sin((2 * k + 1) * theta) ** 2 - 0.5) + 0.5, 1e-300, 1 - 1e-16)
     ones, shots = np.asarray(ones, float), np.asarray(shots, float)
     return np.sum(ones * np.log(p) + (shots - ones) * np.log1p(-p), axis=-1)
 
@@ -93,6 +92,11 @@ def noise_aware_theta_mle(powers, ones, shots, lam: float) -> float:
     return float(res.x) if -res.fun >= ll[i] else float(grid[i])
 
 
+#: The likelihoods compared: Suzuki et al.'s noiseless one, the depolarising one with the decay known,
+#: and the joint fit of amplitude and decay.
+METHODS = ("mlae", "noise_aware", "joint")
+
+
 @dataclass(frozen=True)
 class NoisyTrial:
     """One seeded MLAE run on noisy circuits, read by both likelihoods."""
@@ -102,27 +106,31 @@ class NoisyTrial:
     oracle_queries: int
     mlae_estimate: float
     noise_aware_estimate: float
+    joint_estimate: float
     a_exact: float
 
 
 def noisy_mlae_trials(a: float, lam: float, m_values, shots: int = 100, seeds=range(20)) -> list[NoisyTrial]:
     """For each schedule length m (powers 0, 1, 2, ..., 2^(m-2)) and seed: draw the good counts of
     every circuit Q^k A from the noisy ``P_k``, and estimate ``a`` with the noiseless MLE (Suzuki et
-    al.'s likelihood, :class:`~qfp_circuits.estimators.MaximumLikelihoodQAE`) and the noise-aware one."""
+    al.'s likelihood, :class:`~qfp_circuits.estimators.MaximumLikelihoodQAE`), the noise-aware one with
+    ``lam`` known, and the joint fit of amplitude and decay (:func:`qfp_circuits.theory.mle_depolarized`,
+    ``lam`` unknown, Tanaka et al.'s estimator)."""
     if not 0 < a < 1:
         raise ValueError(f"a must be in (0, 1), got {a!r}")
     if not lam >= 0:
         raise ValueError(f"lam must be >= 0, got {lam!r}")
-    theta = math.asin(math.sqrt(a))
     out = []
     for m in m_values:
         est = MaximumLikelihoodQAE(int(m), shots=shots, source="analytic")
-        probs = noisy_good_probability(theta, np.array(est.powers), lam)
+        probs = depolarized_good_probability(a, est.powers, lam)
         queries = shots * sum(2 * k + 1 for k in est.powers)
         for seed in seeds:
             ones = np.random.default_rng([int(m), int(seed)]).binomial(shots, probs)
-            out.append(NoisyTrial(int(m), int(seed), queries, math.sin(est.theta_mle(list(ones))) ** 2,
-                                  math.sin(noise_aware_theta_mle(est.powers, ones, shots, lam)) ** 2, a))
+            plain = math.sin(est.theta_mle(list(ones))) ** 2
+            aware = math.sin(noise_aware_theta_mle(est.powers, ones, shots, lam)) ** 2
+            joint, _ = mle_depolarized(est.powers, ones, [shots] * len(est.powers))
+            out.append(NoisyTrial(int(m), int(seed), queries, plain, aware, joint, a))
     return out
 
 
@@ -131,14 +139,14 @@ def _rms(errors) -> float:
 
 
 def error_curves(trials: list[NoisyTrial]) -> dict[str, list[tuple[int, float]]]:
-    """Per likelihood ("mlae", "noise_aware"): ``[(oracle queries, RMS error), ...]`` by schedule. RMS,
+    """Per likelihood (:data:`METHODS`): ``[(oracle queries, RMS error), ...]`` by schedule. RMS,
     not median: the noiseless likelihood under decay is usually close and sometimes far off, which
     a median hides; and Monte Carlo's standard error, the yardstick, is an RMS error too."""
     out = {}
-    for method, attr in (("mlae", "mlae_estimate"), ("noise_aware", "noise_aware_estimate")):
+    for method in METHODS:
         errs: dict[int, list[float]] = {}
         for t in trials:
-            errs.setdefault(t.oracle_queries, []).append(abs(getattr(t, attr) - t.a_exact))
+            errs.setdefault(t.oracle_queries, []).append(getattr(t, method + "_estimate") - t.a_exact)
         out[method] = sorted((q, _rms(e)) for q, e in errs.items())
     return out
 
@@ -160,7 +168,7 @@ class SurvivalRow:
 
 def speedup_survival(problem: FPProblem, two_qubit_errors, m_values=range(2, 12), shots: int = 100,
                      seeds=range(20), curves: dict | None = None) -> list[SurvivalRow]:
-    """:class:`SurvivalRow` per gate error and likelihood ("mlae", "noise_aware") for ``problem``;
+    """:class:`SurvivalRow` per gate error and likelihood (:data:`METHODS`) for ``problem``;
     ``curves``, if given, receives ``{(p2, method): error_curves(...)[method]}``."""
     a, sd = problem.amplitude, float(np.sqrt(problem.p.var()))
     m_values = sorted(m_values)
@@ -178,8 +186,8 @@ def speedup_survival(problem: FPProblem, two_qubit_errors, m_values=range(2, 12)
 
 
 def plot_curves(curves: dict, problem: FPProblem, path) -> None:
-    """RMS error against oracle queries per gate error (noise-aware MLAE solid, noiseless MLAE
-    dotted), with Monte Carlo's standard error and the noiseless 1/N line."""
+    """RMS error against oracle queries per gate error (joint fit solid, lambda known dashed, noiseless
+    MLAE dotted), with Monte Carlo's standard error."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -190,10 +198,10 @@ def plot_curves(curves: dict, problem: FPProblem, path) -> None:
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     qs = np.array([q for c in curves.values() for q, _ in c], float)
     for color, p2 in zip(colors, errors):
-        for method, style in (("noise_aware", "o-"), ("mlae", ":")):
+        for method, style, name in (("joint", "o-", "joint fit"), ("noise_aware", "--", "lambda known"),
+                                    ("mlae", ":", "noiseless MLE")):
             q, e = zip(*curves[(p2, method)])
-            label = f"p2 = {p2:g}" + (" (noise-aware MLE)" if method == "noise_aware" else " (noiseless MLE)")
-            ax.plot(q, np.maximum(e, 1e-9), style, color=color, ms=3, label=label)
+            ax.plot(q, np.maximum(e, 1e-9), style, color=color, ms=3, lw=1, label=f"p2 = {p2:g}, {name}")
     xs = np.geomspace(qs.min(), qs.max(), 50)
     ax.plot(xs, np.sqrt(problem.p.var() / xs), "k--", lw=1, label=r"Monte Carlo $\sqrt{\mathrm{Var}(p)/N}$")
     ax.set(xscale="log", yscale="log", xlabel="oracle queries N", ylabel="RMS error of a_hat",

@@ -10,6 +10,7 @@ from qfp_circuits.estimators import MaximumLikelihoodQAE
 from qfp_circuits.grover import grover_operator
 from qfp_circuits.oracle import oracle_circuit
 from qfp_circuits.problem import FPProblem
+from qfp_circuits.theory import depolarized_good_probability
 from statevector import DensityMatrix
 from statevector.decompose import count_ops_transpiled
 from statevector.noise import depolarizing_error
@@ -23,11 +24,10 @@ def test_closed_form_on_the_problem_circuits(num_index, lam):
     a_circ, q_circ = oracle_circuit(problem), grover_operator(problem)
     n = a_circ.num_qubits
     err = depolarizing_error(1 - math.exp(-lam), n)
-    theta = math.asin(math.sqrt(problem.amplitude))
     rho = DensityMatrix.from_instruction(a_circ)
     for k in range(1, 5):
         rho = rho.evolve(q_circ).evolve(err)
-        expected = ns.noisy_good_probability(theta, k, lam)
+        expected = depolarized_good_probability(problem.amplitude, k, lam)
         assert rho.probabilities([n - 1])[1] == pytest.approx(expected, abs=1e-12)
 
 
@@ -55,7 +55,8 @@ def test_noise_aware_mle_removes_the_bias_of_the_noiseless_one():
     trials = ns.noisy_mlae_trials(0.3, 0.02, [8], shots=100, seeds=range(10))
     plain = np.median([abs(t.mlae_estimate - t.a_exact) for t in trials])
     aware = np.median([abs(t.noise_aware_estimate - t.a_exact) for t in trials])
-    assert aware < 0.002 and aware < plain / 5
+    joint = np.median([abs(t.joint_estimate - t.a_exact) for t in trials])
+    assert aware < 0.002 and aware < plain / 5 and joint < plain / 3
     assert trials[0].oracle_queries == 100 * sum(2 * k + 1 for k in (0, 1, 2, 4, 8, 16, 32, 64))
     assert ns.noisy_mlae_trials(0.3, 0.05, [8], 100, [3]) == ns.noisy_mlae_trials(0.3, 0.05, [8], 100, [3])
 
@@ -72,11 +73,10 @@ def test_speedup_survival_rows():
     (lambda ~ 0.35 per Q here) it does, and the noise-aware floor is well above the noiseless one."""
     problem = FPProblem("0.5*(x**2-2)**2 + 0.3*sin(3*x)", 0.3, (-3.0, 3.0), 3)
     rows = ns.speedup_survival(problem, [0.0, 1e-2], m_values=range(2, 7), shots=50, seeds=range(4))
-    assert [(r.two_qubit_error, r.method) for r in rows] == [
-        (0.0, "mlae"), (0.0, "noise_aware"), (1e-2, "mlae"), (1e-2, "noise_aware")]
+    assert [(r.two_qubit_error, r.method) for r in rows] == [(p, m) for p in (0.0, 1e-2) for m in ns.METHODS]
     assert rows[0].lam == 0.0 and rows[0].mc_overtakes_at == rows[1].mc_overtakes_at == 0
     assert rows[0].floor == pytest.approx(rows[1].floor, rel=1e-8)  # the two likelihoods agree at lambda 0
-    noisy = rows[3]
+    noisy = rows[4]
     assert noisy.lam > 0.3 and 0 < noisy.mc_overtakes_at <= 50 * sum(2 * k + 1 for k in (0, 1, 2, 4, 8, 16))
     assert noisy.floor > 2 * rows[1].floor
 
@@ -85,6 +85,6 @@ def test_main_writes_table_csv_and_figure(tmp_path, capsys):
     ns.main(["--two-qubit-errors", "1e-3", "--seeds", "2", "--max-m", "4", "--out", str(tmp_path)])
     assert "noise_aware" in capsys.readouterr().out
     lines = (tmp_path / "survival.csv").read_text().splitlines()
-    assert lines[0].startswith("two_qubit_error") and len(lines) == 3
-    assert len((tmp_path / "curves.csv").read_text().splitlines()) == 1 + 2 * 3
+    assert lines[0].startswith("two_qubit_error") and len(lines) == 1 + len(ns.METHODS)
+    assert len((tmp_path / "curves.csv").read_text().splitlines()) == 1 + len(ns.METHODS) * 3
     assert (tmp_path / "curves.png").stat().st_size > 1000
