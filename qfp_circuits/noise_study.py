@@ -153,16 +153,20 @@ def error_curves(trials: list[NoisyTrial]) -> dict[str, list[tuple[int, float]]]
 
 @dataclass(frozen=True)
 class SurvivalRow:
-    """Where the speedup survives at one gate error, for one likelihood: the error floor (the RMS
-    error pooled over the three longest schedules, where the curve has flattened), and the first
-    schedule's query count at which Monte Carlo with the same N queries (samples of p_i, standard
-    error ``sqrt(Var(p)/N)``, Theorem 1 Part 1) is more precise than QAE's RMS error (0: not within
-    the schedules tried)."""
+    """Where the speedup survives at one gate error, for one likelihood. Monte Carlo with N queries
+    (samples of p_i) has standard error ``sqrt(Var(p)/N)`` (Theorem 1 Part 1).
+
+    * ``floor``: the RMS error pooled over the three longest schedules, where the curve has flattened;
+    * ``qae_ahead_from``: the first schedule's query count at which QAE's RMS error is below Monte
+      Carlo's with the same queries (0: at none of the schedules tried);
+    * ``mc_overtakes_at``: ``Var(p) / floor^2``, the queries at which Monte Carlo reaches QAE's floor
+      and overtakes it for good."""
 
     two_qubit_error: float
     lam: float
     method: str
     floor: float
+    qae_ahead_from: int
     mc_overtakes_at: int
 
 
@@ -170,7 +174,7 @@ def speedup_survival(problem: FPProblem, two_qubit_errors, m_values=range(2, 12)
                      seeds=range(20), curves: dict | None = None) -> list[SurvivalRow]:
     """:class:`SurvivalRow` per gate error and likelihood (:data:`METHODS`) for ``problem``;
     ``curves``, if given, receives ``{(p2, method): error_curves(...)[method]}``."""
-    a, sd = problem.amplitude, float(np.sqrt(problem.p.var()))
+    a, var = problem.amplitude, float(problem.p.var())
     m_values = sorted(m_values)
     out = []
     for p2 in two_qubit_errors:
@@ -178,8 +182,8 @@ def speedup_survival(problem: FPProblem, two_qubit_errors, m_values=range(2, 12)
         trials = noisy_mlae_trials(a, lam, m_values, shots, seeds)
         for method, curve in error_curves(trials).items():
             floor = _rms([getattr(t, method + "_estimate") - a for t in trials if t.m in m_values[-3:]])
-            over = next((q for q, e in curve if sd / math.sqrt(q) < e), 0)
-            out.append(SurvivalRow(float(p2), lam, method, floor, over))
+            ahead = next((q for q, e in curve if e < math.sqrt(var / q)), 0)
+            out.append(SurvivalRow(float(p2), lam, method, floor, ahead, math.ceil(var / floor ** 2)))
             if curves is not None:
                 curves[(float(p2), method)] = curve
     return out
@@ -226,13 +230,16 @@ def main(argv=None) -> None:
     problem = FPProblem.paper()
     counts = count_ops_transpiled(grover_operator(problem), ("cx", "u"))
     print(f"paper problem: a = {problem.amplitude:.6f}; one Q in {{cx, u}}: {counts}")
-    print(f"{'p2':>8} {'lambda/Q':>9} {'method':>12} {'floor':>10} {'MC overtakes at (queries)':>26}")
+    print(f"Var(p) = {problem.p.var():.4g}; Monte Carlo standard error sqrt(Var(p)/N)")
+    print(f"{'p2':>8} {'lambda/Q':>9} {'method':>12} {'floor':>10} {'QAE ahead from':>15} "
+          f"{'MC overtakes at':>16}")
     curves: dict = {}
     rows = speedup_survival(problem, args.two_qubit_errors, range(2, args.max_m + 1), args.shots,
                             range(args.seeds), curves)
     for r in rows:
-        over = r.mc_overtakes_at or "not within the schedules"
-        print(f"{r.two_qubit_error:>8.0e} {r.lam:>9.4f} {r.method:>12} {r.floor:>10.2e} {over:>26}")
+        ahead = r.qae_ahead_from or "never"
+        print(f"{r.two_qubit_error:>8.0e} {r.lam:>9.4f} {r.method:>12} {r.floor:>10.2e} {ahead:>15} "
+              f"{r.mc_overtakes_at:>16}")
     if args.out:
         import csv
         from pathlib import Path
@@ -241,8 +248,10 @@ def main(argv=None) -> None:
         out.mkdir(parents=True, exist_ok=True)
         with open(out / "survival.csv", "w", newline="") as fh:
             w = csv.writer(fh)
-            w.writerow(["two_qubit_error", "lambda_per_Q", "method", "floor", "mc_overtakes_at"])
-            w.writerows([r.two_qubit_error, r.lam, r.method, r.floor, r.mc_overtakes_at] for r in rows)
+            w.writerow(["two_qubit_error", "lambda_per_Q", "method", "floor", "qae_ahead_from",
+                        "mc_overtakes_at"])
+            w.writerows([r.two_qubit_error, r.lam, r.method, r.floor, r.qae_ahead_from, r.mc_overtakes_at]
+                        for r in rows)
         with open(out / "curves.csv", "w", newline="") as fh:
             w = csv.writer(fh)
             w.writerow(["two_qubit_error", "method", "oracle_queries", "rms_error"])

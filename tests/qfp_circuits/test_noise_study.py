@@ -69,16 +69,17 @@ def test_bad_study_input():
 
 
 def test_speedup_survival_rows():
-    """Without noise Monte Carlo never overtakes MLAE within the schedules; at a 1e-2 two-qubit error
-    (lambda ~ 0.35 per Q here) it does, and the noise-aware floor is well above the noiseless one."""
+    """Without noise QAE gets ahead of Monte Carlo within the schedules; at a 1e-2 two-qubit error
+    (lambda ~ 0.35 per Q here) the noise-aware floor is well above the noiseless one, so Monte Carlo
+    reaches it (and overtakes) with far fewer queries."""
     problem = FPProblem("0.5*(x**2-2)**2 + 0.3*sin(3*x)", 0.3, (-3.0, 3.0), 3)
     rows = ns.speedup_survival(problem, [0.0, 1e-2], m_values=range(2, 7), shots=50, seeds=range(4))
     assert [(r.two_qubit_error, r.method) for r in rows] == [(p, m) for p in (0.0, 1e-2) for m in ns.METHODS]
-    assert rows[0].lam == 0.0 and rows[0].mc_overtakes_at == rows[1].mc_overtakes_at == 0
-    assert rows[0].floor == pytest.approx(rows[1].floor, rel=1e-8)  # the two likelihoods agree at lambda 0
-    noisy = rows[4]
-    assert noisy.lam > 0.3 and 0 < noisy.mc_overtakes_at <= 50 * sum(2 * k + 1 for k in (0, 1, 2, 4, 8, 16))
-    assert noisy.floor > 2 * rows[1].floor
+    clean, noisy = rows[1], rows[4]  # noise_aware at 0 and at 1e-2
+    assert rows[0].lam == 0.0 and rows[0].floor == pytest.approx(clean.floor, rel=1e-8)
+    assert clean.qae_ahead_from > 0
+    assert noisy.lam > 0.3 and noisy.floor > 2 * clean.floor
+    assert noisy.mc_overtakes_at == math.ceil(problem.p.var() / noisy.floor ** 2) < clean.mc_overtakes_at / 4
 
 
 def test_main_writes_table_csv_and_figure(tmp_path, capsys):
@@ -86,5 +87,7 @@ def test_main_writes_table_csv_and_figure(tmp_path, capsys):
     assert "noise_aware" in capsys.readouterr().out
     lines = (tmp_path / "survival.csv").read_text().splitlines()
     assert lines[0].startswith("two_qubit_error") and len(lines) == 1 + len(ns.METHODS)
+    assert lines[0].split(",") == ["two_qubit_error", "lambda_per_Q", "method", "floor", "qae_ahead_from",
+                                   "mc_overtakes_at"]
     assert len((tmp_path / "curves.csv").read_text().splitlines()) == 1 + len(ns.METHODS) * 3
     assert (tmp_path / "curves.png").stat().st_size > 1000
