@@ -371,6 +371,12 @@ def _evolve(rho: np.ndarray, circ, qubits, noise_model) -> np.ndarray:
     mapping = list(qubits)
     for step in noisy_steps(circ, noise_model):
         qs = tuple(mapping[q] for q in step.qubits)
+        if step.error is not None and len(qs) == 1 and isinstance(step.operation, StandardGate):
+            # a noisy one-qubit gate: gate and channel as one 4x4 superoperator, one pass over rho
+            u = step.operation.to_matrix()
+            sop = step.error.to_superop() @ np.kron(u, u.conj())
+            flat, spare = apply_superop(flat, 2 * n, sop, (qs[0], n + qs[0]), spare), flat
+            continue
         apply_gate(flat, n, step.operation, qs)
         if step.error is not None:  # the channel writes into the spare buffer; the two swap roles
             flat, spare = apply_channel(flat, n, step.error, qs, spare), flat

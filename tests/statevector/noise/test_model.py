@@ -92,15 +92,16 @@ def test_a_circuit_already_in_the_basis_is_left_alone():
 
 
 def test_noise_follows_the_transpiled_gates():
-    """A ccx in the {cx, u} basis is 6 CX: with an error on cx only, the noisy state is that of the
-    transpiled circuit, with the error after each of its cx."""
+    """A ccx in the {cx, u} basis is 6 CX: the noisy state is that of the transpiled circuit with the
+    error after each of its gates, applied one by one (the one-qubit gates unfused)."""
     qc = QuantumCircuit(3)
     qc.h([0, 1])
     qc.ccx(0, 1, 2)
     model = NoiseModel(basis_gates=["cx", "u"])
     model.add_all_qubit_quantum_error(noise.depolarizing_error(0.05, 2), "cx")
+    model.add_all_qubit_quantum_error(noise.amplitude_damping_error(0.1), "u")  # gate and channel fused
     steps = noisy_steps(qc, model)
-    assert sum(s.error is not None for s in steps) == 6
+    assert sum(s.error is not None and s.operation.name == "cx" for s in steps) == 6
     rho = DensityMatrix.from_instruction(qc, model)
     manual = DensityMatrix.from_label("000")
     for step in steps:
