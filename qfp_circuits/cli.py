@@ -5,6 +5,7 @@
     qfpflow verify     the circuits against theory
     qfpflow complexity query count versus precision
     qfpflow annealed   the paper's Algorithm 1 against the exact rho*, over its knobs
+    qfpflow noise      where the quadratic speedup survives gate noise
     qfpflow train      train an agent (QuantFPFlow, SAC, DDPG, random)
     qfpflow reproduce  every table and figure of the paper, measured, and a claim-by-claim report
 """
@@ -24,6 +25,7 @@ SUBCOMMANDS = [
     ("qfp_circuits.commands.verify", "add_parser"),
     ("qfp_circuits.commands.complexity", "add_parser"),
     ("qfp_circuits.commands.annealed", "add_parser"),
+    ("qfp_circuits.commands.noise", "add_parser"),
     ("agent.cli", "add_train_parser"),
     ("agent.reproduce.cli", "add_parser"),
 ]

@@ -17,6 +17,7 @@ Tanaka et al.'s first estimator), which removes the bias and keeps the ``1/N`` e
 signal ``e^{-lambda k}`` drowns in shot noise.
 
 One oracle query is one application of A or A^dagger: a circuit Q^k A costs ``2k + 1`` queries.
+The command is ``qfpflow noise`` (:mod:`qfp_circuits.commands.noise`).
 """
 
 from __future__ import annotations
@@ -36,7 +37,7 @@ from .theory import depolarized_good_probability, mle_depolarized
 
 __all__ = ["depolarizing_rate", "grover_depolarizing_rate", "noisy_log_likelihood", "noise_aware_theta_mle",
            "NoisyTrial", "noisy_mlae_trials", "METHODS", "SurvivalRow", "speedup_survival", "error_curves",
-           "plot_curves"]
+           "plot_curves", "write_outputs"]
 
 
 def _error_value(p, what: str) -> float:
@@ -216,48 +217,21 @@ def plot_curves(curves: dict, problem: FPProblem, path) -> None:
     plt.close(fig)
 
 
-def main(argv=None) -> None:
-    """Print the survival table for the paper's problem (n = 7 index qubits)."""
-    import argparse
+def write_outputs(rows: list[SurvivalRow], curves: dict, problem: FPProblem, out) -> None:
+    """``survival.csv``, ``curves.csv`` and ``curves.png`` under the directory ``out``."""
+    import csv
+    from pathlib import Path
 
-    parser = argparse.ArgumentParser(description="where QAE's speedup survives gate noise (MLAE)")
-    parser.add_argument("--two-qubit-errors", type=float, nargs="+", default=[1e-5, 1e-4, 1e-3, 1e-2])
-    parser.add_argument("--shots", type=int, default=100)
-    parser.add_argument("--seeds", type=int, default=20)
-    parser.add_argument("--max-m", type=int, default=11, help="schedules m = 2..max-m")
-    parser.add_argument("--out", help="directory for survival.csv, curves.csv and curves.png")
-    args = parser.parse_args(argv)
-    problem = FPProblem.paper()
-    counts = count_ops_transpiled(grover_operator(problem), ("cx", "u"))
-    print(f"paper problem: a = {problem.amplitude:.6f}; one Q in {{cx, u}}: {counts}")
-    print(f"Var(p) = {problem.p.var():.4g}; Monte Carlo standard error sqrt(Var(p)/N)")
-    print(f"{'p2':>8} {'lambda/Q':>9} {'method':>12} {'floor':>10} {'QAE ahead from':>15} "
-          f"{'MC overtakes at':>16}")
-    curves: dict = {}
-    rows = speedup_survival(problem, args.two_qubit_errors, range(2, args.max_m + 1), args.shots,
-                            range(args.seeds), curves)
-    for r in rows:
-        ahead = r.qae_ahead_from or "never"
-        print(f"{r.two_qubit_error:>8.0e} {r.lam:>9.4f} {r.method:>12} {r.floor:>10.2e} {ahead:>15} "
-              f"{r.mc_overtakes_at:>16}")
-    if args.out:
-        import csv
-        from pathlib import Path
-
-        out = Path(args.out)
-        out.mkdir(parents=True, exist_ok=True)
-        with open(out / "survival.csv", "w", newline="") as fh:
-            w = csv.writer(fh)
-            w.writerow(["two_qubit_error", "lambda_per_Q", "method", "floor", "qae_ahead_from",
-                        "mc_overtakes_at"])
-            w.writerows([r.two_qubit_error, r.lam, r.method, r.floor, r.qae_ahead_from, r.mc_overtakes_at]
-                        for r in rows)
-        with open(out / "curves.csv", "w", newline="") as fh:
-            w = csv.writer(fh)
-            w.writerow(["two_qubit_error", "method", "oracle_queries", "rms_error"])
-            w.writerows([p2, method, q, e] for (p2, method), c in curves.items() for q, e in c)
-        plot_curves(curves, problem, out / "curves.png")
-
-
-if __name__ == "__main__":
-    main()
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    with open(out / "survival.csv", "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["two_qubit_error", "lambda_per_Q", "method", "floor", "qae_ahead_from",
+                    "mc_overtakes_at"])
+        w.writerows([r.two_qubit_error, r.lam, r.method, r.floor, r.qae_ahead_from, r.mc_overtakes_at]
+                    for r in rows)
+    with open(out / "curves.csv", "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["two_qubit_error", "method", "oracle_queries", "rms_error"])
+        w.writerows([p2, method, q, e] for (p2, method), c in curves.items() for q, e in c)
+    plot_curves(curves, problem, out / "curves.png")

@@ -82,12 +82,25 @@ def test_speedup_survival_rows():
     assert noisy.mc_overtakes_at == math.ceil(problem.p.var() / noisy.floor ** 2) < clean.mc_overtakes_at / 4
 
 
-def test_main_writes_table_csv_and_figure(tmp_path, capsys):
-    ns.main(["--two-qubit-errors", "1e-3", "--seeds", "2", "--max-m", "4", "--out", str(tmp_path)])
+def test_qfpflow_noise_writes_table_csv_and_figure(tmp_path, capsys):
+    from qfp_circuits.cli import main
+
+    assert main(["noise", "--index-qubits", "3", "--two-qubit-errors", "1e-3", "--seeds", "2", "--max-m", "4",
+                 "--out", str(tmp_path)]) == 0
     assert "noise_aware" in capsys.readouterr().out
     lines = (tmp_path / "survival.csv").read_text().splitlines()
-    assert lines[0].startswith("two_qubit_error") and len(lines) == 1 + len(ns.METHODS)
     assert lines[0].split(",") == ["two_qubit_error", "lambda_per_Q", "method", "floor", "qae_ahead_from",
                                    "mc_overtakes_at"]
+    assert len(lines) == 1 + len(ns.METHODS)
     assert len((tmp_path / "curves.csv").read_text().splitlines()) == 1 + len(ns.METHODS) * 3
     assert (tmp_path / "curves.png").stat().st_size > 1000
+
+
+@pytest.mark.parametrize("argv, match", [(["--two-qubit-errors", "1.5"], "two-qubit-errors"),
+                                         (["--shots", "0"], "--shots"), (["--max-m", "1"], "--max-m")])
+def test_qfpflow_noise_bad_input(argv, match, capsys):
+    from qfp_circuits.cli import main
+
+    assert main(["noise", *argv]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("qfpflow noise: error:") and match in err
