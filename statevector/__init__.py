@@ -10,7 +10,8 @@ index, so ``Statevector.from_label("01")`` has qubit 0 in |1> and qubit 1 in |0>
 """
 
 from . import qasm2
-from .circuit import Instruction, QuantumCircuit, QuantumRegister, Qubit
+from .circuit import Instruction, InstructionSet, QuantumCircuit, QuantumRegister, Qubit
+from .classical import ClassicalRegister, Clbit, Measure, NonUnitaryError, Reset
 from .gates import (
     CircuitGate,
     ControlledGate,
@@ -22,14 +23,23 @@ from .gates import (
     UnitaryGate,
 )
 from .operator import Operator
+from .sampler import BitArray, Sampler
 from .state import Statevector
 
 __all__ = [
     "QuantumCircuit",
     "QuantumRegister",
     "Qubit",
+    "ClassicalRegister",
+    "Clbit",
+    "Measure",
+    "Reset",
+    "NonUnitaryError",
+    "InstructionSet",
     "Instruction",
     "Statevector",
+    "Sampler",
+    "BitArray",
     "Operator",
     "qasm2",
     "Gate",

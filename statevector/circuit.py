@@ -1,18 +1,31 @@
 """Registers, instructions and the :class:`QuantumCircuit` builder (names and semantics as Qiskit's).
 
-A circuit is a list of :class:`Instruction` (a gate and the integer indices of the qubits it acts on).
-Simulation, drawing, decomposition and export are functions over circuits, in their own modules.
-Qubit order is little-endian: qubit 0 is the least significant bit of a basis-state index.
+A circuit is a list of :class:`Instruction`: an operation, the integer indices of the qubits it acts
+on, the integer indices of the clbits it writes (``measure``) and an optional classical condition
+``(clbit indices, value)`` (OpenQASM 2's ``if (c == value)``, Qiskit's ``c_if`` / ``if_test``; the
+first index is the least significant bit of the value). Simulation, drawing, decomposition and
+export are functions over circuits, in their own modules. Qubit order is little-endian: qubit 0 is
+the least significant bit of a basis-state index; clbits likewise.
+
+**Unitary or not.** ``inst.kind`` is ``"gate"``, ``"barrier"``, ``"measure"`` or ``"reset"``, and
+``inst.is_unitary`` is ``True`` exactly for an unconditioned gate. Anything that multiplies gates
+together (fusion, :class:`~statevector.operator.Operator`, :meth:`QuantumCircuit.inverse`,
+:meth:`QuantumCircuit.to_gate`) may only combine runs of instructions with ``is_unitary`` true and must
+treat every other instruction as a boundary (a barrier included, as Aer's fusion does).
+:meth:`QuantumCircuit.is_unitary` says whether a whole circuit is free of measure, reset and conditions.
 """
 
 from __future__ import annotations
 
+import contextlib
 import itertools
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
+from .classical import ClassicalRegister, Clbit, Measure, NonUnitaryError, Register, Reset, kind_of
+from .classical import final_measurements as _final_measurements
 from .gates import (
     Barrier,
     CircuitGate,
@@ -26,7 +39,7 @@ from .gates import (
     check_angle,
 )
 
-__all__ = ["QuantumRegister", "Qubit", "Instruction", "QuantumCircuit"]
+__all__ = ["QuantumRegister", "Qubit", "Instruction", "InstructionSet", "QuantumCircuit"]
 
 _NAME_RE = re.compile(r"^[a-z][A-Za-z0-9_]*$")
 _LABEL_RE = re.compile(r"^[A-Za-z][A-Za-z0-9_^]*$")
@@ -41,77 +54,105 @@ class Qubit:
     index: int
 
 
-class QuantumRegister:
+class QuantumRegister(Register):
     """A named group of qubits; ``reg[i]`` is a :class:`Qubit`, ``reg[a:b]`` a list of them."""
 
-    def __init__(self, size: int, name: str | None = None):
-        if isinstance(size, bool) or not isinstance(size, (int, np.integer)) or size < 1:
-            raise ValueError(f"register size must be a positive integer, got {size!r}")
-        if name is None:
-            name = f"q{next(_counter)}"
-        if not isinstance(name, str) or not _NAME_RE.match(name):
-            raise ValueError(
-                f"register name {name!r} must start with a lowercase letter and contain only "
-                "letters, digits and underscores (OpenQASM 2 identifiers)"
-            )
-        self.size = int(size)
-        self.name = name
-
-    def __len__(self) -> int:
-        return self.size
-
-    def __getitem__(self, key):
-        if isinstance(key, slice):
-            return [Qubit(self, i) for i in range(self.size)[key]]
-        if isinstance(key, (list, tuple)):
-            return [self[k] for k in key]
-        if not isinstance(key, (int, np.integer)) or not -self.size <= key < self.size:
-            raise IndexError(f"register {self.name!r} has {self.size} qubits; index {key!r} is out of range")
-        return Qubit(self, int(key) % self.size)
-
-    def __iter__(self):
-        return (Qubit(self, i) for i in range(self.size))
-
-    def __repr__(self) -> str:
-        return f"QuantumRegister({self.size}, {self.name!r})"
+    bit_type = Qubit
+    bit_word = "qubits"
+    prefix = "q"
 
 
 @dataclass(frozen=True)
 class Instruction:
-    """A gate applied to qubits (integer indices into the circuit)."""
+    """An operation on qubits and clbits (integer indices into the circuit), maybe conditioned.
+
+    ``condition`` is ``None`` or ``(clbits, value)``: the operation acts only when the clbits (first
+    one least significant) read ``value``.
+    """
 
     operation: Gate
     qubits: tuple[int, ...]
+    clbits: tuple[int, ...] = ()
+    condition: tuple[tuple[int, ...], int] | None = None
 
     @property
     def name(self) -> str:
         return self.operation.name
 
+    @property
+    def kind(self) -> str:
+        """``"gate"``, ``"barrier"``, ``"measure"`` or ``"reset"``."""
+        return kind_of(self.operation)
+
+    @property
+    def is_unitary(self) -> bool:
+        """True for an unconditioned gate; False for measure, reset, barrier and conditioned ops."""
+        return self.condition is None and self.kind == "gate"
+
+
+class InstructionSet:
+    """The instructions one call appended (what Qiskit's gate methods return); ``c_if`` conditions them."""
+
+    def __init__(self, circuit: QuantumCircuit, indices: list[int]):
+        self._circuit, self._indices = circuit, indices
+
+    def c_if(self, classical, val: int) -> InstructionSet:
+        """Apply these instructions only when ``classical`` (a register, a clbit or its index) reads ``val``."""
+        cond = self._circuit._condition(classical, val)
+        for i in self._indices:
+            inst = self._circuit.data[i]
+            if inst.condition is not None:
+                raise ValueError(f"instruction {inst.name!r} already has a condition")
+            self._circuit.data[i] = replace(inst, condition=cond)
+        return self
+
+    def __len__(self) -> int:
+        return len(self._indices)
+
+    def __getitem__(self, i: int) -> Instruction:
+        return self._circuit.data[self._indices[i]]
+
 
 class QuantumCircuit:
-    """A quantum circuit: ``QuantumCircuit(n)`` or ``QuantumCircuit(*registers)``.
+    """A quantum circuit: ``QuantumCircuit(n_qubits[, n_clbits])`` or ``QuantumCircuit(*registers)``.
 
-    >>> qc = QuantumCircuit(2); qc.h(0); qc.cx(0, 1)  # Bell state, as in Qiskit
+    >>> qc = QuantumCircuit(2, 2); qc.h(0); qc.cx(0, 1); qc.measure([0, 1], [0, 1])  # as in Qiskit
     """
 
     def __init__(self, *regs, name: str | None = None):
         self.qregs: list[QuantumRegister] = []
+        self.cregs: list[ClassicalRegister] = []
         self._offsets: dict[int, int] = {}
         self.num_qubits = 0
+        self.num_clbits = 0
         self.data: list[Instruction] = []
+        self._pending_condition = None
         self.name = name if name is not None else f"circuit-{next(_counter)}"
+        ints = 0
         for r in regs:
-            if isinstance(r, QuantumRegister):
+            if isinstance(r, (QuantumRegister, ClassicalRegister)):
                 self.add_register(r)
             elif isinstance(r, (int, np.integer)) and not isinstance(r, bool):
-                self.add_register(QuantumRegister(int(r), "q")) if int(r) > 0 else None
+                if int(r) < 0 or ints == 2:
+                    raise ValueError(f"QuantumCircuit takes at most two non-negative integers (qubits, clbits), "
+                                     f"got {regs!r}")
+                if int(r) > 0:
+                    self.add_register((QuantumRegister, ClassicalRegister)[ints](int(r), "qc"[ints]))
+                ints += 1
             else:
-                raise TypeError(f"QuantumCircuit takes integers or QuantumRegister objects, got {r!r}")
+                raise TypeError(f"QuantumCircuit takes integers or register objects, got {r!r}")
 
-    # ---- registers and qubit resolution ---------------------------------------------------------
-    def add_register(self, reg: QuantumRegister) -> None:
-        if any(r.name == reg.name for r in self.qregs):
+    # ---- registers and bit resolution ---------------------------------------------------------
+    def add_register(self, reg) -> None:
+        if any(r.name == reg.name for r in self.qregs + self.cregs):
             raise ValueError(f"the circuit already has a register named {reg.name!r}")
+        if isinstance(reg, ClassicalRegister):
+            self.cregs.append(reg)
+            self._offsets[id(reg)] = self.num_clbits
+            self.num_clbits += reg.size
+            return
+        if not isinstance(reg, QuantumRegister):
+            raise TypeError(f"add_register takes a QuantumRegister or ClassicalRegister, got {reg!r}")
         self.qregs.append(reg)
         self._offsets[id(reg)] = self.num_qubits
         self.num_qubits += reg.size
@@ -120,12 +161,48 @@ class QuantumCircuit:
     def qubits(self) -> list[Qubit]:
         return [q for r in self.qregs for q in r]
 
-    def find_bit(self, qubit: Qubit) -> int:
-        """The integer index of ``qubit`` in this circuit."""
-        off = self._offsets.get(id(qubit.register))
+    @property
+    def clbits(self) -> list[Clbit]:
+        return [c for r in self.cregs for c in r]
+
+    def find_bit(self, bit) -> int:
+        """The integer index of ``bit`` (a Qubit or a Clbit) in this circuit."""
+        off = self._offsets.get(id(bit.register))
         if off is None:
-            raise ValueError(f"qubit {qubit.index} of register {qubit.register.name!r} is not in this circuit")
-        return off + qubit.index
+            what = "clbit" if isinstance(bit, Clbit) else "qubit"
+            raise ValueError(f"{what} {bit.index} of register {bit.register.name!r} is not in this circuit")
+        return off + bit.index
+
+    def _resolve_clbits(self, carg) -> list[int]:
+        """A clbit argument (int, Clbit, ClassicalRegister, or a list of those) as a list of indices."""
+        if isinstance(carg, Clbit):
+            return [self.find_bit(carg)]
+        if isinstance(carg, ClassicalRegister):
+            return [self.find_bit(c) for c in carg]
+        if isinstance(carg, (list, tuple, range)):
+            return [i for c in carg for i in self._resolve_clbits(c)]
+        if isinstance(carg, (int, np.integer)) and not isinstance(carg, bool):
+            c = int(carg)
+            if not 0 <= c < self.num_clbits:
+                raise IndexError(f"clbit index {c} is out of range for a circuit of {self.num_clbits} clbits")
+            return [c]
+        raise TypeError(f"expected a clbit index, Clbit or ClassicalRegister, got {carg!r}")
+
+    def _condition(self, classical, val) -> tuple[tuple[int, ...], int]:
+        bits = tuple(self._resolve_clbits(classical))
+        if isinstance(val, bool):
+            val = int(val)
+        if not isinstance(val, (int, np.integer)) or not 0 <= val < 1 << len(bits):
+            raise ValueError(f"condition value {val!r} must be an integer in 0..{(1 << len(bits)) - 1} "
+                             f"for {len(bits)} clbit(s)")
+        return bits, int(val)
+
+    def _add(self, inst: Instruction) -> int:
+        """Append one instruction (conditioned inside an ``if_test`` block); return its index."""
+        if self._pending_condition is not None and inst.kind != "barrier":
+            inst = replace(inst, condition=self._pending_condition)
+        self.data.append(inst)
+        return len(self.data) - 1
 
     def _resolve(self, qarg) -> list[int]:
         """A qubit argument (int, Qubit, register, or a list of those) as a list of indices."""
@@ -152,30 +229,38 @@ class QuantumCircuit:
         return qubits
 
     # ---- generic appending -------------------------------------------------------------------------
-    def append(self, instruction, qargs=None) -> QuantumCircuit:
-        """Append a gate (or a whole circuit, as one gate) on ``qargs`` (all qubits if omitted)."""
+    def append(self, instruction, qargs=None, cargs=None) -> InstructionSet:
+        """Append a gate (or a whole circuit, as one gate), ``Measure()`` or ``Reset()`` on ``qargs``
+        (all qubits if omitted) and ``cargs`` (the clbits a measure writes)."""
         if isinstance(instruction, QuantumCircuit):
             instruction = instruction.to_gate()
+        if isinstance(instruction, Measure):
+            return self.measure(qargs, cargs)
+        if isinstance(instruction, Reset):
+            return self.reset(qargs)
         if not isinstance(instruction, Gate):
-            raise TypeError(f"append takes a gate or a QuantumCircuit, got {instruction!r}")
+            raise TypeError(f"append takes a gate, Measure(), Reset() or a QuantumCircuit, got {instruction!r}")
+        if cargs:
+            raise ValueError(f"gate {instruction.name!r} takes no clbits, got {cargs!r}")
         qubits = list(range(self.num_qubits)) if qargs is None else self._resolve(qargs)
         if len(qubits) != instruction.num_qubits:
             raise ValueError(
                 f"gate {instruction.name!r} acts on {instruction.num_qubits} qubits, got {len(qubits)}: {qubits}"
             )
-        self.data.append(Instruction(instruction, self._check_distinct(qubits, instruction.name)))
-        return self
+        inst = Instruction(instruction, self._check_distinct(qubits, instruction.name))
+        return InstructionSet(self, [self._add(inst)])
 
-    def _gate(self, gate: Gate, *qargs) -> QuantumCircuit:
+    def _gate(self, gate: Gate, *qargs) -> InstructionSet:
         """Append with Qiskit-style broadcasting: arguments that are lists are zipped."""
         lists = [self._resolve(q) for q in qargs]
         width = max(len(x) for x in lists)
         if any(len(x) not in (1, width) for x in lists):
             raise ValueError(f"cannot broadcast qubit arguments of lengths {[len(x) for x in lists]}")
+        added = []
         for j in range(width):
             qubits = [x[0] if len(x) == 1 else x[j] for x in lists]
-            self.data.append(Instruction(gate, self._check_distinct(qubits, gate.name)))
-        return self
+            added.append(self._add(Instruction(gate, self._check_distinct(qubits, gate.name))))
+        return InstructionSet(self, added)
 
     def _std(self, name, *qargs, params=()):
         return self._gate(StandardGate(name, tuple(params)), *qargs)
@@ -261,16 +346,107 @@ class QuantumCircuit:
     def barrier(self, *qargs):
         qubits = self._resolve(list(qargs)) if qargs else list(range(self.num_qubits))
         qubits = list(dict.fromkeys(qubits))
+        if not qubits:
+            return InstructionSet(self, [])
         return self.append(Barrier(len(qubits)), qubits)
+
+    # ---- measurement, reset and conditions ------------------------------------------------------------
+    def measure(self, qubit, cbit) -> InstructionSet:
+        """Measure ``qubit`` (s) into ``cbit`` (s), pairwise (Qiskit's broadcasting)."""
+        qs, cs = self._resolve(qubit), self._resolve_clbits(cbit)
+        if len(qs) != len(cs):
+            raise ValueError(f"measure needs as many clbits as qubits, got {len(qs)} qubit(s) {qs} and "
+                             f"{len(cs)} clbit(s) {cs}")
+        return InstructionSet(self, [self._add(Instruction(Measure(), (q,), (c,))) for q, c in zip(qs, cs)])
+
+    def reset(self, qubit) -> InstructionSet:
+        """Put ``qubit`` (s) in |0>."""
+        return InstructionSet(self, [self._add(Instruction(Reset(), (q,))) for q in self._resolve(qubit)])
+
+    def measure_all(self, inplace: bool = True, add_bits: bool = True):
+        """A barrier, then every qubit measured: into a new register ``meas`` (``add_bits=True``) or
+        into clbits 0..n-1 (``add_bits=False``). Returns the new circuit when ``inplace=False``."""
+        target = self if inplace else self.copy()
+        if add_bits:
+            target.add_register(ClassicalRegister(target.num_qubits, _fresh_name(target, "meas")))
+            clbits = range(target.num_clbits - target.num_qubits, target.num_clbits)
+        else:
+            if target.num_clbits < target.num_qubits:
+                raise ValueError(f"measure_all(add_bits=False) needs at least {target.num_qubits} clbits, "
+                                 f"the circuit has {target.num_clbits}")
+            clbits = range(target.num_qubits)
+        target.barrier()
+        target.measure(range(target.num_qubits), list(clbits))
+        return None if inplace else target
+
+    def measure_active(self, inplace: bool = True):
+        """A barrier, then the qubits that some operation touches measured into a new register
+        ``measure`` (Qiskit's ``measure_active``)."""
+        target = self if inplace else self.copy()
+        active = sorted({q for i in target.data if i.kind != "barrier" for q in i.qubits})
+        if active:
+            target.add_register(ClassicalRegister(len(active), _fresh_name(target, "measure")))
+            target.barrier(active)
+            target.measure(active, list(range(target.num_clbits - len(active), target.num_clbits)))
+        return None if inplace else target
+
+    @contextlib.contextmanager
+    def if_test(self, condition):
+        """``with qc.if_test((creg, value)):`` -- the operations appended inside act only when ``creg``
+        (a ClassicalRegister, Clbit or clbit index) reads ``value`` (Qiskit's ``if_test``, no else)."""
+        if not isinstance(condition, tuple) or len(condition) != 2:
+            raise TypeError(f"if_test takes a (register or clbit, value) pair, got {condition!r}")
+        if self._pending_condition is not None:
+            raise ValueError("nested if_test blocks are not supported")
+        self._pending_condition = self._condition(*condition)
+        try:
+            yield self
+        finally:
+            self._pending_condition = None
+
+    def is_unitary(self) -> bool:
+        """True when the circuit has no measure, reset or classical condition (barriers allowed)."""
+        return all(i.is_unitary or i.kind == "barrier" for i in self.data)
+
+    def require_unitary(self, what: str) -> None:
+        """Raise :class:`NonUnitaryError` naming the first non-unitary instruction, for ``what``."""
+        for pos, i in enumerate(self.data):
+            if not (i.is_unitary or i.kind == "barrier"):
+                cond = " (conditioned)" if i.condition is not None else ""
+                raise NonUnitaryError(
+                    f"{what} needs a unitary circuit, but instruction {pos} is {i.name!r}{cond} on qubits "
+                    f"{list(i.qubits)}; use remove_final_measurements() for a circuit that measures only at "
+                    "the end, or statevector.Sampler to sample counts from it"
+                )
+
+    def remove_final_measurements(self, inplace: bool = True):
+        """Remove the measurements (and barriers) at the end of the circuit, and the classical
+        registers that no longer hold anything (Qiskit's ``remove_final_measurements``)."""
+        target = self if inplace else self.copy()
+        final = _final_measurements(target.data, target.num_clbits)
+        data = [i for k, i in enumerate(target.data) if k not in final]
+        used = {c for i in data for c in i.clbits + (i.condition[0] if i.condition else ())}
+        keep = [r for r in target.cregs if any(target.find_bit(c) in used for c in r)]
+        old = {id(r): target._offsets[id(r)] for r in target.cregs}
+        for r in target.cregs:
+            del target._offsets[id(r)]
+        target.cregs, target.num_clbits = [], 0
+        remap = {}
+        for r in keep:
+            target.add_register(r)
+            remap.update({old[id(r)] + j: target._offsets[id(r)] + j for j in range(r.size)})
+        target.data = [_map_clbits(i, remap) for i in data]
+        return None if inplace else target
 
     # ---- whole-circuit operations ------------------------------------------------------------------------
     def copy(self, name: str | None = None) -> QuantumCircuit:
-        out = QuantumCircuit(*self.qregs, name=name or self.name)
+        out = QuantumCircuit(*self.qregs, *self.cregs, name=name or self.name)
         out.data = list(self.data)
         return out
 
-    def compose(self, other, qubits=None, inplace: bool = False):
-        """Append ``other``'s instructions (mapped onto ``qubits``) to a copy (or to self if inplace)."""
+    def compose(self, other, qubits=None, clbits=None, inplace: bool = False):
+        """Append ``other``'s instructions (mapped onto ``qubits`` and ``clbits``) to a copy (or to
+        self if inplace)."""
         target = self if inplace else self.copy()
         if isinstance(other, Gate):
             target.append(other, qubits)
@@ -283,16 +459,30 @@ class QuantumCircuit:
         if other.num_qubits > target.num_qubits:
             raise ValueError(f"cannot compose a {other.num_qubits}-qubit circuit onto {target.num_qubits} qubits")
         target._check_distinct(mapping, "compose")
+        if clbits is None:
+            if other.num_clbits > target.num_clbits:
+                raise ValueError(f"cannot compose a circuit of {other.num_clbits} clbits onto "
+                                 f"{target.num_clbits} clbits")
+            cmap = list(range(other.num_clbits))
+        else:
+            cmap = target._resolve_clbits(clbits)
+            if len(cmap) != other.num_clbits or len(set(cmap)) != len(cmap):
+                raise ValueError(f"compose: other has {other.num_clbits} clbits but {cmap} were given")
+        remap = dict(enumerate(cmap))
         # a list, not a generator: other may be target itself (qc.compose(qc, inplace=True))
-        target.data.extend([Instruction(i.operation, tuple(mapping[q] for q in i.qubits)) for i in other.data])
+        target.data.extend([_map_clbits(replace(i, qubits=tuple(mapping[q] for q in i.qubits)), remap)
+                            for i in other.data])
         return None if inplace else target
 
     def inverse(self) -> QuantumCircuit:
-        out = QuantumCircuit(*self.qregs, name=self.name + "_dg")
+        """The inverse circuit (refused, naming the instruction, for measure, reset or conditions)."""
+        self.require_unitary("inverse()")
+        out = QuantumCircuit(*self.qregs, *self.cregs, name=self.name + "_dg")
         out.data = [Instruction(i.operation.inverse(), i.qubits) for i in reversed(self.data)]
         return out
 
     def to_gate(self, label: str | None = None) -> CircuitGate:
+        self.require_unitary("to_gate()")
         if label is not None and (not isinstance(label, str) or not _LABEL_RE.match(label)):
             raise ValueError(
                 f"gate label {label!r} must start with a letter and contain only letters, digits, "
@@ -331,14 +521,16 @@ class QuantumCircuit:
         return dict(sorted(counts.items(), key=lambda kv: (-kv[1], kv[0])))
 
     def depth(self) -> int:
-        """Length of the critical path (barriers do not count, as in Qiskit)."""
-        level = [0] * self.num_qubits
+        """Length of the critical path over qubits and clbits (barriers do not count, as in Qiskit)."""
+        level = [0] * (self.num_qubits + self.num_clbits)
         for i in self.data:
             if isinstance(i.operation, Barrier):
                 continue
-            d = 1 + max(level[q] for q in i.qubits)
-            for q in i.qubits:
-                level[q] = d
+            wires = list(i.qubits) + [self.num_qubits + c for c in
+                                      i.clbits + (i.condition[0] if i.condition else ())]
+            d = 1 + max(level[w] for w in wires)
+            for w in wires:
+                level[w] = d
         return max(level, default=0)
 
     def width(self) -> int:
@@ -359,6 +551,8 @@ class QuantumCircuit:
     def __eq__(self, other) -> bool:
         if not isinstance(other, QuantumCircuit) or other.num_qubits != self.num_qubits:
             return False
+        if not (self.is_unitary() and other.is_unitary()):  # no unitary to compare: the same program
+            return [r.size for r in self.cregs] == [r.size for r in other.cregs] and self.data == other.data
         from .operator import Operator
 
         return Operator(self).equiv(Operator(other))
@@ -366,10 +560,23 @@ class QuantumCircuit:
     __hash__ = None  # mutable
 
     def __repr__(self) -> str:
-        return f"QuantumCircuit({self.num_qubits} qubits, {len(self.data)} instructions, name={self.name!r})"
+        return (f"QuantumCircuit({self.num_qubits} qubits, {self.num_clbits} clbits, {len(self.data)} "
+                f"instructions, name={self.name!r})")
 
     def __str__(self) -> str:
         return self.draw()
+
+
+def _fresh_name(circuit: QuantumCircuit, base: str) -> str:
+    names = {r.name for r in circuit.qregs + circuit.cregs}
+    return next(n for n in itertools.chain([base], (f"{base}{k}" for k in itertools.count())) if n not in names)
+
+
+def _map_clbits(inst: Instruction, remap: dict[int, int]) -> Instruction:
+    if not inst.clbits and inst.condition is None:
+        return inst
+    cond = None if inst.condition is None else (tuple(remap[c] for c in inst.condition[0]), inst.condition[1])
+    return replace(inst, clbits=tuple(remap[c] for c in inst.clbits), condition=cond)
 
 
 def parameter(value, what="angle") -> float:

@@ -30,6 +30,7 @@ def _push_basis(circuit, method: str = "fast") -> np.ndarray:
     from .simulate import run_circuit
     from .state import require_memory
 
+    circuit.require_unitary("Operator")
     n = circuit.num_qubits
     if n > MAX_OPERATOR_QUBITS:
         raise ValueError(f"Operator of {n} qubits refused: at most {MAX_OPERATOR_QUBITS} qubits")

@@ -104,10 +104,15 @@ class Statevector:
 
     @classmethod
     def from_instruction(cls, instruction, method: str = "fast") -> Statevector:
-        """The state that ``instruction`` (a circuit or gate) prepares from |0...0>."""
+        """The state that ``instruction`` (a circuit or gate) prepares from |0...0>.
+
+        A circuit with measurements, resets or classical conditions is refused (as Qiskit does), with
+        an error that points at ``remove_final_measurements()`` and :class:`statevector.Sampler`.
+        """
         from .operator import _as_circuit
 
         circ = _as_circuit(instruction)
+        circ.require_unitary("Statevector.from_instruction")
         require_memory(circ.num_qubits)
         psi = np.zeros(1 << circ.num_qubits, dtype=complex)
         psi[0] = 1.0

@@ -1,0 +1,274 @@
+"""Counts from circuits: a sampler shaped like Qiskit's ``SamplerV2`` (``StatevectorSampler``, Aer's).
+
+>>> from statevector import QuantumCircuit, Sampler
+>>> qc = QuantumCircuit(2); _ = qc.h(0); _ = qc.cx(0, 1); qc.measure_all()
+>>> result = Sampler(seed=7).run([qc], shots=1000).result()
+>>> sorted(result[0].data.meas.get_counts())
+['00', '11']
+
+``run(pubs, shots=N)`` takes circuits (or ``(circuit,)``, ``(circuit, None, shots)`` tuples, as
+Qiskit's pubs without parameters) and returns a job whose ``result()`` is a list of per-circuit
+results; ``result[i].data.<register name>`` is a :class:`BitArray` of that classical register, and
+``result[i].join_data()`` one over all registers. Bit strings are in Qiskit's order: clbit 0 of a
+register rightmost, and in joined data the first register rightmost.
+
+Semantics (those of Qiskit and Aer): a circuit whose measurements are all at the end is simulated
+once and every shot drawn from the final distribution; mid-circuit measurement, reset and classical
+conditions run as grouped trajectories (:mod:`statevector.trajectory`). Clbits never written read 0.
+With ``seed`` an integer, every ``run`` starts a fresh ``numpy.random.default_rng(seed)`` (same seed,
+same counts, bit for bit); with a ``Generator`` the runs continue its stream; with ``None``, fresh
+entropy.
+
+**Noise.** :func:`statevector.trajectory.sample_clbits` takes ``channels=``, a per-instruction hook
+returning Kraus channels to apply after each instruction; a noise model plugs in there (a
+``noise_model=`` keyword of :class:`Sampler` would pass its ``channels`` through :meth:`Sampler.run`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .state import as_generator
+from .trajectory import sample_clbits
+
+__all__ = ["Sampler", "BitArray", "DataBin", "SamplerPubResult", "PrimitiveResult", "SamplerJob"]
+
+
+def check_shots(shots, what: str = "shots") -> int:
+    """``shots`` as an int >= 1 (never rounded or defaulted)."""
+    if isinstance(shots, bool) or not isinstance(shots, (int, np.integer)) or shots < 1:
+        raise ValueError(f"{what} must be a positive integer, got {shots!r}")
+    return int(shots)
+
+
+class BitArray:
+    """The shots of some classical bits (Qiskit's ``BitArray``, for a single pub: ``shape == ()``).
+
+    ``array`` is ``(num_shots, ceil(num_bits / 8))`` uint8, big-endian: bit 0 is the lowest bit of the
+    last byte, as Qiskit stores it.
+    """
+
+    def __init__(self, array: np.ndarray, num_bits: int):
+        array = np.asarray(array, dtype=np.uint8)
+        if array.ndim != 2 or array.shape[1] != (num_bits + 7) // 8:
+            raise ValueError(f"array of shape {array.shape} does not hold {num_bits} bits per shot "
+                             f"(need (shots, {(num_bits + 7) // 8}))")
+        self._array, self._num_bits = array, int(num_bits)
+
+    @classmethod
+    def from_bool_array(cls, array, order: str = "big") -> BitArray:
+        """From a ``(shots, bits)`` 0/1 array; ``order="big"``: column 0 is the highest bit, as Qiskit."""
+        bits = np.asarray(array, dtype=np.uint8)
+        if bits.ndim != 2:
+            raise ValueError(f"need a 2-D (shots, bits) array, got shape {bits.shape}")
+        if order not in ("big", "little"):
+            raise ValueError(f"order must be 'big' or 'little', got {order!r}")
+        if order == "little":
+            bits = bits[:, ::-1]
+        pad = (-bits.shape[1]) % 8
+        padded = np.concatenate([np.zeros((bits.shape[0], pad), dtype=np.uint8), bits], axis=1)
+        return cls(np.packbits(padded, axis=1, bitorder="big"), bits.shape[1])
+
+    def to_bool_array(self, order: str = "big") -> np.ndarray:
+        if order not in ("big", "little"):
+            raise ValueError(f"order must be 'big' or 'little', got {order!r}")
+        bits = np.unpackbits(self._array, axis=1, bitorder="big")[:, _pad(self._num_bits):]
+        return bits if order == "big" else bits[:, ::-1]
+
+    @property
+    def array(self) -> np.ndarray:
+        return self._array
+
+    @property
+    def num_bits(self) -> int:
+        return self._num_bits
+
+    @property
+    def num_shots(self) -> int:
+        return self._array.shape[0]
+
+    @property
+    def shape(self) -> tuple:
+        return ()
+
+    def _ints(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Distinct shot rows, their counts and each shot's row index."""
+        return np.unique(self._array, axis=0, return_counts=True, return_inverse=True)
+
+    def _int(self, row: np.ndarray) -> int:
+        return int.from_bytes(row.tobytes(), "big")
+
+    def get_int_counts(self, loc=None) -> dict[int, int]:
+        _check_loc(loc)
+        rows, _, counts = self._ints()
+        return {self._int(r): int(c) for r, c in zip(rows, counts)}
+
+    def get_counts(self, loc=None) -> dict[str, int]:
+        """``{bitstring: count}``, bit 0 rightmost."""
+        return {format(k, f"0{self._num_bits}b"): c for k, c in self.get_int_counts(loc).items()}
+
+    def get_bitstrings(self, loc=None) -> list[str]:
+        """One bit string per shot, in shot order."""
+        _check_loc(loc)
+        rows, inverse, _ = self._ints()
+        names = [format(self._int(r), f"0{self._num_bits}b") for r in rows]
+        return [names[i] for i in np.ravel(inverse)]
+
+    def bitcount(self) -> np.ndarray:
+        return self.to_bool_array().sum(axis=1)
+
+    def slice_bits(self, indices) -> BitArray:
+        """The bits ``indices`` (bit 0 = least significant), in that order, as a new BitArray."""
+        indices = [indices] if isinstance(indices, (int, np.integer)) else list(indices)
+        if any(not 0 <= i < self._num_bits for i in indices):
+            raise IndexError(f"bit indices {indices} out of range 0..{self._num_bits - 1}")
+        return BitArray.from_bool_array(self.to_bool_array("little")[:, indices], "little")
+
+    @staticmethod
+    def concatenate_bits(arrays) -> BitArray:
+        """Bits of ``arrays`` side by side, the first array's bits least significant (Qiskit's order)."""
+        arrays = list(arrays)
+        if not arrays:
+            raise ValueError("concatenate_bits needs at least one BitArray")
+        shots = {a.num_shots for a in arrays}
+        if len(shots) != 1:
+            raise ValueError(f"cannot join BitArrays with different shot counts {sorted(shots)}")
+        return BitArray.from_bool_array(np.concatenate([a.to_bool_array("little") for a in arrays], axis=1),
+                                        "little")
+
+    def __eq__(self, other) -> bool:
+        return isinstance(other, BitArray) and other.num_bits == self.num_bits and \
+            np.array_equal(other.array, self.array)
+
+    __hash__ = None
+
+    def __repr__(self) -> str:
+        return f"BitArray(<shape=(), num_shots={self.num_shots}, num_bits={self.num_bits}>)"
+
+
+def _pad(num_bits: int) -> int:
+    return (-num_bits) % 8
+
+
+def _check_loc(loc) -> None:
+    if loc is not None:
+        raise ValueError(f"loc is for parameter sweeps, which this sampler does not have; got {loc!r}")
+
+
+class DataBin:
+    """Named results of one pub: ``data.<name>``, ``data["name"]``, ``keys()``, ``values()``, ``items()``."""
+
+    def __init__(self, **fields):
+        self._fields = dict(fields)
+
+    def __getattr__(self, name):
+        fields = self.__dict__.get("_fields", {})
+        if name in fields:
+            return fields[name]
+        raise AttributeError(f"no classical register {name!r} in this result; registers: {list(fields)}")
+
+    def __getitem__(self, name):
+        return self._fields[name]
+
+    def __contains__(self, name) -> bool:
+        return name in self._fields
+
+    def __iter__(self):
+        return iter(self._fields)
+
+    def __len__(self) -> int:
+        return len(self._fields)
+
+    def keys(self):
+        return self._fields.keys()
+
+    def values(self):
+        return self._fields.values()
+
+    def items(self):
+        return self._fields.items()
+
+    def __repr__(self) -> str:
+        return "DataBin(" + ", ".join(f"{k}={v!r}" for k, v in self._fields.items()) + ")"
+
+
+class SamplerPubResult:
+    """The result of one circuit: ``data`` (a :class:`DataBin`) and ``metadata`` (``{"shots": N}``)."""
+
+    def __init__(self, data: DataBin, metadata: dict):
+        self.data, self.metadata = data, metadata
+
+    def join_data(self, names=None) -> BitArray:
+        """One BitArray of the registers ``names`` (all, in circuit order, by default), first rightmost."""
+        names = list(self.data.keys()) if names is None else list(names)
+        missing = [n for n in names if n not in self.data]
+        if missing or not names:
+            raise ValueError(f"join_data: unknown or no register names {missing or names}; "
+                             f"have {list(self.data.keys())}")
+        return BitArray.concatenate_bits([self.data[n] for n in names])
+
+
+class PrimitiveResult(list):
+    """The list of per-pub results, with ``metadata``."""
+
+    def __init__(self, results, metadata=None):
+        super().__init__(results)
+        self.metadata = dict(metadata or {"version": 2})
+
+
+class SamplerJob:
+    """A finished job (the sampler runs synchronously): ``result()``, ``status()``, ``done()``."""
+
+    def __init__(self, result: PrimitiveResult):
+        self._result = result
+
+    def result(self) -> PrimitiveResult:
+        return self._result
+
+    def status(self) -> str:
+        return "DONE"
+
+    def done(self) -> bool:
+        return True
+
+
+class Sampler:
+    """Shots of circuits with measurements: ``Sampler(seed=7).run([qc], shots=1000).result()``."""
+
+    def __init__(self, *, default_shots: int = 1024, seed=None, method: str = "fast"):
+        self.default_shots = check_shots(default_shots, "default_shots")
+        as_generator(seed)  # validated now, used per run
+        self.seed = seed
+        self.method = method
+
+    def run(self, pubs, *, shots: int | None = None) -> SamplerJob:
+        """Sample each pub; ``shots`` (or the pub's own, or ``default_shots``) shots each."""
+        from .circuit import QuantumCircuit
+
+        if isinstance(pubs, (QuantumCircuit, tuple)):
+            raise TypeError("run takes a list of pubs (circuits or tuples), e.g. run([qc]); got a single one")
+        rng = self.seed if isinstance(self.seed, np.random.Generator) else as_generator(self.seed)
+        results = []
+        for pub in pubs:
+            circuit, pub_shots = _coerce_pub(pub)
+            n = check_shots(pub_shots if pub_shots is not None else
+                            (shots if shots is not None else self.default_shots))
+            bits = sample_clbits(circuit, n, rng, method=self.method)
+            fields, start = {}, 0
+            for reg in circuit.cregs:
+                fields[reg.name] = BitArray.from_bool_array(bits[:, start:start + reg.size], "little")
+                start += reg.size
+            results.append(SamplerPubResult(DataBin(**fields), {"shots": n, "circuit_metadata": {}}))
+        return SamplerJob(PrimitiveResult(results))
+
+
+def _coerce_pub(pub):
+    from .circuit import QuantumCircuit
+
+    if isinstance(pub, QuantumCircuit):
+        return pub, None
+    if isinstance(pub, tuple) and 1 <= len(pub) <= 3 and isinstance(pub[0], QuantumCircuit):
+        if len(pub) >= 2 and pub[1] is not None and np.size(pub[1]) != 0:
+            raise ValueError("parameter values were given, but circuits here have no parameters")
+        return pub[0], (pub[2] if len(pub) == 3 else None)
+    raise TypeError(f"a pub is a QuantumCircuit or a (circuit, parameter_values, shots) tuple, got {pub!r}")

@@ -1,0 +1,170 @@
+"""Shots of a circuit with measurements, resets and classical conditions: grouped trajectories.
+
+One shot of a circuit is one trajectory: the state evolves under the gates, and at every measurement
+(or reset) it collapses onto an outcome drawn with the Born probability. ``shots`` trajectories are
+not simulated one by one: they move through the circuit in **groups** that share the same classical
+history (so the same state). A group of ``k`` shots reaching a measurement whose outcome 1 has
+probability ``p`` splits into ``Binomial(k, p)`` shots with outcome 1 and the rest with outcome 0 --
+exactly the distribution of ``k`` independent trajectories -- and only a split copies the state.
+A conditioned operation is then deterministic within a group. So the common prefix of a circuit is
+simulated once, and a circuit whose only mid-circuit measurement is near its end costs about one
+simulation plus one copy per distinct outcome.
+
+The measurements at the very end of a circuit (no gate, reset or condition after them) are not
+branched on: each group draws its shots from the marginal distribution of the measured qubits
+(``Generator.multinomial``), which is the sampler's fast path when *all* measurements are terminal.
+
+Groups are walked depth first, so at most one pending copy of the state per branching level is held.
+The shots of all groups are shuffled at the end (with the same generator), so the per-shot memory
+is exchangeable, as that of independent shots.
+
+**Noise hook.** ``channels(inst)`` (optional) returns, for an instruction just applied, a list of
+``(kraus_matrices, qubits)``: each is a quantum channel applied as one more branching point (group
+split multinomially by ``||K_i psi||^2``, each part continuing with ``K_i psi / ||K_i psi||``).
+With a hook every gate is its own step, so a noise model can act after each one.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .apply import apply_dense
+from .simulate import apply_operation, run_circuit
+
+__all__ = ["sample_clbits", "plan"]
+
+_X = np.array([[0, 1], [1, 0]], dtype=complex)
+
+
+def plan(circuit, channels=None):
+    """``(steps, terminal)``: the circuit as unitary runs (sub-circuits) and single non-unitary
+    instructions, and the trailing unconditioned measurements ``[(qubit, clbit), ...]``."""
+    data = [i for i in circuit.data if i.kind != "barrier"]
+    cut = len(data)
+    while cut and data[cut - 1].kind == "measure" and data[cut - 1].condition is None:
+        cut -= 1
+    terminal = [(i.qubits[0], i.clbits[0]) for i in data[cut:]]
+    steps: list = []
+    run: list = []
+    for inst in data[:cut]:
+        if inst.is_unitary and channels is None:
+            run.append(inst)
+            continue
+        if run:
+            steps.append(("run", _segment(circuit, run)))
+            run = []
+        steps.append(("op", inst))
+    if run:
+        steps.append(("run", _segment(circuit, run)))
+    return steps, terminal
+
+
+def _segment(circuit, instructions):
+    from .circuit import QuantumCircuit
+
+    seg = QuantumCircuit(circuit.num_qubits, name=f"{circuit.name}-segment")
+    seg.data = list(instructions)
+    return seg
+
+
+def _halves(psi: np.ndarray, q: int) -> np.ndarray:
+    return psi.reshape(-1, 2, 1 << q)
+
+
+def _prob_one(psi: np.ndarray, q: int) -> float:
+    half = _halves(psi, q)[:, 1, :]
+    return float(np.vdot(half, half).real)
+
+
+def _collapse(psi: np.ndarray, q: int, outcome: int, p: float, move_to_zero: bool = False) -> None:
+    """Project qubit ``q`` of ``psi`` onto ``outcome`` (probability ``p``) in place, renormalised;
+    with ``move_to_zero`` the surviving half is moved to |0> (a reset)."""
+    v = _halves(psi, q)
+    v[:, outcome, :] *= 1.0 / np.sqrt(p)
+    if move_to_zero and outcome:
+        v[:, 0, :] = v[:, 1, :]
+    v[:, 0 if outcome and not move_to_zero else 1, :] = 0.0
+
+
+def _condition_holds(cond, bits: int) -> bool:
+    clbits, value = cond
+    return sum(((bits >> c) & 1) << j for j, c in enumerate(clbits)) == value
+
+
+def _split(rng, shots: int, probs) -> list[tuple[int, int]]:
+    """(outcome, shots) pairs with shots > 0: ``shots`` independent draws from ``probs``."""
+    p = np.clip(np.asarray(probs, dtype=float), 0.0, None)
+    counts = rng.multinomial(shots, p / p.sum())
+    return [(k, int(c)) for k, c in enumerate(counts) if c]
+
+
+def sample_clbits(circuit, shots: int, rng: np.random.Generator, method: str = "fast",
+                  channels=None) -> np.ndarray:
+    """The clbits of ``shots`` shots of ``circuit`` from |0...0>: a ``(shots, num_clbits)`` uint8 array
+    (column j is clbit j)."""
+    from .state import Statevector, require_memory
+
+    n = circuit.num_qubits
+    steps, terminal = plan(circuit, channels)
+    require_memory(n, copies=3)
+    psi = np.zeros(1 << n, dtype=complex)
+    psi[0] = 1.0
+    rows: list[np.ndarray] = []
+    stack = [(0, psi, 0, int(shots))]
+    measured = list(dict.fromkeys(q for q, _ in terminal))
+    while stack:
+        pos, psi, bits, k = stack.pop()
+        while pos < len(steps):
+            kind, item = steps[pos]
+            pos += 1
+            if kind == "run":
+                run_circuit(item, psi, method=method)
+                continue
+            inst = item
+            if inst.condition is not None and not _condition_holds(inst.condition, bits):
+                continue
+            if inst.kind in ("measure", "reset"):
+                q = inst.qubits[0]
+                p1 = min(max(_prob_one(psi, q), 0.0), 1.0)
+                probs = (1.0 - p1, p1)
+                parts = _split(rng, k, probs)
+                for outcome, part in parts[1:]:  # the other outcome continues later, on a copy
+                    other = psi.copy()
+                    _collapse(other, q, outcome, probs[outcome], inst.kind == "reset")
+                    stack.append((pos, other, _record(inst, bits, outcome), part))
+                outcome, k = parts[0]
+                _collapse(psi, q, outcome, probs[outcome], inst.kind == "reset")
+                bits = _record(inst, bits, outcome)
+                continue
+            apply_operation(psi, n, inst.operation, inst.qubits, method=method)
+            for kraus, qubits in channels(inst) if channels is not None else ():
+                branches = []
+                for mat in kraus:
+                    phi = psi.copy()
+                    apply_dense(phi, n, np.asarray(mat, dtype=complex), tuple(qubits))
+                    branches.append(phi)
+                norms = [float(np.vdot(b, b).real) for b in branches]
+                parts = _split(rng, k, norms)
+                for j, part in parts[1:]:
+                    stack.append((pos, branches[j] / np.sqrt(norms[j]), bits, part))
+                j, k = parts[0]
+                psi = branches[j] / np.sqrt(norms[j])
+        block = np.zeros((k, circuit.num_clbits), dtype=np.uint8)
+        for c in range(circuit.num_clbits):
+            block[:, c] = (bits >> c) & 1
+        if terminal:
+            probs = Statevector(psi).probabilities(measured)
+            p = np.clip(probs, 0.0, None)
+            outcomes = np.repeat(np.arange(probs.size), rng.multinomial(k, p / p.sum()))
+            for q, c in terminal:
+                block[:, c] = (outcomes >> measured.index(q)) & 1
+        rows.append(block)
+    out = np.concatenate(rows, axis=0)
+    return out[rng.permutation(out.shape[0])]
+
+
+def _record(inst, bits: int, outcome: int) -> int:
+    if inst.kind != "measure":
+        return bits
+    c = inst.clbits[0]
+    return (bits & ~(1 << c)) | (outcome << c)
