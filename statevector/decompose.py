@@ -45,6 +45,7 @@ import numpy as np
 import scipy.linalg
 
 from .circuit import Instruction, QuantumCircuit
+from .classical import Measure, Reset
 from .gates import (
     Barrier,
     CircuitGate,
@@ -392,7 +393,7 @@ def expand(op: Gate, mode: str = "u"):
 def _kept_by_decompose(op: Gate) -> bool:
     """Standard gates, singly controlled standard 1-qubit gates (cx cy cz ch cp crx cry crz ...) and
     ccx stay as they are under :func:`decompose`."""
-    if isinstance(op, (StandardGate, Barrier)):
+    if isinstance(op, (StandardGate, Barrier, Measure, Reset)):
         return True
     if isinstance(op, ControlledGate) and isinstance(op.base, StandardGate) \
             and op.ctrl_state == (1 << op.num_ctrl_qubits) - 1:
@@ -418,7 +419,8 @@ def decompose(circuit: QuantumCircuit, reps: int = 1) -> QuantumCircuit:
                 data.append(inst)
                 continue
             subs, _ = expand(inst.operation, "u")
-            data.extend(Instruction(g, tuple(inst.qubits[q] for q in qs)) for g, qs in subs)
+            data.extend(Instruction(g, tuple(inst.qubits[q] for q in qs), (), inst.condition)
+                        for g, qs in subs)
         out.data = data
     return out
 
@@ -445,6 +447,8 @@ class _Context:
         self.memo: dict = {}
 
     def is_leaf(self, op: Gate) -> bool:
+        if isinstance(op, (Measure, Reset)):  # non-unitary: passed through as they are
+            return True
         if isinstance(op, StandardGate):
             return op.name in self.basis
         if isinstance(op, ControlledGate) and isinstance(op.base, StandardGate):
@@ -486,12 +490,13 @@ def _flat(op: Gate, ctx: _Context):
 def transpile_exact(circuit: QuantumCircuit, basis_gates=("cx", "u")) -> tuple[QuantumCircuit, float]:
     """``(out, phase)`` with ``Operator(circuit) = e^{i phase} Operator(out)``; see transpile."""
     ctx = _Context(basis_gates)
-    out = QuantumCircuit(*circuit.qregs, name=circuit.name)
+    out = QuantumCircuit(*circuit.qregs, *circuit.cregs, name=circuit.name)
     phase = 0.0
     for inst in circuit.data:
         leaves, ph = _flat(inst.operation, ctx)
         phase += ph
-        out.data.extend(Instruction(g, tuple(inst.qubits[q] for q in lq)) for g, lq in leaves)
+        out.data.extend(Instruction(g, tuple(inst.qubits[q] for q in lq), inst.clbits, inst.condition)
+                        for g, lq in leaves)
     return out, phase
 
 
