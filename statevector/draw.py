@@ -9,6 +9,11 @@ Glyphs: a box ``┤ H ├`` per gate (the target of ``cx`` is the box ``┤ X �
 drawer), ``■`` for a control on 1 and ``o`` for a control on 0, ``X`` on both wires of a swap,
 ``░`` for a barrier, and multi-qubit boxes (unitary, diagonal, ucry, sub-circuits, powers) that span
 their wires with each qubit's position inside the box written at its left edge.
+
+Classical registers are drawn below the qubits, one double-line wire per register (``c: 2/═══``, as
+Qiskit's ``cregbundle=True``): a measurement is a box ``M`` joined by ``║`` to a ``╩`` on its
+register with the clbit's index beneath; a reset is ``|0>``; a classically conditioned operation is
+joined by ``║`` to a ``■`` on its register with the value (``0x1``) beneath.
 """
 
 from __future__ import annotations
@@ -75,7 +80,7 @@ def gate_label(gate: Gate) -> str:
         return "Ucry"
     if isinstance(gate, CircuitGate):
         return gate.name
-    return str(gate.name)
+    return {"measure": "M", "reset": "|0>"}.get(gate.name, str(gate.name))
 
 
 def _merge(a: str, b: str) -> str:
@@ -106,10 +111,12 @@ def _split(op: Gate, qubits):
 class _Canvas:
     """The rows of one gate (or one layer) as lists of characters, merged cell by cell."""
 
-    def __init__(self, nrows: int, width: int, first_row: int):
+    def __init__(self, nrows: int, width: int, first_row: int, classical_row: int | None = None):
         self.first = first_row
         self.width = width
-        self.rows = [[("─" if (first_row + r) % 2 else " ")] * width for r in range(nrows)]
+        self.rows = [[(" " if not (first_row + r) % 2 else
+                       "═" if classical_row is not None and first_row + r >= classical_row else "─")] * width
+                     for r in range(nrows)]
 
     def put(self, row: int, col: int, text: str, overwrite: bool = False) -> None:
         line = self.rows[row - self.first]
@@ -172,11 +179,41 @@ def _render_gate(op: Gate, qubits) -> tuple[int, int, _Canvas]:
     return lo, hi, cv
 
 
+def _render(inst, circuit) -> tuple[int, int, _Canvas]:
+    """One instruction, with its connector down to a classical register for measure and conditions."""
+    lo, hi, cv = _render_gate(inst.operation, inst.qubits)
+    if inst.clbits:
+        bit = inst.clbits[0]
+        reg = next(r for r in circuit.cregs if 0 <= bit - circuit.find_bit(r[0]) < r.size)
+        target, mark, note = reg, "╩", str(bit - circuit.find_bit(reg[0]))
+    elif inst.condition is not None:
+        reg = next(r for r in circuit.cregs if circuit.find_bit(r[0]) in inst.condition[0])
+        target, mark, note = reg, "■", hex(inst.condition[1])
+    else:
+        return lo, hi, cv
+    nq = circuit.num_qubits
+    wire = nq + circuit.cregs.index(target)
+    width = max(cv.width, len(note) + 2)
+    out = _Canvas(2 * (wire - lo) + 3, width, 2 * lo, classical_row=2 * nq + 1)
+    off = (width - cv.width) // 2
+    for r, line in enumerate(cv.rows):
+        out.put(2 * lo + r, off, "".join(line), overwrite=True)
+    c = off + cv.width // 2
+    bottom = 2 * hi + 2
+    out.put(bottom, c, "╥" if out.rows[bottom - out.first][c] == "─" else "║", overwrite=True)
+    for row in range(bottom + 1, 2 * wire + 1):
+        glyph = "║" if not row % 2 else ("╫" if row < 2 * nq + 1 else "╬")
+        out.put(row, c, glyph, overwrite=True)
+    out.put(2 * wire + 1, c, mark, overwrite=True)
+    out.put(2 * wire + 2, c - (len(note) - 1) // 2, note, overwrite=True)
+    return lo, wire, out
+
+
 def _layers(circuit) -> list[list[tuple[int, int, _Canvas]]]:
-    level = [0] * circuit.num_qubits
+    level = [0] * (circuit.num_qubits + len(circuit.cregs))
     layers: list[list] = []
     for inst in circuit.data:
-        lo, hi, cv = _render_gate(inst.operation, inst.qubits)
+        lo, hi, cv = _render(inst, circuit)
         k = max(level[lo:hi + 1])
         for w in range(lo, hi + 1):
             level[w] = k + 1
@@ -186,9 +223,9 @@ def _layers(circuit) -> list[list[tuple[int, int, _Canvas]]]:
     return layers
 
 
-def _column(layer, nrows: int) -> list[str]:
+def _column(layer, nrows: int, classical_row: int) -> list[str]:
     width = max(cv.width for _, _, cv in layer)
-    col = _Canvas(nrows, width, 0)
+    col = _Canvas(nrows, width, 0, classical_row)
     for _, _, cv in layer:
         off = (width - cv.width) // 2
         for r, line in enumerate(cv.rows):
@@ -213,11 +250,12 @@ def draw_text(circuit, fold: int | None = 80) -> str:
     n = circuit.num_qubits
     if n == 0:
         return ""
-    nrows = 2 * n + 1
-    names = [f"{q.register.name}_{q.index}: " for q in circuit.qubits]
+    nrows = 2 * (n + len(circuit.cregs)) + 1
+    names = [f"{q.register.name}_{q.index}: " for q in circuit.qubits] + \
+        [f"{r.name}: {r.size}/" for r in circuit.cregs]
     lw = max(len(s) for s in names)
     prefix = [names[r // 2].rjust(lw) if r % 2 else " " * lw for r in range(nrows)]
-    columns = [_column(layer, nrows) for layer in _layers(circuit)]
+    columns = [_column(layer, nrows, 2 * n + 1) for layer in _layers(circuit)]
     limit = None if fold in (None, -1) else fold
     chunks: list[list[list[str]]] = [[]]
     used = lw

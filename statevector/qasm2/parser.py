@@ -1,0 +1,459 @@
+"""A recursive-descent parser of OpenQASM 2.0 (Cross et al. 2017, arXiv:1707.03429) into a circuit.
+
+Every size the program asks for is checked against :class:`~statevector.qasm2.Limits` before it is
+built: register sizes at the declaration, the gate applications of every statement from the sizes
+of the gate definitions (a definition's size is the sum of its body's, computed once when it is
+defined, so a tower of definitions is counted in linear time and never expanded to be counted), the
+work of instantiating definitions, and the depth of expressions. Definitions are checked in time
+linear in their parameters and qubits.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from ..circuit import ClassicalRegister, QuantumCircuit, QuantumRegister
+from ..gates import Barrier, CircuitGate, Gate
+from .expr import FUNCTIONS, check_names, evaluate, node
+from .lexer import QASM2ParseError, Token, tokenize
+from .library import PRIMITIVES, QELIB1_BODIES, QELIB1_GATES, RESERVED
+from .limits import Limits
+
+__all__ = ["loads", "load", "Parser"]
+
+
+@dataclass
+class GateDef:
+    name: str
+    params: list[str]
+    qubits: list[str]
+    body: list  # (name token, [expression], [qubit index], is_barrier)
+    size: int  # primitive gate applications of one use
+
+
+class Parser:
+    def __init__(self, text: str, limits: Limits | None = None, user_gates: dict | None = None):
+        self.limits = limits if limits is not None else Limits()
+        if not isinstance(self.limits, Limits):
+            raise TypeError(f"limits must be a statevector.qasm2.Limits, got {self.limits!r}")
+        self.tokens = tokenize(text)
+        self.pos = 0
+        self.qelib1 = False
+        self.user: dict[str, GateDef] = dict(user_gates or {})
+        self.opaque: dict[str, tuple[int, int]] = {}
+        self.gate_cache: dict = {}
+        self.regs: dict[str, QuantumRegister] = {}
+        self.cregs: dict[str, ClassicalRegister] = {}
+        self.circuit = QuantumCircuit()
+        self.applications = 0
+        self.built = 0
+        self.nesting = 0
+
+    # token helpers
+    def peek(self) -> Token:
+        return self.tokens[self.pos]
+
+    def next(self) -> Token:
+        tok = self.tokens[self.pos]
+        self.pos += 1
+        return tok
+
+    def error(self, message: str, tok: Token | None = None) -> QASM2ParseError:
+        return (tok or self.peek()).error(message)
+
+    def expect(self, text: str | None = None, kind: str | None = None, what: str | None = None) -> Token:
+        tok = self.peek()
+        if (text is not None and (tok.kind not in ("op", "id") or tok.text != text)) or \
+                (kind is not None and tok.kind != kind):
+            wanted = what or (repr(text) if text is not None else kind)
+            raise self.error(f"expected {wanted}, found {tok.text!r}", tok)
+        return self.next()
+
+    def accept(self, text: str) -> bool:
+        tok = self.peek()
+        if tok.kind in ("op", "id") and tok.text == text:
+            self.pos += 1
+            return True
+        return False
+
+    # program
+    def parse_program(self) -> QuantumCircuit:
+        self.expect("OPENQASM", what="the header 'OPENQASM 2.0;'")
+        version = self.peek()
+        if version.kind not in ("real", "int") or float(version.text) != 2.0:
+            raise self.error(f"only OpenQASM 2.0 is supported, found version {version.text!r}", version)
+        self.next()
+        self.expect(";")
+        while self.peek().kind != "eof":
+            self.statement()
+        return self.circuit
+
+    def parse_library(self) -> dict[str, GateDef]:
+        self.qelib1 = True
+        while self.peek().kind != "eof":
+            self.gate_definition()
+        return self.user
+
+    def statement(self) -> None:
+        tok = self.peek()
+        if tok.kind != "id":
+            raise self.error(f"expected a statement, found {tok.text!r}", tok)
+        if tok.text == "include":
+            self.include()
+        elif tok.text in ("qreg", "creg"):
+            self.register()
+        elif tok.text == "gate":
+            self.gate_definition()
+        elif tok.text == "opaque":
+            self.opaque_declaration()
+        elif tok.text == "barrier":
+            self.next()
+            qubits = [q for arg in self.arguments() for q in arg]
+            self.expect(";")
+            self.circuit.barrier(qubits)
+        elif tok.text == "if":
+            self.conditioned()
+        else:
+            self.quantum_operation()
+
+    def quantum_operation(self) -> None:
+        tok = self.peek()
+        if tok.kind == "id" and tok.text == "measure":
+            self.measure()
+        elif tok.kind == "id" and tok.text == "reset":
+            self.next()
+            arg = self.argument()
+            self.expect(";")
+            self.circuit.reset(arg)
+        else:
+            self.application()
+
+    def conditioned(self) -> None:
+        self.next()
+        self.expect("(", what="'(' after 'if'")
+        name = self.expect(kind="id", what="a classical register")
+        if name.text not in self.cregs:
+            raise self.error(f"{name.text!r} is not a declared classical register", name)
+        reg = self.cregs[name.text]
+        self.expect("==", what="'=='")
+        value = self.expect(kind="int", what="an integer to compare the register with")
+        self.expect(")")
+        if int(value.text) >= 1 << reg.size:
+            raise self.error(f"value {value.text} cannot be held by the {reg.size}-bit register "
+                             f"{name.text!r} (at most {(1 << reg.size) - 1})", value)
+        op = self.peek()
+        if op.kind != "id" or op.text in ("if", "barrier", "gate", "opaque", "qreg", "creg", "include"):
+            raise self.error(f"expected a gate application, measure or reset after 'if (...)', found "
+                             f"{op.text!r}", op)
+        with self.circuit.if_test((reg, int(value.text))):
+            self.quantum_operation()
+
+    def measure(self) -> None:
+        kw = self.next()
+        qubits = self.argument()
+        self.expect("->", what="'->'")
+        clbits = self.argument(classical=True)
+        self.expect(";")
+        if len(qubits) != len(clbits):
+            raise self.error(f"measure of {len(qubits)} qubit(s) into {len(clbits)} clbit(s): "
+                             "the sizes must agree", kw)
+        self.count(kw, len(qubits))
+        self.circuit.measure(qubits, clbits)
+
+    def include(self) -> None:
+        self.next()
+        name = self.expect(kind="string", what="a file name in double quotes")
+        if name.text != '"qelib1.inc"':
+            raise self.error(f"cannot include {name.text}: only \"qelib1.inc\" is supported "
+                             "(its gates are built in)", name)
+        self.expect(";")
+        self.qelib1 = True
+        self.user.update(_library())
+
+    def register(self) -> None:
+        kw = self.next()
+        name = self.expect(kind="id", what="a register name")
+        self.expect("[")
+        size = self.expect(kind="int", what="a register size (integer)")
+        self.expect("]")
+        self.expect(";")
+        if name.text in self.regs or name.text in self.cregs:
+            raise self.error(f"register {name.text!r} is already declared", name)
+        n = int(size.text)
+        if n < 1:
+            raise self.error(f"register {name.text!r} must have a positive size, got {size.text}", size)
+        quantum = kw.text == "qreg"
+        have, limit = (self.circuit.num_qubits, self.limits.max_qubits) if quantum else \
+            (self.circuit.num_clbits, self.limits.max_clbits)
+        if have + n > limit:
+            what = "qubits" if quantum else "clbits"
+            raise self.error(f"register {name.text!r} of {n} {what} would make {have + n} {what}, above the "
+                             f"limit of {limit} (Limits.max_{what})", size)
+        try:
+            reg = (QuantumRegister if quantum else ClassicalRegister)(n, name.text)
+        except ValueError as exc:
+            raise self.error(str(exc), name) from None
+        (self.regs if quantum else self.cregs)[name.text] = reg
+        self.circuit.add_register(reg)
+
+    # expressions: exp := term (+|- term)*; term := factor (*|/ factor)*; factor := -factor | power;
+    # power := atom (^ factor)?; atom := number | pi | id | fn(exp) | (exp)
+    def nested(self, tok: Token, parse):
+        """``parse()`` one level deeper; refused at ``tok`` past the depth limit (no RecursionError)."""
+        if self.nesting >= self.limits.max_expression_depth:
+            raise self.error(f"expression nested deeper than {self.limits.max_expression_depth} levels "
+                             "(Limits.max_expression_depth)", tok)
+        self.nesting += 1
+        try:
+            return parse()
+        finally:
+            self.nesting -= 1
+
+    def expression(self):
+        n = self.term()
+        while self.peek().kind == "op" and self.peek().text in "+-":
+            op = self.next()
+            n = node(op, self.limits.max_expression_depth, "bin", op, n, self.term())
+        return n
+
+    def term(self):
+        n = self.factor()
+        while self.peek().kind == "op" and self.peek().text in ("*", "/"):
+            op = self.next()
+            n = node(op, self.limits.max_expression_depth, "bin", op, n, self.factor())
+        return n
+
+    def factor(self):
+        tok = self.peek()
+        if self.accept("-"):
+            return node(tok, self.limits.max_expression_depth, "neg", self.nested(tok, self.factor))
+        if self.accept("+"):
+            return self.nested(tok, self.factor)
+        n = self.atom()
+        if self.peek().kind == "op" and self.peek().text == "^":
+            op = self.next()
+            n = node(op, self.limits.max_expression_depth, "bin", op, n, self.nested(op, self.factor))
+        return n
+
+    def atom(self):
+        tok = self.peek()
+        limit = self.limits.max_expression_depth
+        if tok.kind in ("real", "int"):
+            self.next()
+            value = float(tok.text)
+            if not math.isfinite(value):
+                raise self.error(f"the number {tok.text} overflows a double-precision float", tok)
+            return node(tok, limit, "num", value)
+        if tok.kind == "id":
+            self.next()
+            if tok.text == "pi":
+                return node(tok, limit, "num", math.pi)
+            if tok.text in FUNCTIONS:
+                self.expect("(", what=f"'(' after the function {tok.text!r}")
+                arg = self.nested(tok, self.expression)
+                self.expect(")")
+                return node(tok, limit, "call", tok, arg)
+            return node(tok, limit, "var", tok)
+        if self.accept("("):
+            n = self.nested(tok, self.expression)
+            self.expect(")")
+            return n
+        raise self.error(f"expected a number, 'pi', a parameter, a function or '(', found {tok.text!r}", tok)
+
+    def parameter_list(self) -> list:
+        exprs = []
+        if self.accept("("):
+            if not self.accept(")"):
+                exprs.append(self.expression())
+                while self.accept(","):
+                    exprs.append(self.expression())
+                self.expect(")", what="',' or ')'")
+        return exprs
+
+    # gates
+    def lookup(self, tok: Token):
+        """(nparams, nqubits, builder, size) of a gate name."""
+        if tok.text in PRIMITIVES:
+            return (*PRIMITIVES[tok.text], 1)
+        if self.qelib1 and tok.text in QELIB1_GATES:
+            return (*QELIB1_GATES[tok.text], 1)
+        if tok.text in self.user:
+            d = self.user[tok.text]
+            return len(d.params), len(d.qubits), lambda p, d=d: self.instantiate(d, tuple(p), tok), d.size
+        if tok.text in self.opaque:
+            raise self.error(f"gate {tok.text!r} is declared opaque: it has no definition, so it cannot be "
+                             "applied or simulated", tok)
+        hint = " (add 'include \"qelib1.inc\";')" if tok.text in QELIB1_GATES else ""
+        raise self.error(f"unknown gate {tok.text!r}{hint}", tok)
+
+    def check_arity(self, tok: Token, nparams: int, nqubits: int, got_params: int, got_qubits: int):
+        if got_params != nparams:
+            raise self.error(f"gate {tok.text!r} takes {nparams} parameter(s), got {got_params}", tok)
+        if got_qubits != nqubits:
+            raise self.error(f"gate {tok.text!r} takes {nqubits} qubit argument(s), got {got_qubits}", tok)
+
+    def instantiate(self, d: GateDef, values: tuple, where: Token) -> Gate:
+        key = (d.name, values)
+        if key not in self.gate_cache:
+            self.built += len(d.body)
+            if self.built > self.limits.max_definition_instructions:
+                raise self.error(f"instantiating gate definitions built over "
+                                 f"{self.limits.max_definition_instructions} body instructions "
+                                 "(Limits.max_definition_instructions)", where)
+            env = dict(zip(d.params, values))
+            body = QuantumCircuit(len(d.qubits), name=d.name)
+            for name_tok, exprs, qubits, is_barrier in d.body:
+                if is_barrier:
+                    body.append(Barrier(len(qubits)), qubits)
+                    continue
+                build = self.lookup(name_tok)[2]
+                body.append(build([evaluate(e, env) for e in exprs]), qubits)
+            self.gate_cache[key] = CircuitGate(body, label=d.name)
+        return self.gate_cache[key]
+
+    def declaration_head(self, kind: str):
+        """``name (params)? qargs``, checked in time linear in their number."""
+        name = self.expect(kind="id", what=f"a {kind} name")
+        if name.text in PRIMITIVES or name.text in self.user or name.text in self.opaque \
+                or (self.qelib1 and name.text in QELIB1_GATES) or name.text in RESERVED:
+            raise self.error(f"gate {name.text!r} is already defined or is a reserved word", name)
+        params: dict[str, int] = {}
+        if self.accept("("):
+            if not self.accept(")"):
+                while True:
+                    p = self.expect(kind="id", what="a parameter name")
+                    if p.text in params:
+                        raise self.error(f"parameter {p.text!r} repeated in gate {name.text!r}", p)
+                    params[p.text] = len(params)
+                    if not self.accept(","):
+                        break
+                self.expect(")", what="',' or ')'")
+        qubits: dict[str, int] = {}
+        while True:
+            t = self.expect(kind="id", what="a qubit argument name")
+            if t.text in qubits:
+                raise self.error(f"qubit argument {t.text!r} repeated in gate {name.text!r}", t)
+            qubits[t.text] = len(qubits)
+            if not self.accept(","):
+                break
+        return name, params, qubits
+
+    def opaque_declaration(self) -> None:
+        self.next()
+        name, params, qubits = self.declaration_head("gate")
+        self.expect(";")
+        self.opaque[name.text] = (len(params), len(qubits))
+
+    def gate_definition(self) -> None:
+        self.expect("gate")
+        name, params, qubits = self.declaration_head("gate")
+        self.expect("{", what="'{' to open the gate body")
+        body, size = [], 0
+        while not self.accept("}"):
+            tok = self.peek()
+            if tok.kind == "eof":
+                raise self.error(f"expected '}}' to close gate {name.text!r}", tok)
+            if tok.kind == "id" and tok.text in ("measure", "reset", "if"):
+                raise self.error(f"{tok.text!r} is not allowed inside a gate definition (gates are unitary)",
+                                 tok)
+            name_tok = self.expect(kind="id", what="a gate application or '}'")
+            exprs = [] if name_tok.text == "barrier" else self.parameter_list()
+            args = [self.expect(kind="id", what="a qubit argument of the gate")]
+            while self.accept(","):
+                args.append(self.expect(kind="id", what="a qubit argument of the gate"))
+            self.expect(";")
+            idx = []
+            for a in args:
+                if a.text not in qubits:
+                    raise self.error(f"{a.text!r} is not a qubit argument of gate {name.text!r}", a)
+                idx.append(qubits[a.text])
+            if len(set(idx)) != len(idx):
+                raise self.error(f"gate {name_tok.text!r} got a repeated qubit", name_tok)
+            if name_tok.text == "barrier":
+                body.append((name_tok, [], list(dict.fromkeys(idx)), True))
+                continue
+            nparams, nqubits, _, sub_size = self.lookup(name_tok)
+            self.check_arity(name_tok, nparams, nqubits, len(exprs), len(idx))
+            for e in exprs:  # parameter names are checked now, values at each use
+                check_names(e, params)
+            body.append((name_tok, exprs, idx, False))
+            size += sub_size
+        self.user[name.text] = GateDef(name.text, list(params), list(qubits), body, size)
+
+    def arguments(self) -> list[list[int]]:
+        """Comma-separated qubit arguments: ``name`` (a whole register) or ``name[i]``."""
+        args = [self.argument()]
+        while self.accept(","):
+            args.append(self.argument())
+        return args
+
+    def argument(self, classical: bool = False) -> list[int]:
+        name = self.expect(kind="id", what="a classical register" if classical else "a qubit register")
+        regs, other = (self.cregs, self.regs) if classical else (self.regs, self.cregs)
+        if name.text not in regs:
+            if name.text in other:
+                what = "a quantum register" if classical else "a classical register"
+            else:
+                what = f"not a declared {'classical' if classical else 'quantum'} register"
+            raise self.error(f"{name.text!r} is {what}", name)
+        reg = regs[name.text]
+        if self.accept("["):
+            idx = self.expect(kind="int", what="an index (integer)")
+            self.expect("]")
+            if int(idx.text) >= reg.size:
+                raise self.error(f"index {idx.text} is out of range for register {name.text!r} "
+                                 f"of size {reg.size}", idx)
+            return [self.circuit.find_bit(reg[int(idx.text)])]
+        return [self.circuit.find_bit(b) for b in reg]
+
+    def count(self, tok: Token, applications: int) -> None:
+        """Add ``applications`` primitive gate applications, refused at ``tok`` above the limit."""
+        self.applications += applications
+        if self.applications > self.limits.max_gate_applications:
+            raise self.error(f"the program applies {self.applications} gates once its definitions are "
+                             f"expanded (counted so far), above the limit of "
+                             f"{self.limits.max_gate_applications} (Limits.max_gate_applications)", tok)
+
+    def application(self) -> None:
+        name = self.next()
+        nparams, nqubits, build, size = self.lookup(name)
+        exprs = self.parameter_list()
+        args = self.arguments()
+        self.expect(";", what="';'")
+        self.check_arity(name, nparams, nqubits, len(exprs), len(args))
+        sizes = {len(a) for a in args if len(a) > 1}
+        if len(sizes) > 1:
+            raise self.error(f"registers of different sizes {sorted(sizes)} cannot be broadcast", name)
+        width = sizes.pop() if sizes else 1
+        self.count(name, width * size)
+        gate = build([evaluate(e, {}) for e in exprs])
+        for j in range(width):
+            qubits = [a[0] if len(a) == 1 else a[j] for a in args]
+            if len(set(qubits)) != len(qubits):
+                raise self.error(f"gate {name.text!r} got a repeated qubit", name)
+            self.circuit.append(gate, qubits)
+
+
+_LIBRARY: dict | None = None
+
+
+def _library() -> dict[str, GateDef]:
+    """The qelib1 gates defined by their bodies (rccx, rc3x), parsed once."""
+    global _LIBRARY
+    if _LIBRARY is None:
+        _LIBRARY = Parser(QELIB1_BODIES).parse_library()
+    return _LIBRARY
+
+
+def loads(text: str, limits: Limits | None = None) -> QuantumCircuit:
+    """Parse OpenQASM 2.0 text into a :class:`QuantumCircuit` (raises :class:`QASM2ParseError`)."""
+    if not isinstance(text, str):
+        raise TypeError(f"loads takes the program text as a str, got {type(text).__name__}")
+    return Parser(text, limits).parse_program()
+
+
+def load(path, limits: Limits | None = None) -> QuantumCircuit:
+    """Parse the OpenQASM 2.0 file at ``path``."""
+    with open(path, encoding="utf-8") as fh:
+        return loads(fh.read(), limits)
