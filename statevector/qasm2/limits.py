@@ -28,7 +28,7 @@ class Limits:
     max_gate_applications: int = 10 ** 8
     #: Gate-body instructions built while instantiating definitions (one body per distinct parameter
     #: values of a gate); bounds the work of a load whose definitions take ever new parameters.
-    max_definition_instructions: int = 10 ** 6
+    max_definition_instructions: int = 10 ** 5
     #: Depth of an expression tree: nesting of parentheses, signs, ``^`` and calls, and operator chains.
     max_expression_depth: int = 100
 

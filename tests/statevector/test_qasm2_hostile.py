@@ -1,0 +1,129 @@
+"""Hostile OpenQASM 2 files: every size a file asks for is refused, with its count and a location,
+before the work is done -- each case within a time limit measured in the test."""
+
+import time
+
+import pytest
+
+from statevector import QuantumCircuit, qasm2
+from statevector.gates import PowerGate
+from statevector.qasm2 import Limits, QASM2ParseError
+
+HEAD = 'OPENQASM 2.0;\ninclude "qelib1.inc";\n'
+
+
+def timed(limit_s, fn, *args, **kwargs):
+    """Run ``fn``; fail if it takes longer than ``limit_s`` seconds (returns or re-raises its outcome)."""
+    t0 = time.perf_counter()
+    try:
+        return fn(*args, **kwargs)
+    finally:
+        elapsed = time.perf_counter() - t0
+        assert elapsed < limit_s, f"took {elapsed:.2f} s, limit {limit_s} s"
+
+
+def tower(levels: int, distinct_params: bool = False) -> str:
+    """``g0`` applies x twice and every ``g(k)`` applies ``g(k-1)`` twice: 2^(levels+1) x gates."""
+    if distinct_params:
+        lines = ["gate g0(t) a { rx(t) a; rx(t) a; }"]
+        lines += [f"gate g{k}(t) a {{ g{k - 1}(2 * t) a; g{k - 1}(2 * t + 1) a; }}"
+                  for k in range(1, levels + 1)]
+        return HEAD + "qreg q[1];\n" + "\n".join(lines) + f"\ng{levels}(0) q[0];\n"
+    lines = ["gate g0 a { x a; x a; }"]
+    lines += [f"gate g{k} a {{ g{k - 1} a; g{k - 1} a; }}" for k in range(1, levels + 1)]
+    return HEAD + "qreg q[1];\n" + "\n".join(lines) + f"\ng{levels} q[0];\n"
+
+
+def test_exponential_gate_tower_is_counted_not_expanded():
+    with pytest.raises(QASM2ParseError, match=r"applies 4398046511104 gates.*limit of 100000000") as info:
+        timed(1.0, qasm2.loads, tower(41))
+    assert (info.value.line, info.value.column) == (46, 1)
+
+
+def test_gate_application_limit_is_configurable_and_exact():
+    text = tower(9)  # 2^10 = 1024 applications
+    assert timed(2.0, qasm2.loads, text, limits=Limits(max_gate_applications=1024)).size() == 1
+    with pytest.raises(QASM2ParseError, match="applies 1024 gates"):
+        qasm2.loads(text, limits=Limits(max_gate_applications=1023))
+    with pytest.raises(ValueError, match="max_gate_applications must be a positive integer"):
+        Limits(max_gate_applications=0)
+
+
+def test_definitions_with_ever_new_parameters_are_bounded():
+    # each level doubles the distinct parameter values, so every instance is new: 2^30 bodies
+    text = tower(30, distinct_params=True)
+    with pytest.raises(QASM2ParseError, match="built over 100000 body instructions"):
+        timed(10.0, qasm2.loads, text, limits=Limits(max_gate_applications=10 ** 12))
+    with pytest.raises(QASM2ParseError, match="built over 1000 body instructions"):
+        timed(1.0, qasm2.loads, text, limits=Limits(max_gate_applications=10 ** 12,
+                                                     max_definition_instructions=1000))
+    # the same tower with shared parameters builds one body per level
+    assert qasm2.loads(tower(30), limits=Limits(max_gate_applications=10 ** 12)).size() == 1
+
+
+def test_export_counts_before_writing():
+    base = QuantumCircuit(1)
+    base.x(0)
+    qc = QuantumCircuit(1)
+    qc.append(PowerGate(base.to_gate(), 10 ** 9), [0])
+    with pytest.raises(ValueError, match="would write 1000000000 gate applications"):
+        timed(1.0, qasm2.dumps, qc)
+
+
+@pytest.mark.parametrize("kind", ["params", "qubits"])
+def test_big_gate_definitions_are_checked_in_linear_time(kind):
+    n = 32768
+    if kind == "params":
+        names = ",".join(f"p{i}" for i in range(n))
+        text = HEAD + f"qreg q[1];\ngate g({names}) a {{ U(p0, p1, p{n - 1}) a; }}\n" \
+            f"g({','.join(['0.5'] * n)}) q[0];\n"
+    else:
+        names = ",".join(f"a{i}" for i in range(n))
+        text = HEAD + f"qreg q[{n}];\ngate g {names} {{ CX a0, a{n - 1}; }}\ng " \
+            + ",".join(f"q[{i}]" for i in range(n)) + ";\n"
+    qc = timed(5.0, qasm2.loads, text, limits=Limits(max_qubits=n))
+    assert qc.size() == 1
+
+
+def test_repeated_definition_argument_is_located():
+    with pytest.raises(QASM2ParseError, match="repeated") as info:
+        qasm2.loads(HEAD + "gate g(a, b, a) x { }")
+    assert (info.value.line, info.value.column) == (3, 14)
+
+
+@pytest.mark.parametrize("text,col", [
+    ("qreg q[1000000000];\nh q;\n", 8),
+    ("qreg q[5000];\nqreg r[5001];\n", 8),
+    ("creg c[100000000000000000000];\n", 8),
+])
+def test_registers_are_bounded_before_anything_is_built(text, col):
+    with pytest.raises(QASM2ParseError, match="above the limit") as info:
+        timed(0.5, qasm2.loads, HEAD + text)
+    assert info.value.column == col
+
+
+@pytest.mark.parametrize("expr", [
+    "(" * 100_000 + "1" + ")" * 100_000,
+    "-" * 100_000 + "1",
+    "^".join(["2"] * 100_000),
+    "+".join(["1"] * 100_000),
+    "sin(" * 100_000 + "1" + ")" * 100_000,
+], ids=["parentheses", "unary-minus", "power-tower", "long-sum", "calls"])
+def test_deep_expressions_are_a_located_error_not_a_recursion_error(expr):
+    with pytest.raises(QASM2ParseError, match="nested deeper than 100") as info:
+        timed(2.0, qasm2.loads, HEAD + f"qreg q[1];\nU({expr}, 0, 0) q[0];\n")
+    assert info.value.line == 4
+
+
+def test_depth_within_the_limit_is_fine():
+    expr = "(" * 40 + "1" + ")" * 40 + " + " + " + ".join(["1"] * 50)
+    qc = qasm2.loads(HEAD + f"qreg q[1];\nU({expr}, 0, 0) q[0];\n")
+    assert qc.data[0].operation.params[0] == 51.0
+
+
+@pytest.mark.parametrize("number", ["1e400", "1.5E+309", "9" * 400 + ".0"],
+                         ids=["1e400", "1.5E+309", "9x400"])
+def test_float_overflow_is_a_located_error(number):
+    with pytest.raises(QASM2ParseError, match="overflows") as info:
+        qasm2.loads(HEAD + f"qreg q[1];\nrx(2 * {number}) q[0];\n")
+    assert (info.value.line, info.value.column) == (4, 8)
