@@ -180,6 +180,9 @@ class Parser:
         self.expect(";")
         if name.text in self.regs or name.text in self.cregs:
             raise self.error(f"register {name.text!r} is already declared", name)
+        if self.is_gate_name(name.text):
+            raise self.error(f"{name.text!r} is already defined as a gate; a register needs another name "
+                             "(as in Qiskit's loader)", name)
         n = int(size.text)
         if n < 1:
             raise self.error(f"register {name.text!r} must have a positive size, got {size.text}", size)
@@ -315,8 +318,8 @@ class Parser:
     def declaration_head(self, kind: str):
         """``name (params)? qargs``, checked in time linear in their number."""
         name = self.expect(kind="id", what=f"a {kind} name")
-        if name.text in PRIMITIVES or name.text in self.user or name.text in self.opaque \
-                or (self.qelib1 and name.text in QELIB1_GATES) or name.text in RESERVED:
+        if self.is_gate_name(name.text) or name.text in RESERVED or name.text in self.regs \
+                or name.text in self.cregs:
             raise self.error(f"gate {name.text!r} is already defined or is a reserved word", name)
         params: dict[str, int] = {}
         if self.accept("("):
@@ -338,6 +341,10 @@ class Parser:
             if not self.accept(","):
                 break
         return name, params, qubits
+
+    def is_gate_name(self, name: str) -> bool:
+        return name in PRIMITIVES or name in self.user or name in self.opaque or \
+            (self.qelib1 and name in QELIB1_GATES)
 
     def opaque_declaration(self) -> None:
         self.next()

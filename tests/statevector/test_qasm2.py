@@ -278,6 +278,8 @@ BAD = [
     ("opaque in a gate", HEAD + 'opaque g a;\ngate h2 a { g a; }', 3, 13, "declared opaque"),
     ("bad token", HEAD + 'qreg q[1];\nU(0,0,0) q[0]; @', 3, 16, "unexpected character '@'"),
     ("duplicate register", HEAD + 'qreg q[1];\nqreg q[2];', 3, 6, "already declared"),
+    ("register named as a gate", HEAD + INC + 'qreg x[1];', 3, 6, "already defined as a gate"),
+    ("gate named as a register", HEAD + 'qreg q[1];\ngate q a { }', 3, 6, "already defined"),
     ("empty parameter", HEAD + 'qreg q[1];\nU(0,,0) q[0];', 3, 5, "expected a number"),
 ]
 

@@ -1,0 +1,20 @@
+OPENQASM 2.0;
+include "qelib1.inc";
+// the extra gates Qiskit's legacy loader accepts: u0 sxdg csx cu3 crx cry cswap rxx cu p cp u
+qreg q[3];
+creg c[3];
+u0(1) q[0];
+sx q[0];
+sxdg q[1];
+csx q[0], q[1];
+cu3(0.3, 0.2, 0.1) q[1], q[2];
+crx(0.5) q[2], q[0];
+cry(-0.7) q[0], q[2];
+cswap q[0], q[1], q[2];
+rxx(0.9) q[0], q[1];
+cu(0.3, 0.4, 0.5, 0.6) q[2], q[1];
+p(0.25) q[2];
+cp(1.5) q[1], q[2];
+u(1.0, 2.0, 3.0) q[0];
+id q[1];
+measure q -> c;

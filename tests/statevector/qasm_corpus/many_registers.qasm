@@ -1,0 +1,22 @@
+OPENQASM 2.0;
+include "qelib1.inc";
+// four quantum and four classical registers of different sizes, measured across each other
+qreg a[1];
+qreg b[2];
+qreg c[3];
+qreg d[1];
+creg w[2];
+creg xr[1];
+creg yr[3];
+creg zr[1];
+h a;
+cx a[0], b[0];
+ry(0.8) b[1];
+ccx b[0], b[1], c[0];
+h c[1];
+cx c[1], c[2];
+x d[0];
+measure b -> w;
+measure a[0] -> xr[0];
+measure c -> yr;
+measure d[0] -> zr[0];

@@ -1,0 +1,20 @@
+OPENQASM 2.0;
+include "qelib1.inc";
+// Steane [[7,1,3]] encoder of |0>_L, then stabiliser-free readout of all seven qubits
+qreg q[7];
+creg c[7];
+h q[4];
+h q[5];
+h q[6];
+cx q[0], q[1];
+cx q[0], q[2];
+cx q[6], q[0];
+cx q[6], q[1];
+cx q[6], q[3];
+cx q[5], q[0];
+cx q[5], q[2];
+cx q[5], q[3];
+cx q[4], q[1];
+cx q[4], q[2];
+cx q[4], q[3];
+measure q -> c;
