@@ -21,7 +21,8 @@ is exchangeable, as that of independent shots.
 **Noise hook.** ``channels(inst)`` (optional) returns, for an instruction just applied, a list of
 ``(kraus_matrices, qubits)``: each is a quantum channel applied as one more branching point (group
 split multinomially by ``||K_i psi||^2``, each part continuing with ``K_i psi / ||K_i psi||``).
-With a hook every gate is its own step, so a noise model can act after each one.
+With a hook every gate is its own step, followed by one step per channel (skipped, as the gate, when
+a classical condition fails), so a noise model can act after each gate.
 """
 
 from __future__ import annotations
@@ -54,6 +55,9 @@ def plan(circuit, channels=None):
             steps.append(("run", _segment(circuit, run)))
             run = []
         steps.append(("op", inst))
+        if channels is not None and inst.kind == "gate":
+            steps.extend(("channel", (list(kraus), tuple(qubits), inst.condition))
+                         for kraus, qubits in channels(inst))
     if run:
         steps.append(("run", _segment(circuit, run)))
     return steps, terminal
@@ -120,6 +124,11 @@ def sample_clbits(circuit, shots: int, rng: np.random.Generator, method: str = "
             if kind == "run":
                 run_circuit(item, psi, method=method)
                 continue
+            if kind == "channel":
+                kraus, qubits, cond = item
+                if cond is None or _condition_holds(cond, bits):
+                    psi, k = _channel(psi, n, kraus, qubits, rng, k, stack, pos, bits)
+                continue
             inst = item
             if inst.condition is not None and not _condition_holds(inst.condition, bits):
                 continue
@@ -137,18 +146,6 @@ def sample_clbits(circuit, shots: int, rng: np.random.Generator, method: str = "
                 bits = _record(inst, bits, outcome)
                 continue
             apply_operation(psi, n, inst.operation, inst.qubits, method=method)
-            for kraus, qubits in channels(inst) if channels is not None else ():
-                branches = []
-                for mat in kraus:
-                    phi = psi.copy()
-                    apply_dense(phi, n, np.asarray(mat, dtype=complex), tuple(qubits))
-                    branches.append(phi)
-                norms = [float(np.vdot(b, b).real) for b in branches]
-                parts = _split(rng, k, norms)
-                for j, part in parts[1:]:
-                    stack.append((pos, branches[j] / np.sqrt(norms[j]), bits, part))
-                j, k = parts[0]
-                psi = branches[j] / np.sqrt(norms[j])
         block = np.zeros((k, circuit.num_clbits), dtype=np.uint8)
         for c in range(circuit.num_clbits):
             block[:, c] = (bits >> c) & 1
@@ -161,6 +158,22 @@ def sample_clbits(circuit, shots: int, rng: np.random.Generator, method: str = "
         rows.append(block)
     out = np.concatenate(rows, axis=0)
     return out[rng.permutation(out.shape[0])]
+
+
+def _channel(psi, n, kraus, qubits, rng, k, stack, pos, bits):
+    """Branch ``k`` shots over the Kraus operators (multinomially by ``||K psi||^2``); push all but the
+    first branch; return the first branch's state and shots."""
+    branches = []
+    for mat in kraus:
+        phi = psi.copy()
+        apply_dense(phi, n, np.asarray(mat, dtype=complex), qubits)
+        branches.append(phi)
+    norms = [float(np.vdot(b, b).real) for b in branches]
+    parts = _split(rng, k, norms)
+    for j, part in parts[1:]:
+        stack.append((pos, branches[j] / np.sqrt(norms[j]), bits, part))
+    j, k = parts[0]
+    return branches[j] / np.sqrt(norms[j]), k
 
 
 def _record(inst, bits: int, outcome: int) -> int:

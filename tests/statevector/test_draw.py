@@ -147,3 +147,25 @@ def test_empty_circuits():
     assert len(lines) == 5 and lines[1].startswith("q_0:")
     with pytest.raises(ValueError, match="output='text'"):
         QuantumCircuit(1).draw(output="mpl")
+
+
+MEASURED = """\
+     ┌───┐┌───┐
+q_0: ┤ H ├┤ M ├─────────────────
+     └───┘└─╥─┘┌─────┐┌───┐┌───┐
+q_1: ───────╫──┤ |0> ├┤ X ├┤ M ├
+            ║  └─────┘└─╥─┘└─╥─┘
+c: 2/═══════╩═══════════■════╩══
+            0          0x1   1"""
+
+
+def test_classical_register_wires_measure_reset_and_condition():
+    qc = QuantumCircuit(2, 2)
+    qc.h(0)
+    qc.measure(0, 0)
+    qc.reset(1)
+    qc.x(1).c_if(qc.cregs[0], 1)
+    qc.measure(1, 1)
+    assert [line.rstrip() for line in draw_text(qc).splitlines()] == MEASURED.splitlines()
+    lines = draw_text(qc).splitlines()
+    assert len(lines) == 2 * (2 + 1) + 1
