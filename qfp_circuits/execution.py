@@ -10,7 +10,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from statevector import QuantumCircuit, QuantumRegister, Statevector
+from statevector import ClassicalRegister, QuantumCircuit, QuantumRegister, Statevector
 
 from .counting import grover_applications, oracle_queries
 from .grover import grover_operator
@@ -45,8 +45,10 @@ class AmplitudeCircuits:
         self._good: dict[int, CircuitRun] = {}
         self._qpe: dict[int, CircuitRun] = {}
 
-    def power_circuit(self, k: int) -> QuantumCircuit:
-        """Q^k A |0> on the work register; the ancilla (last work qubit) is measured."""
+    def power_circuit(self, k: int, measurement: bool = False) -> QuantumCircuit:
+        """Q^k A |0> on the work register; the ancilla (last work qubit) is the one read. With
+        ``measurement=True`` it is measured into a 1-bit register ``c`` (qiskit-algorithms' IQAE
+        ``construct_circuit(..., measurement=True)``), so the circuit gives counts on any simulator."""
         if isinstance(k, bool) or not isinstance(k, (int, np.integer)) or k < 0:
             raise ValueError(f"the Grover power k must be an integer >= 0, got {k!r}")
         work = QuantumRegister(self.num_work_qubits, "work")
@@ -54,10 +56,15 @@ class AmplitudeCircuits:
         qc.append(self.a_gate, work)
         if k:
             qc.append(self.q_gate.power(int(k)), work)
+        if measurement:
+            qc.add_register(ClassicalRegister(1, "c"))
+            qc.measure(work[self.num_work_qubits - 1], 0)
         return qc
 
-    def qpe_circuit(self, m: int) -> QuantumCircuit:
-        """Canonical QAE (Brassard et al. 2000), as :func:`qfp_circuits.qpe.canonical_qae_circuit`."""
+    def qpe_circuit(self, m: int, measurement: bool = False) -> QuantumCircuit:
+        """Canonical QAE (Brassard et al. 2000), as :func:`qfp_circuits.qpe.canonical_qae_circuit`;
+        ``measurement=True`` measures the evaluation register into an m-bit register ``c`` (clbit j =
+        evaluation qubit j, so a count's bit string read as an integer is the outcome y)."""
         m = check_eval_qubits(m)
         nw = self.num_work_qubits
         work, ev = QuantumRegister(nw, "work"), QuantumRegister(m, "eval")
@@ -67,6 +74,9 @@ class AmplitudeCircuits:
         for j in range(m):
             qc.append(self.q_gate.power(2 ** j).control(1), [ev[j], *work])
         qc.append(qft(m, inverse=True).to_gate("IQFT"), ev)
+        if measurement:
+            qc.add_register(ClassicalRegister(m, "c"))
+            qc.measure(ev, range(m))
         return qc
 
     def good_state_run(self, k: int) -> CircuitRun:

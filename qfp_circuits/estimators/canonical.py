@@ -58,8 +58,11 @@ class CanonicalQAE:
         """Simulate on ``circuits`` (an AmplitudeCircuits shared with other estimators)."""
         self._stats.share(circuits)
 
-    def construct_circuit(self, problem: FPProblem):
-        return self.circuits(problem).qpe_circuit(self.m)
+    def construct_circuit(self, problem: FPProblem, measurement: bool = False):
+        """The canonical-QAE circuit (qiskit-algorithms' ``construct_circuit``); with ``measurement``
+        the evaluation register is measured, and ``statevector.Sampler`` run on it with the same seed
+        draws exactly the counts that :meth:`estimate` uses."""
+        return self.circuits(problem).qpe_circuit(self.m, measurement=measurement)
 
     def distribution(self, problem: FPProblem) -> tuple[np.ndarray, int, int]:
         """(P(y) for y = 0..M-1, oracle queries per run, Grover applications per run)."""
