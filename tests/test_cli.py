@@ -77,7 +77,7 @@ def test_verify_quick_passes(capsys):
 def test_circuit_named_json(capsys, name):
     out = run_json(capsys, ["circuit", name, "--index-qubits", "2", "--eval-qubits", "2", "--json"])
     assert out["num_qubits"] >= 2 and out["depth"] >= 1
-    assert set(out["basis_count_ops"]) <= {"cx", "u"}
+    assert set(out["basis_count_ops"]) <= {"cx", "u", "measure"}  # qae and power measure what QAE reads
     assert "drawing" in out
 
 

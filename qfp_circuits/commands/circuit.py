@@ -6,7 +6,7 @@ import argparse
 import json
 import sys
 
-from statevector import QuantumCircuit, qasm2
+from statevector import QuantumCircuit, Sampler, qasm2
 
 from ..execution import AmplitudeCircuits
 from ..oracle import stationary_state_circuit
@@ -21,8 +21,8 @@ DEMOS = {
     "qft": "quantum Fourier transform on --qubits qubits",
     "oracle": "the oracle A of Definition 1 (eq. oracle) for the problem",
     "grover": "the Grover operator Q = -A S0 A^dagger S_chi",
-    "qae": "canonical QAE: phase estimation on Q with --eval-qubits qubits",
-    "power": "Q^k A (the circuit of iterative / ML QAE) with k = --power",
+    "qae": "canonical QAE: phase estimation on Q with --eval-qubits qubits, the evaluation register measured",
+    "power": "Q^k A (the circuit of iterative / ML QAE) with k = --power, the objective qubit measured",
     "stateprep": "the amplitude-encoding state of eq. (quantum_state)",
 }
 
@@ -52,9 +52,9 @@ def build_named(name: str, args) -> QuantumCircuit:
     if name == "grover":
         return circ.grover
     if name == "qae":
-        return circ.qpe_circuit(args.eval_qubits)
+        return circ.qpe_circuit(args.eval_qubits, measurement=True)
     if name == "power":
-        return circ.power_circuit(args.power)
+        return circ.power_circuit(args.power, measurement=True)
     raise ValueError(f"unknown circuit {name!r}; choose one of {sorted(DEMOS)} or give --qasm-file")
 
 
@@ -77,6 +77,10 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
     show.add_argument("--count", action="store_true", help="print only the gate counts")
     show.add_argument("--depth", action="store_true", help="print only the depth")
     show.add_argument("--qasm", action="store_true", help="print only the OpenQASM 2.0 export")
+    show.add_argument("--counts", action="store_true",
+                      help="run the circuit's measurements through statevector.Sampler and print the counts")
+    p.add_argument("--shots", type=int, default=1024, help="shots for --counts (default 1024, as Qiskit's)")
+    p.add_argument("--seed", type=int, default=None, help="seed for --counts (default: fresh entropy)")
     p.add_argument("--json", action="store_true", help="machine-readable output")
     p.set_defaults(func=run)
     return p
@@ -105,6 +109,8 @@ def run(args) -> int:
         text = qasm2.dumps(qc)
         print(json.dumps({"qasm": text}) if args.json else text)
         return 0
+    if args.counts:
+        return _counts(qc, args)
     if args.draw:
         text = qc.draw()
         print(json.dumps({"drawing": text}) if args.json else text)
@@ -125,6 +131,29 @@ def run(args) -> int:
     print(qc.draw())
     print(_fmt_counts(info))
     print(f"depth: {info['depth']}   size: {info['size']}   qubits: {info['num_qubits']}")
+    return 0
+
+
+def _counts(qc: QuantumCircuit, args) -> int:
+    if qc.num_clbits == 0:
+        raise ValueError("the circuit has no classical bits, so there is nothing to count; measure it "
+                         "first (OpenQASM: 'creg c[n]; measure q -> c;')")
+    if args.seed is not None and args.seed < 0:
+        raise ValueError(f"--seed must be a non-negative integer, got {args.seed}")
+    res = Sampler(seed=args.seed).run([qc], shots=args.shots).result()[0]
+    joined = res.join_data().get_counts()
+    ordered = dict(sorted(joined.items(), key=lambda kv: (-kv[1], kv[0])))
+    if args.json:
+        print(json.dumps({"shots": args.shots, "seed": args.seed, "registers": [r.name for r in qc.cregs],
+                          "counts": ordered,
+                          "register_counts": {k: v.get_counts() for k, v in res.data.items()}}))
+        return 0
+    names = " ".join(r.name for r in reversed(qc.cregs))
+    print(f"{args.shots} shots, seed {args.seed}; bit strings are the registers {names} (left to right), "
+          "clbit 0 rightmost")
+    width = max(len(k) for k in ordered)
+    for key, n in ordered.items():
+        print(f"{key.rjust(width)}  {n}")
     return 0
 
 
