@@ -167,6 +167,7 @@ class Statevector:
             apply_dense(psi, n, mat, qubits)
             return Statevector._from_owned(psi)
         circ = _as_circuit(other)
+        circ.require_unitary("Statevector.evolve")  # never apply a measured or conditioned circuit as gates
         if qargs is None:
             if circ.num_qubits != n:
                 raise ValueError(f"a {circ.num_qubits}-qubit circuit cannot evolve a {n}-qubit state "

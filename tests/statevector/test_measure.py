@@ -238,3 +238,10 @@ def test_terminal_fast_path_matches_sample_counts_distribution():
     for key, p in probs.items():
         assert abs(counts.get(key, 0) - shots * p) <= 4.5 * np.sqrt(shots * p * (1 - p)) + 1
     assert set(counts) <= set(probs)
+
+
+def test_evolve_refuses_conditions_instead_of_applying_them():
+    qc = QuantumCircuit(1, 1)
+    qc.x(0).c_if(0, 1)  # the clbit reads 0: applied as a gate, this would flip the state
+    with pytest.raises(NonUnitaryError, match="Statevector.evolve"):
+        Statevector.from_label("0").evolve(qc)
