@@ -19,9 +19,10 @@ With ``seed`` an integer, every ``run`` starts a fresh ``numpy.random.default_rn
 same counts, bit for bit); with a ``Generator`` the runs continue its stream; with ``None``, fresh
 entropy.
 
-**Noise.** :func:`statevector.trajectory.sample_clbits` takes ``channels=``, a per-instruction hook
-returning Kraus channels to apply after each instruction; a noise model plugs in there (a
-``noise_model=`` keyword of :class:`Sampler` would pass its ``channels`` through :meth:`Sampler.run`).
+**Noise.** ``Sampler(channels=f)`` takes a per-instruction hook: ``f(inst)`` returns the Kraus channels
+``[(kraus_matrices, qubits), ...]`` to apply after the gate ``inst`` (see
+:mod:`statevector.trajectory`); every shot then follows a trajectory through them. A noise model
+plugs in there (a ``noise_model=`` keyword would turn the model into such a hook).
 """
 
 from __future__ import annotations
@@ -235,11 +236,15 @@ class SamplerJob:
 class Sampler:
     """Shots of circuits with measurements: ``Sampler(seed=7).run([qc], shots=1000).result()``."""
 
-    def __init__(self, *, default_shots: int = 1024, seed=None, method: str = "fast"):
+    def __init__(self, *, default_shots: int = 1024, seed=None, method: str = "fast", channels=None):
         self.default_shots = check_shots(default_shots, "default_shots")
         as_generator(seed)  # validated now, used per run
+        if channels is not None and not callable(channels):
+            raise TypeError("channels must be a callable inst -> [(kraus_matrices, qubits), ...], "
+                            f"got {channels!r}")
         self.seed = seed
         self.method = method
+        self.channels = channels
 
     def run(self, pubs, *, shots: int | None = None) -> SamplerJob:
         """Sample each pub; ``shots`` (or the pub's own, or ``default_shots``) shots each."""
@@ -253,7 +258,7 @@ class Sampler:
             circuit, pub_shots = _coerce_pub(pub)
             n = check_shots(pub_shots if pub_shots is not None else
                             (shots if shots is not None else self.default_shots))
-            bits = sample_clbits(circuit, n, rng, method=self.method)
+            bits = sample_clbits(circuit, n, rng, method=self.method, channels=self.channels)
             fields, start = {}, 0
             for reg in circuit.cregs:
                 fields[reg.name] = BitArray.from_bool_array(bits[:, start:start + reg.size], "little")

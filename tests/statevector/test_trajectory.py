@@ -105,3 +105,19 @@ def test_noise_hook_applies_kraus_channels_with_their_probabilities():
     for col, expect in ((0, p0), (1, p0)):
         got = np.mean(bits[:, col] == 0)
         assert abs(got - expect) <= 4.5 * np.sqrt(expect * (1 - expect) / shots)
+
+
+def test_sampler_passes_its_channels_hook_through():
+    kraus = [np.sqrt(0.7) * np.eye(2), np.sqrt(0.3) * np.array([[0, 1], [1, 0]])]
+    qc = QuantumCircuit(1, 1)
+    qc.x(0)
+    qc.measure(0, 0)
+
+    def flip(inst):
+        return [(kraus, inst.qubits)]
+
+    res = Sampler(seed=2, channels=flip).run([qc], shots=2000).result()[0].data.c
+    direct = sample_clbits(qc, 2000, np.random.default_rng(2), channels=flip)
+    assert res.get_counts() == {"0": int(np.sum(direct[:, 0] == 0)), "1": int(np.sum(direct[:, 0] == 1))}
+    with pytest.raises(TypeError, match="channels must be a callable"):
+        Sampler(channels=[kraus])
