@@ -5,7 +5,7 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
-__all__ = ["QASM2ParseError", "Token", "tokenize"]
+__all__ = ["QASM2ParseError", "Token", "tokenize", "iter_tokens"]
 
 
 class QASM2ParseError(ValueError):
@@ -38,7 +38,12 @@ _TOKEN_RE = re.compile(
 
 def tokenize(text: str) -> list[Token]:
     """The tokens of ``text`` (comments ``// ...`` and white space dropped), ending with an ``eof`` token."""
-    tokens, pos, line, line_start = [], 0, 1, 0
+    return list(iter_tokens(text))
+
+
+def iter_tokens(text: str):
+    """:func:`tokenize` lazily: a parser that stops at an error never reads the rest of the file."""
+    pos, line, line_start = 0, 1, 0
     while pos < len(text):
         m = _TOKEN_RE.match(text, pos)
         col = pos - line_start + 1
@@ -48,7 +53,6 @@ def tokenize(text: str) -> list[Token]:
         if kind == "nl":
             line, line_start = line + 1, m.end()
         elif kind not in ("ws", "comment"):
-            tokens.append(Token(kind, m.group(), line, col))
+            yield Token(kind, m.group(), line, col)
         pos = m.end()
-    tokens.append(Token("eof", "end of input", line, len(text) - line_start + 1))
-    return tokens
+    yield Token("eof", "end of input", line, len(text) - line_start + 1)

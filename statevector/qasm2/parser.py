@@ -16,7 +16,7 @@ from dataclasses import dataclass
 from ..circuit import ClassicalRegister, QuantumCircuit, QuantumRegister
 from ..gates import Barrier, CircuitGate, Gate
 from .expr import FUNCTIONS, check_names, evaluate, node
-from .lexer import QASM2ParseError, Token, tokenize
+from .lexer import QASM2ParseError, Token, iter_tokens
 from .library import PRIMITIVES, QELIB1_BODIES, QELIB1_GATES, RESERVED
 from .limits import Limits
 
@@ -37,7 +37,8 @@ class Parser:
         self.limits = limits if limits is not None else Limits()
         if not isinstance(self.limits, Limits):
             raise TypeError(f"limits must be a statevector.qasm2.Limits, got {self.limits!r}")
-        self.tokens = tokenize(text)
+        self.source = iter_tokens(text)  # read as the parser goes
+        self.tokens: list[Token] = []
         self.pos = 0
         self.qelib1 = False
         self.user: dict[str, GateDef] = dict(user_gates or {})
@@ -52,10 +53,15 @@ class Parser:
 
     # token helpers
     def peek(self) -> Token:
+        while len(self.tokens) <= self.pos:
+            tok = next(self.source, None)
+            if tok is None:  # past the end: keep answering the eof token
+                return self.tokens[-1]
+            self.tokens.append(tok)
         return self.tokens[self.pos]
 
     def next(self) -> Token:
-        tok = self.tokens[self.pos]
+        tok = self.peek()
         self.pos += 1
         return tok
 
