@@ -1,4 +1,4 @@
-"""``qfpflow train``: the CLI of agent.training.train (wired into the top-level parser by qfp_circuits.cli).
+"""``qfpflow train``: the CLI of agent.training.train (registered as an entry point in pyproject.toml).
 
     qfpflow train --agent {quantfpflow,sac,ddpg,random} [--backend NAME] [--variant paper|corrected]
                   [--index-qubits n --eval-qubits m --shots K] [--start origin|deceptive]
@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import sys
 
 from agent.config import BACKEND_NAMES, FP_POTENTIALS, VARIANTS, QuantFPFlowConfig
 from agent.env import START_NAMES
@@ -80,17 +79,3 @@ def run_train(args: argparse.Namespace) -> int:
               f"global rate {t1.get('global_rate', float('nan')):.3f}")
     return 1 if summary["stopped"] else 0
 
-
-def main(argv=None) -> int:
-    """Stand-alone entry point (``python -m agent.cli train ...``) until the top-level parser wires it."""
-    parser = argparse.ArgumentParser(prog="qfpflow")
-    add_train_parser(parser.add_subparsers(dest="command", required=True))
-    args = parser.parse_args(argv)
-    try:
-        return args.func(args)
-    except ValueError as exc:
-        parser.error(str(exc))
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -1,61 +1,144 @@
-"""The ``qfpflow`` console command: one subcommand per job.
+"""The ``qfpflow`` console command, assembled from the subcommands the installed packages register.
 
-    qfpflow circuit    build, draw, count and export circuits (statevector demos and the theorem's)
-    qfpflow qae        one amplitude-estimation run
-    qfpflow verify     the circuits against theory
-    qfpflow complexity query count versus precision
-    qfpflow annealed   the paper's Algorithm 1 against the exact rho*, over its knobs
-    qfpflow train      train an agent (QuantFPFlow, SAC, DDPG, random)
-    qfpflow reproduce  every table and figure of the paper, measured, and a claim-by-claim report
+Each package declares its subcommands as entry points of the group ``quantfpflow.commands`` in
+``pyproject.toml`` (``NAME = "module:add_parser"``, the way pytest discovers its plugins): this module
+names none of them. ``add_parser(subparsers)`` adds one subparser and sets ``func`` (run with the parsed
+options; returns the exit status). Only the subcommand on the command line is imported (all of them for
+``qfpflow --help``), so a subcommand whose optional extra is not installed answers with the ``pip install``
+line that adds it while every other subcommand works.
+
+One error path for every subcommand: a user error (``ValueError``, ``FileNotFoundError``, ``MemoryError``,
+a missing optional dependency) prints ``qfpflow NAME: error: MESSAGE`` to stderr and exits 2; anything
+else is a bug and keeps its traceback.
 """
 
 from __future__ import annotations
 
 import argparse
-import importlib
+import re
 import sys
+from importlib import metadata
 
-__all__ = ["main", "build_parser"]
+__all__ = ["GROUP", "DISTRIBUTION", "build_parser", "main", "missing_extra"]
 
-#: (module, function adding the subparser); modules are imported only when the command line is parsed
-SUBCOMMANDS = [
-    ("qfp_circuits.commands.circuit", "add_parser"),
-    ("qfp_circuits.commands.qae", "add_parser"),
-    ("qfp_circuits.commands.verify", "add_parser"),
-    ("qfp_circuits.commands.complexity", "add_parser"),
-    ("qfp_circuits.commands.annealed", "add_parser"),
-    ("agent.cli", "add_train_parser"),
-    ("agent.reproduce.cli", "add_parser"),
-]
+GROUP = "quantfpflow.commands"
+DISTRIBUTION = "quantfpflow"
+USER_ERRORS = (ValueError, FileNotFoundError, MemoryError)
+"""Exceptions a subcommand raises for bad input; their message is the error line."""
 
 
-def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="qfpflow", description=__doc__,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+def _commands() -> dict[str, metadata.EntryPoint]:
+    """The registered subcommands by name, in the order pyproject.toml declares them."""
+    out: dict[str, metadata.EntryPoint] = {}
+    for ep in metadata.entry_points(group=GROUP):
+        out.setdefault(ep.name, ep)
+    return out
+
+
+def _top_level(name: str | None) -> str:
+    return (name or "").split(".")[0]
+
+
+def _own_packages(ep: metadata.EntryPoint) -> set[str]:
+    """Top-level packages of the distribution that registered ``ep`` (an import error inside these is a
+    bug, not a missing extra)."""
+    dist = getattr(ep, "dist", None)
+    names = {_top_level(ep.module)}
+    if dist is not None:
+        top = dist.read_text("top_level.txt")
+        names.update(line.strip() for line in (top or "").splitlines() if line.strip())
+    return names
+
+
+_REQUIREMENT = re.compile(r"^\s*([A-Za-z0-9][A-Za-z0-9._-]*)[^;]*;.*extra\s*==\s*['\"]([^'\"]+)['\"]")
+
+
+def missing_extra(module: str | None, dist: metadata.Distribution | None) -> str | None:
+    """The first optional extra of ``dist`` whose requirements provide the top-level module ``module``
+    (``stable-baselines3`` provides ``stable_baselines3``), or None."""
+    if dist is None or not module:
+        return None
+    wanted = _top_level(module).lower()
+    for req in dist.requires or ():
+        m = _REQUIREMENT.match(req)
+        if m and re.sub(r"[-.]+", "_", m.group(1)).lower() == wanted:
+            return m.group(2)
+    return None
+
+
+def _install_hint(exc: ImportError, ep: metadata.EntryPoint) -> str:
+    dist = getattr(ep, "dist", None)
+    extra = missing_extra(exc.name, dist)
+    name = dist.metadata["Name"] if dist is not None else DISTRIBUTION
+    what = f"{exc.name} is not installed" if exc.name else str(exc)
+    if extra is None:
+        return f"{what} ({exc})"
+    return f"{what}; install the '{extra}' extra: pip install {name}[{extra}]"
+
+
+def _is_missing_dependency(exc: ImportError, ep: metadata.EntryPoint) -> bool:
+    return isinstance(exc, ModuleNotFoundError) and _top_level(exc.name) not in _own_packages(ep) \
+        and bool(exc.name)
+
+
+def _unavailable(sub, name: str, ep: metadata.EntryPoint, exc: ImportError) -> None:
+    hint = _install_hint(exc, ep)
+    p = sub.add_parser(name, help=f"(unavailable: {hint})", add_help=False, prefix_chars="\0")
+    p.add_argument("rest", nargs=argparse.REMAINDER)
+
+    def run(args) -> int:
+        raise ModuleNotFoundError(hint, name=exc.name)
+
+    p.set_defaults(func=run, entry_point=ep)
+
+
+def _add(sub, name: str, ep: metadata.EntryPoint) -> None:
+    try:
+        add_parser = ep.load()
+    except ImportError as exc:
+        if not _is_missing_dependency(exc, ep):
+            raise
+        _unavailable(sub, name, ep, exc)
+        return
+    add_parser(sub).set_defaults(entry_point=ep)
+
+
+def build_parser(argv=None) -> argparse.ArgumentParser:
+    """The parser with the subcommand named in ``argv`` loaded (every subcommand when none is named)."""
+    commands = _commands()
+    parser = argparse.ArgumentParser(
+        prog="qfpflow", formatter_class=argparse.RawDescriptionHelpFormatter,
+        description="QuantFPFlow: amplitude estimation of a Fokker-Planck partition function, gate by gate, "
+                    "and the QuantFPFlow agent. Every subcommand has --help.")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
-    for module, func in SUBCOMMANDS:
-        try:
-            mod = importlib.import_module(module)
-        except ImportError as exc:  # an optional extra (e.g. gymnasium for `train`) is not installed
-            if exc.name and exc.name.split(".")[0] in ("qfp_circuits", "agent", "statevector"):
-                raise
-            sub.add_parser(module.rsplit(".", 1)[-1], help=f"(unavailable: {exc.name} is not installed)")
-            continue
-        getattr(mod, func)(sub)
+    if not commands:
+        parser.epilog = (f"no subcommands are registered: the {DISTRIBUTION} distribution's entry points "
+                         f"(group {GROUP}) are missing; install the package (pip install -e .)")
+    argv = sys.argv[1:] if argv is None else list(argv)
+    named = next((a for a in argv if not a.startswith("-")), None)
+    chosen = [named] if named in commands else list(commands)
+    for name in chosen:
+        _add(sub, name, commands[name])
     return parser
 
 
 def main(argv=None) -> int:
-    parser = build_parser()
+    argv = sys.argv[1:] if argv is None else list(argv)
+    parser = build_parser(argv)
     args = parser.parse_args(argv)
     if not getattr(args, "func", None):
-        parser.print_help()
+        parser.print_help(sys.stderr)
         return 2
     try:
         return int(args.func(args) or 0)
-    except (ValueError, MemoryError, FileNotFoundError) as exc:
-        print(f"qfpflow {args.command}: error: {exc}", file=sys.stderr)
-        return 2
+    except USER_ERRORS as exc:
+        message = str(exc)
+    except ImportError as exc:
+        if not _is_missing_dependency(exc, args.entry_point):
+            raise
+        message = str(exc) if "pip install" in str(exc) else _install_hint(exc, args.entry_point)
+    print(f"qfpflow {args.command}: error: {message}", file=sys.stderr)
+    return 2
 
 
 if __name__ == "__main__":

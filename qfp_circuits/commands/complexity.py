@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -87,11 +86,7 @@ def _table(summary: dict) -> str:
 def run(args) -> int:
     from ..complexity import plot_study, run_study, summarize
 
-    try:
-        config = config_from_args(args)
-    except ValueError as exc:
-        print(f"qfpflow complexity: error: {exc}", file=sys.stderr)
-        return 2
+    config = config_from_args(args)
     out = Path(args.out)
     rows = run_study(config, out, progress=True)
     summary = summarize(rows)

@@ -5,7 +5,7 @@ import json
 import numpy as np
 import pytest
 
-from agent.cli import add_train_parser, config_from_args, main, run_train
+from agent.cli import add_train_parser, config_from_args, run_train
 from agent.config import QuantFPFlowConfig
 from agent.quantfpflow import QuantFPFlow
 from agent.training import (
@@ -18,6 +18,7 @@ from agent.training import (
     visitation_counts,
     visitation_edges,
 )
+from qfp_circuits.cli import main
 
 CFG = QuantFPFlowConfig(backend="circuit", eval_qubits=5, shots=4, variant="corrected")
 
@@ -254,9 +255,9 @@ def test_cli(tmp_path, capsys):
     assert "seed 1: finished, 2 episodes" in capsys.readouterr().out
     with pytest.raises(SystemExit):
         parser.parse_args(["train", "--agent", "ppo", "--seeds", "0", "--out", "x"])
-    with pytest.raises(SystemExit):
-        main(["train", "--agent", "random", "--shots", "0", "--seeds", "0", "--out", str(tmp_path / "r")])
-    assert "shots must be an int >= 1, but is 0" in capsys.readouterr().err
+    assert main(["train", "--agent", "random", "--shots", "0", "--seeds", "0", "--out",
+                 str(tmp_path / "r")]) == 2
+    assert "qfpflow train: error: shots must be an int >= 1, but is 0" in capsys.readouterr().err
     assert main(["train", "--agent", "random", "--episodes", "1", "--seeds", "0", "--out",
                  str(tmp_path / "r"), "--no-progress"]) == 0
     args = parser.parse_args(["train", "--agent", "random", "--seeds", "0", "--out", "x", "--jobs", "3"])
