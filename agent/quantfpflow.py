@@ -73,7 +73,7 @@ from agent import env as env_mod
 from agent.config import QuantFPFlowConfig
 from agent.metrics import EpisodeMetrics
 from qfp_circuits.backends import DensityBackend, make_backend
-from qfp_circuits.problem import PAPER_POTENTIAL, FPProblem
+from qfp_circuits.physics.problem import PAPER_POTENTIAL, FPProblem
 
 __all__ = ["QuantFPFlow", "TrainingStopped", "actor_gradient", "fp_consistency_step", "fp_potential",
            "EXTRA_KEYS"]

@@ -30,9 +30,9 @@ from datetime import datetime, timezone
 
 import numpy as np
 
-from qfp_circuits.execution import AmplitudeCircuits
-from qfp_circuits.oracle import oracle_angles
-from qfp_circuits.problem import FPProblem
+from qfp_circuits.circuits.execution import AmplitudeCircuits
+from qfp_circuits.circuits.oracle import oracle_angles
+from qfp_circuits.physics.problem import FPProblem
 from statevector import Statevector
 
 

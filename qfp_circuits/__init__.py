@@ -5,14 +5,26 @@ basis index); grid flat index ``i = sum_k i_k * N1**k`` (dimension 0 least signi
 is ``linspace(a, b, 2**n)`` per dimension (Algorithm 1, line 1).
 """
 
-from .annealed import AnnealedResult, annealed_density, annealed_knob_study, annealed_qae, run_annealed
-from .classical import ExactSum, MonteCarlo, Quadrature, QuasiMonteCarlo
-from .divergence import kl_divergence, mse, total_variation
-from .expr import Potential, parse_potential, validate_expression
-from .problem import PAPER_D, PAPER_DOMAIN, PAPER_NUM_INDEX_QUBITS, PAPER_POTENTIAL, FPProblem
-from .results import AmplitudeResult, Cost
-from .rng import as_generator
-from .theory import (
+from qfp_circuits.estimators.classical import ExactSum, MonteCarlo, Quadrature, QuasiMonteCarlo
+from qfp_circuits.estimators.results import AmplitudeResult, Cost
+from qfp_circuits.physics.annealed import (
+    AnnealedResult,
+    annealed_density,
+    annealed_knob_study,
+    annealed_qae,
+    run_annealed,
+)
+from qfp_circuits.physics.divergence import kl_divergence, mse, total_variation
+from qfp_circuits.physics.expr import Potential, parse_potential, validate_expression
+from qfp_circuits.physics.problem import (
+    PAPER_D,
+    PAPER_DOMAIN,
+    PAPER_NUM_INDEX_QUBITS,
+    PAPER_POTENTIAL,
+    FPProblem,
+)
+from qfp_circuits.rng import as_generator
+from qfp_circuits.theory import (
     bhmt_error_bound,
     estimate_distribution,
     fejer_kernel,

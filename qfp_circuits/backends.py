@@ -1,6 +1,6 @@
 """Backends for the agent: "give me rho* on the grid for this potential", selectable by name.
 
-Every backend takes an :class:`~qfp_circuits.problem.FPProblem` and a seed and returns a
+Every backend takes an :class:`~qfp_circuits.physics.problem.FPProblem` and a seed and returns a
 :class:`DensityEstimate` (the density on the grid and the queries spent). Backends are objects
 passed to whoever needs them (no global setting):
 
@@ -24,10 +24,10 @@ from typing import Protocol, runtime_checkable
 
 import numpy as np
 
-from .annealed import run_annealed
-from .estimators.canonical import CanonicalQAE
-from .problem import FPProblem
-from .results import Cost
+from qfp_circuits.estimators.canonical import CanonicalQAE
+from qfp_circuits.estimators.results import Cost
+from qfp_circuits.physics.annealed import run_annealed
+from qfp_circuits.physics.problem import FPProblem
 
 __all__ = ["DensityEstimate", "DensityBackend", "CircuitBackend", "AnalyticBackend", "AnnealedBackend",
            "ExactBackend", "BACKENDS", "make_backend"]

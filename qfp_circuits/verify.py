@@ -22,12 +22,11 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
+from qfp_circuits.circuits.execution import AmplitudeCircuits
+from qfp_circuits.circuits.oracle import stationary_state_circuit
+from qfp_circuits.physics.problem import PAPER_POTENTIAL, FPProblem
+from qfp_circuits.theory import bhmt_error_bound, grid_estimate, qae_outcome_distribution
 from statevector import Operator, Statevector
-
-from .execution import AmplitudeCircuits
-from .oracle import stationary_state_circuit
-from .problem import PAPER_POTENTIAL, FPProblem
-from .theory import bhmt_error_bound, grid_estimate, qae_outcome_distribution
 
 __all__ = ["Check", "default_problems", "run_checks"]
 

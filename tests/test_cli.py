@@ -95,7 +95,7 @@ def test_circuit_qasm_round_trip(tmp_path, capsys):
     path.write_text(text)
     out = run_json(capsys, ["circuit", "--qasm-file", str(path), "--json"])
     assert out["num_qubits"] == 3
-    from qfp_circuits.execution import AmplitudeCircuits
+    from qfp_circuits.circuits.execution import AmplitudeCircuits
     from statevector import Operator, qasm2
     q = AmplitudeCircuits(FPProblem.paper(2)).grover
     assert Operator(qasm2.loads(text)).equiv(Operator(q))

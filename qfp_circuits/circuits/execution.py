@@ -10,13 +10,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from statevector import QuantumCircuit, QuantumRegister, Statevector
-
-from .counting import grover_applications, oracle_queries
-from .grover import grover_operator
-from .oracle import oracle_circuit
-from .problem import FPProblem
-from .qpe import check_eval_qubits, qft
+from qfp_circuits.circuits.counting import grover_applications, oracle_queries
+from qfp_circuits.circuits.grover import grover_operator
+from qfp_circuits.circuits.oracle import oracle_circuit
+from qfp_circuits.circuits.powers import power_circuit
+from qfp_circuits.circuits.qpe import qpe_circuit
+from qfp_circuits.physics.problem import FPProblem
+from statevector import QuantumCircuit, Statevector
 
 __all__ = ["CircuitRun", "AmplitudeCircuits"]
 
@@ -46,28 +46,12 @@ class AmplitudeCircuits:
         self._qpe: dict[int, CircuitRun] = {}
 
     def power_circuit(self, k: int) -> QuantumCircuit:
-        """Q^k A |0> on the work register; the ancilla (last work qubit) is measured."""
-        if isinstance(k, bool) or not isinstance(k, (int, np.integer)) or k < 0:
-            raise ValueError(f"the Grover power k must be an integer >= 0, got {k!r}")
-        work = QuantumRegister(self.num_work_qubits, "work")
-        qc = QuantumCircuit(work, name=f"QkA_{k}")
-        qc.append(self.a_gate, work)
-        if k:
-            qc.append(self.q_gate.power(int(k)), work)
-        return qc
+        """Q^k A |0> on the work register (:func:`~qfp_circuits.circuits.powers.power_circuit`)."""
+        return power_circuit(self.a_gate, self.q_gate, k)
 
     def qpe_circuit(self, m: int) -> QuantumCircuit:
-        """Canonical QAE (Brassard et al. 2000), as :func:`qfp_circuits.qpe.canonical_qae_circuit`."""
-        m = check_eval_qubits(m)
-        nw = self.num_work_qubits
-        work, ev = QuantumRegister(nw, "work"), QuantumRegister(m, "eval")
-        qc = QuantumCircuit(work, ev, name=f"QAE_m{m}")
-        qc.append(self.a_gate, work)
-        qc.h(ev)
-        for j in range(m):
-            qc.append(self.q_gate.power(2 ** j).control(1), [ev[j], *work])
-        qc.append(qft(m, inverse=True).to_gate("IQFT"), ev)
-        return qc
+        """Canonical QAE (Brassard et al. 2000; :func:`~qfp_circuits.circuits.qpe.qpe_circuit`)."""
+        return qpe_circuit(self.a_gate, self.q_gate, m)
 
     def good_state_run(self, k: int) -> CircuitRun:
         """Exact P(ancilla = 1) after Q^k A|0> (and its complement), simulated once per k."""

@@ -2,10 +2,9 @@
 
 from __future__ import annotations
 
+from qfp_circuits.circuits.oracle import oracle_circuit
+from qfp_circuits.physics.problem import FPProblem
 from statevector import QuantumCircuit, QuantumRegister
-
-from .oracle import oracle_circuit
-from .problem import FPProblem
 
 __all__ = ["grover_operator", "zero_reflection", "good_state_reflection"]
 

@@ -1,7 +1,7 @@
 """The oracle A of Definition 1 (eq. oracle) and the amplitude-encoding state of eq. (quantum_state).
 
 Work-register layout (little-endian): qubits ``0 .. n*d - 1`` hold the grid index i (dimension 0 in
-the lowest n qubits, as :class:`~qfp_circuits.problem.FPProblem` orders its grid) and qubit ``n*d`` is
+the lowest n qubits, as :class:`~qfp_circuits.physics.problem.FPProblem` orders its grid) and qubit ``n*d`` is
 the ancilla whose |1> marks the "good" states.
 """
 
@@ -9,9 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from qfp_circuits.physics.problem import FPProblem
 from statevector import QuantumCircuit, QuantumRegister
-
-from .problem import FPProblem
 
 __all__ = ["oracle_angles", "oracle_circuit", "state_preparation_angles", "stationary_state_circuit"]
 

@@ -11,12 +11,9 @@ from __future__ import annotations
 import math
 
 from statevector import QuantumCircuit, QuantumRegister
+from statevector.gates import Gate
 
-from .grover import grover_operator
-from .oracle import oracle_circuit
-from .problem import FPProblem
-
-__all__ = ["qft", "canonical_qae_circuit", "grover_power_circuit", "check_eval_qubits"]
+__all__ = ["qft", "qpe_circuit", "check_eval_qubits"]
 
 
 def check_eval_qubits(m) -> int:
@@ -43,31 +40,16 @@ def qft(num_qubits: int, inverse: bool = False, do_swaps: bool = True) -> Quantu
     return qc
 
 
-def canonical_qae_circuit(problem: FPProblem, m: int) -> QuantumCircuit:
-    """A on the work register, H on the evaluation register, controlled Q^(2^j), inverse QFT."""
+def qpe_circuit(a_gate: Gate, q_gate: Gate, m: int) -> QuantumCircuit:
+    """Canonical QAE: ``a_gate`` (A) on the work register, H on the evaluation register, evaluation
+    qubit j controlling ``q_gate`` (Q) to the power 2^j, then the inverse QFT on the evaluation register."""
     m = check_eval_qubits(m)
-    a_circ = oracle_circuit(problem)
-    q_circ = grover_operator(problem, a_circ)
-    nw = a_circ.num_qubits
+    nw = a_gate.num_qubits
     work, ev = QuantumRegister(nw, "work"), QuantumRegister(m, "eval")
     qc = QuantumCircuit(work, ev, name=f"QAE_m{m}")
-    qc.append(a_circ.to_gate("A"), work)
+    qc.append(a_gate, work)
     qc.h(ev)
-    q_gate = q_circ.to_gate("Q")
     for j in range(m):
         qc.append(q_gate.power(2 ** j).control(1), [ev[j], *work])
     qc.append(qft(m, inverse=True).to_gate("IQFT"), ev)
-    return qc
-
-
-def grover_power_circuit(problem: FPProblem, k: int) -> QuantumCircuit:
-    """Q^k A |0>: the circuit of iterative and maximum-likelihood QAE (the ancilla is measured)."""
-    if isinstance(k, bool) or not isinstance(k, int) or k < 0:
-        raise ValueError(f"the Grover power k must be an integer >= 0, got {k!r}")
-    a_circ = oracle_circuit(problem)
-    work = QuantumRegister(a_circ.num_qubits, "work")
-    qc = QuantumCircuit(work, name=f"QkA_{k}")
-    qc.append(a_circ.to_gate("A"), work)
-    if k:
-        qc.append(grover_operator(problem, a_circ).to_gate("Q").power(k), work)
     return qc

@@ -12,8 +12,8 @@ import argparse
 import csv
 import json
 
-from ..annealed import annealed_knob_study
-from .problem_args import add_problem_args, problem_from_args
+from qfp_circuits.commands.problem_args import add_problem_args, problem_from_args
+from qfp_circuits.physics.annealed import annealed_knob_study
 
 __all__ = ["add_parser", "run"]
 

@@ -6,12 +6,11 @@ import argparse
 import json
 import sys
 
+from qfp_circuits.circuits.execution import AmplitudeCircuits
+from qfp_circuits.circuits.oracle import stationary_state_circuit
+from qfp_circuits.circuits.qpe import qft
+from qfp_circuits.commands.problem_args import add_problem_args, problem_from_args
 from statevector import QuantumCircuit, qasm2
-
-from ..execution import AmplitudeCircuits
-from ..oracle import stationary_state_circuit
-from ..qpe import qft
-from .problem_args import add_problem_args, problem_from_args
 
 __all__ = ["add_parser", "run", "DEMOS", "build_named"]
 

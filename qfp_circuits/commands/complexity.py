@@ -1,4 +1,4 @@
-"""``qfpflow complexity``: query count versus precision (thm:complexity); see :mod:`qfp_circuits.complexity`.
+"""``qfpflow complexity``: query count versus precision (thm:complexity), see qfp_circuits.studies.complexity.
 
 Writes under ``--out`` (default ``results/complexity``): ``complexity_trials.csv`` and
 ``complexity_trials.json`` (one row per trial, appended as the study runs; a rerun resumes and skips
@@ -13,16 +13,13 @@ import argparse
 import json
 from pathlib import Path
 
-import numpy as np
+from qfp_circuits.studies.complexity import QUICK_EPS, QUICK_TRIALS
 
-__all__ = ["add_parser", "run", "config_from_args", "main"]
-
-QUICK_EPS = tuple(float(e) for e in np.logspace(-1, -3, 4))
-QUICK_TRIALS = 8
+__all__ = ["add_parser", "run", "config_from_args"]
 
 
 def _build(parser: argparse.ArgumentParser) -> argparse.ArgumentParser:
-    from ..complexity import METHODS, PROBLEMS
+    from qfp_circuits.studies.complexity import METHODS, PROBLEMS
 
     parser.add_argument("--quick", action="store_true",
                         help=f"4 precisions 1e-1..1e-3 and {QUICK_TRIALS} trials (under 2 minutes)")
@@ -51,7 +48,7 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
 
 
 def config_from_args(args):
-    from ..complexity import StudyConfig
+    from qfp_circuits.studies.complexity import StudyConfig
 
     eps = args.eps if args.eps is not None else (QUICK_EPS if args.quick else None)
     trials = args.trials if args.trials is not None else (QUICK_TRIALS if args.quick else 50)
@@ -84,7 +81,7 @@ def _table(summary: dict) -> str:
 
 
 def run(args) -> int:
-    from ..complexity import plot_study, run_study, summarize
+    from qfp_circuits.studies.complexity import plot_study, run_study, summarize
 
     config = config_from_args(args)
     out = Path(args.out)
@@ -104,11 +101,3 @@ def run(args) -> int:
               + ("" if args.no_plot else ", complexity.png"))
     return 0
 
-
-def main(argv=None) -> int:
-    parser = _build(argparse.ArgumentParser(prog="qfpflow complexity", description=__doc__.splitlines()[0]))
-    return run(parser.parse_args(argv))
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

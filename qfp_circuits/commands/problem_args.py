@@ -4,7 +4,13 @@ from __future__ import annotations
 
 import argparse
 
-from ..problem import PAPER_D, PAPER_DOMAIN, PAPER_NUM_INDEX_QUBITS, PAPER_POTENTIAL, FPProblem
+from qfp_circuits.physics.problem import (
+    PAPER_D,
+    PAPER_DOMAIN,
+    PAPER_NUM_INDEX_QUBITS,
+    PAPER_POTENTIAL,
+    FPProblem,
+)
 
 __all__ = ["add_problem_args", "problem_from_args"]
 

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import json
 
-from ..classical import ExactSum, MonteCarlo, Quadrature, QuasiMonteCarlo
-from ..estimators import CanonicalQAE, IterativeQAE, MaximumLikelihoodQAE
-from .problem_args import add_problem_args, problem_from_args
+from qfp_circuits.commands.problem_args import add_problem_args, problem_from_args
+from qfp_circuits.estimators import CanonicalQAE, IterativeQAE, MaximumLikelihoodQAE
+from qfp_circuits.estimators.classical import ExactSum, MonteCarlo, Quadrature, QuasiMonteCarlo
 
 __all__ = ["add_parser", "run", "METHODS"]
 

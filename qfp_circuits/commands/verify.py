@@ -5,13 +5,13 @@ from __future__ import annotations
 import argparse
 import json
 
-from ..verify import format_table, run_checks
+from qfp_circuits.verify import format_table, run_checks
 
 __all__ = ["add_parser", "run"]
 
 
 def add_parser(subparsers):
-    from .. import verify
+    from qfp_circuits import verify
 
     p = subparsers.add_parser("verify", help="verify A, Q and canonical QAE against theory",
                               description=verify.__doc__,

@@ -3,10 +3,10 @@
 Each has ``estimate(problem, seed) -> AmplitudeResult`` whose cost is counted from what was run.
 """
 
-from ..classical import ExactSum, MonteCarlo, Quadrature, QuasiMonteCarlo
-from .canonical import CanonicalQAE
-from .iterative import IterativeQAE
-from .mlae import MaximumLikelihoodQAE
+from qfp_circuits.estimators.canonical import CanonicalQAE
+from qfp_circuits.estimators.classical import ExactSum, MonteCarlo, Quadrature, QuasiMonteCarlo
+from qfp_circuits.estimators.iterative import IterativeQAE
+from qfp_circuits.estimators.mlae import MaximumLikelihoodQAE
 
 __all__ = ["CanonicalQAE", "IterativeQAE", "MaximumLikelihoodQAE", "MonteCarlo", "QuasiMonteCarlo",
            "Quadrature", "ExactSum"]

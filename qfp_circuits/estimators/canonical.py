@@ -6,13 +6,13 @@ import math
 
 import numpy as np
 
-from ..execution import AmplitudeCircuits
-from ..problem import FPProblem
-from ..qpe import check_eval_qubits
-from ..results import AmplitudeResult, Cost
-from ..rng import _require_seed, as_generator
-from ..theory import bhmt_error_bound, grid_estimate, mle_canonical, qae_outcome_distribution
-from .source import StatisticsSource
+from qfp_circuits.circuits.execution import AmplitudeCircuits
+from qfp_circuits.circuits.qpe import check_eval_qubits
+from qfp_circuits.estimators.engines import StatisticsSource
+from qfp_circuits.estimators.results import AmplitudeResult, Cost
+from qfp_circuits.physics.problem import FPProblem
+from qfp_circuits.rng import _require_seed, as_generator
+from qfp_circuits.theory import bhmt_error_bound, grid_estimate, mle_canonical, qae_outcome_distribution
 
 __all__ = ["CanonicalQAE"]
 

@@ -16,9 +16,9 @@ import numpy as np
 from scipy import stats
 from scipy.stats import qmc
 
-from .problem import FPProblem
-from .results import AmplitudeResult, Cost
-from .rng import as_generator
+from qfp_circuits.estimators.results import AmplitudeResult, Cost
+from qfp_circuits.physics.problem import FPProblem
+from qfp_circuits.rng import as_generator
 
 __all__ = ["ExactSum", "MonteCarlo", "QuasiMonteCarlo", "Quadrature"]
 

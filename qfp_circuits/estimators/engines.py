@@ -2,15 +2,15 @@
 
 Shared by the estimators so that "simulate the circuit for this problem once, re-sample its shots"
 lives in one place, and so that several estimators can share one
-:class:`~qfp_circuits.execution.AmplitudeCircuits` (each distinct circuit simulated once).
+:class:`~qfp_circuits.circuits.execution.AmplitudeCircuits` (each distinct circuit simulated once).
 """
 
 from __future__ import annotations
 
 import math
 
-from ..execution import AmplitudeCircuits
-from ..problem import FPProblem
+from qfp_circuits.circuits.execution import AmplitudeCircuits
+from qfp_circuits.physics.problem import FPProblem
 
 __all__ = ["SOURCES", "StatisticsSource"]
 

@@ -12,10 +12,10 @@ import math
 
 from scipy.stats import beta as beta_dist
 
-from ..problem import FPProblem
-from ..results import AmplitudeResult, Cost
-from ..rng import _require_seed, as_generator
-from .source import StatisticsSource
+from qfp_circuits.estimators.engines import StatisticsSource
+from qfp_circuits.estimators.results import AmplitudeResult, Cost
+from qfp_circuits.physics.problem import FPProblem
+from qfp_circuits.rng import _require_seed, as_generator
 
 __all__ = ["IterativeQAE", "find_next_k"]
 

@@ -15,10 +15,10 @@ import numpy as np
 from scipy.optimize import minimize_scalar
 from scipy.stats import chi2, norm
 
-from ..problem import FPProblem
-from ..results import AmplitudeResult, Cost
-from ..rng import _require_seed, as_generator
-from .source import StatisticsSource
+from qfp_circuits.estimators.engines import StatisticsSource
+from qfp_circuits.estimators.results import AmplitudeResult, Cost
+from qfp_circuits.physics.problem import FPProblem
+from qfp_circuits.rng import _require_seed, as_generator
 
 __all__ = ["MaximumLikelihoodQAE", "log_likelihood"]
 

@@ -12,8 +12,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .divergence import kl_divergence, mse, total_variation
-from .problem import FPProblem
+from qfp_circuits.physics.divergence import kl_divergence, mse, total_variation
+from qfp_circuits.physics.problem import FPProblem
 
 __all__ = ["AnnealedResult", "annealed_density", "annealed_knob_study", "annealed_qae", "run_annealed"]
 

@@ -49,7 +49,7 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from .problem import FPProblem
+from qfp_circuits.physics.problem import FPProblem
 
 __all__ = ["FPSolution", "bernoulli", "crank_nicolson_max_dt", "evolve", "fp_operator", "solve_problem",
            "stationary"]

@@ -21,7 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .expr import Potential, parse_potential
+from qfp_circuits.physics.expr import Potential, parse_potential
 
 __all__ = [
     "FPProblem", "PAPER_D", "PAPER_DOMAIN", "PAPER_NUM_INDEX_QUBITS", "PAPER_POTENTIAL", "MAX_GRID_POINTS",
@@ -53,7 +53,7 @@ def _mem_available_bytes() -> int | None:
 class FPProblem:
     """Boltzmann target ``rho*(x) = exp(-V(x)/D) / Z`` (eq:stationary) on a uniform box grid.
 
-    ``potential`` is a callable or an expression string (see :mod:`qfp_circuits.expr`).  A callable
+    ``potential`` is a callable or an expression string (see :mod:`qfp_circuits.physics.expr`).  A callable
     receives the 1-D axis values, shape ``(N,)``, when ``dim == 1`` and the grid points, shape
     ``(N, dim)``, otherwise; it must return shape ``(N,)``.
     """

@@ -22,7 +22,7 @@ method gets the same oracle knowledge, so the comparison is of scaling, not of t
   (deterministic, so one trial per ``eps``).
 
 Quantum methods run their circuits on our simulator (``source="circuit"``), sharing one
-:class:`~qfp_circuits.execution.AmplitudeCircuits` per problem, so every distinct circuit is
+:class:`~qfp_circuits.circuits.execution.AmplitudeCircuits` per problem, so every distinct circuit is
 simulated once and its exact outcome distribution re-sampled per trial.  Canonical QAE with
 ``m > max_circuit_m`` falls back to the closed-form distribution (``source="analytic"``), and the row
 says so in its ``source`` column.
@@ -46,14 +46,14 @@ from pathlib import Path
 import numpy as np
 from scipy import stats
 
-from .classical import MonteCarlo, Quadrature, QuasiMonteCarlo
-from .estimators import CanonicalQAE, IterativeQAE, MaximumLikelihoodQAE
-from .execution import AmplitudeCircuits
-from .problem import FPProblem
-from .theory import bhmt_error_bound
+from qfp_circuits.circuits.execution import AmplitudeCircuits
+from qfp_circuits.estimators import CanonicalQAE, IterativeQAE, MaximumLikelihoodQAE
+from qfp_circuits.estimators.classical import MonteCarlo, Quadrature, QuasiMonteCarlo
+from qfp_circuits.physics.problem import FPProblem
+from qfp_circuits.theory import bhmt_error_bound
 
 __all__ = [
-    "COLUMNS", "METHODS", "PROBLEMS", "QUANTUM_METHODS", "StudyConfig", "canonical_eval_qubits",
+    "COLUMNS", "METHODS", "PROBLEMS", "QUICK_EPS", "QUICK_TRIALS", "QUANTUM_METHODS", "StudyConfig", "canonical_eval_qubits",
     "fit_slope", "make_problem", "mc_samples", "mlae_eval_qubits", "plot_study", "quadrature_points",
     "read_rows", "run_study", "summarize",
 ]
@@ -77,6 +77,12 @@ QMC_MAX_SAMPLES = 2**22
 ZERO_ERROR = 1e-14
 _FLOOR = 1e-9  # errors below are drawn at this height
 _Z95 = float(stats.norm.ppf(0.975))
+
+
+QUICK_EPS = tuple(float(e) for e in np.logspace(-1, -3, 4))
+"""The precisions of ``qfpflow complexity --quick`` (and of the quick reproduction)."""
+QUICK_TRIALS = 8
+"""Trials per point of ``qfpflow complexity --quick``."""
 
 
 def _default_eps() -> tuple[float, ...]:

@@ -20,8 +20,8 @@ function returns rows (lists of dicts) or arrays and writes nothing (see :func:`
     building that FPProblem and ``make_backend("circuit", eval_qubits, shots).density(problem, seed)``
     with a fresh backend (no cached circuit).
   - ``exact_sum``: the classical estimate, all ``N = 2^(n_c d)`` evaluations of V_d and their sum
-    (:class:`~qfp_circuits.classical.ExactSum`).
-  - ``fp_pde``: the classical FP solver's stationary solve (:mod:`qfp_circuits.fp_solver`) on the
+    (:class:`~qfp_circuits.estimators.classical.ExactSum`).
+  - ``fp_pde``: the classical FP solver's stationary solve (:mod:`qfp_circuits.physics.fp_solver`) on the
     same grid, ``d <= 2`` only.
 
   :func:`scaling_exponents` fits ``log t = c + k log d`` per series by OLS with a 95 % Student-t
@@ -51,12 +51,12 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import integrate, stats
 
-from .backends import make_backend
-from .classical import ExactSum
-from .execution import AmplitudeCircuits
-from .expr import parse_potential
-from .fp_solver import fp_operator, stationary
-from .problem import PAPER_D, PAPER_DOMAIN, PAPER_POTENTIAL, FPProblem
+from qfp_circuits.backends import make_backend
+from qfp_circuits.circuits.execution import AmplitudeCircuits
+from qfp_circuits.estimators.classical import ExactSum
+from qfp_circuits.physics.expr import parse_potential
+from qfp_circuits.physics.fp_solver import fp_operator, stationary
+from qfp_circuits.physics.problem import PAPER_D, PAPER_DOMAIN, PAPER_POTENTIAL, FPProblem
 
 __all__ = ["PHASE_POTENTIAL", "PhasePortrait", "continuum_density", "double_well_sum", "fit_power_law",
            "phase_portrait", "qubit_ablation", "scaling_exponents", "time_vs_dimension", "write_rows_csv"]

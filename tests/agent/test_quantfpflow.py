@@ -15,7 +15,7 @@ from agent.quantfpflow import (
     fp_potential,
 )
 from qfp_circuits.backends import DensityEstimate
-from qfp_circuits.results import Cost
+from qfp_circuits.estimators.results import Cost
 
 D = 0.3
 EXACT = QuantFPFlowConfig(backend="exact")

@@ -5,9 +5,9 @@ import math
 import numpy as np
 import pytest
 
-from qfp_circuits.annealed import annealed_density, annealed_knob_study, annealed_qae, run_annealed
-from qfp_circuits.divergence import kl_divergence, mse, total_variation
-from qfp_circuits.problem import FPProblem
+from qfp_circuits.physics.annealed import annealed_density, annealed_knob_study, annealed_qae, run_annealed
+from qfp_circuits.physics.divergence import kl_divergence, mse, total_variation
+from qfp_circuits.physics.problem import FPProblem
 
 
 def literal_algorithm_1(V, beta):

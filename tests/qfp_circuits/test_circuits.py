@@ -6,11 +6,11 @@ import numpy as np
 import pytest
 
 from qfp_circuits import FPProblem
-from qfp_circuits.counting import count_labels, grover_applications, oracle_queries
-from qfp_circuits.execution import AmplitudeCircuits
-from qfp_circuits.grover import good_state_reflection, grover_operator, zero_reflection
-from qfp_circuits.oracle import oracle_angles, oracle_circuit, stationary_state_circuit
-from qfp_circuits.qpe import canonical_qae_circuit, qft
+from qfp_circuits.circuits.counting import count_labels, grover_applications, oracle_queries
+from qfp_circuits.circuits.execution import AmplitudeCircuits
+from qfp_circuits.circuits.grover import good_state_reflection, grover_operator, zero_reflection
+from qfp_circuits.circuits.oracle import oracle_angles, oracle_circuit, stationary_state_circuit
+from qfp_circuits.circuits.qpe import qft
 from qfp_circuits.theory import qae_outcome_distribution
 from statevector import Operator, QuantumCircuit, Statevector
 
@@ -105,7 +105,7 @@ def test_qft_is_the_dft():
 
 @pytest.mark.parametrize("m", [1, 3, 5])
 def test_qae_circuit_distribution_equals_closed_form(problem, m):
-    qc = canonical_qae_circuit(problem, m)
+    qc = AmplitudeCircuits(problem).qpe_circuit(m)
     nw = problem.num_index_qubits + 1
     probs = Statevector(qc).probabilities(list(range(nw, nw + m)))
     np.testing.assert_allclose(probs, qae_outcome_distribution(problem.amplitude, m), atol=1e-10)
@@ -114,7 +114,7 @@ def test_qae_circuit_distribution_equals_closed_form(problem, m):
 @pytest.mark.parametrize("m", [2, 4])
 def test_fast_route_equals_gate_by_gate(problem, m):
     """The matrix-power route for the controlled powers of Q equals walking every gate."""
-    qc = canonical_qae_circuit(problem, m)
+    qc = AmplitudeCircuits(problem).qpe_circuit(m)
     fast = Statevector.from_instruction(qc, method="fast").data
     walked = Statevector.from_instruction(qc, method="gates").data
     np.testing.assert_allclose(fast, walked, atol=1e-10)
@@ -122,7 +122,7 @@ def test_fast_route_equals_gate_by_gate(problem, m):
 
 def test_small_qae_circuit_against_dense_reference():
     problem = FPProblem("0.5*x**2", 0.5, (-2, 2), 2)
-    qc = canonical_qae_circuit(problem, 2)
+    qc = AmplitudeCircuits(problem).qpe_circuit(2)
     np.testing.assert_allclose(Statevector.from_instruction(qc).data,
                                Statevector.from_instruction(qc, method="dense").data, atol=1e-10)
 
@@ -161,6 +161,6 @@ def test_power_circuit_good_probability_is_sin_squared(problem):
 def test_bad_inputs():
     problem = FPProblem("x**2", 1.0, (-1, 1), 2)
     with pytest.raises(ValueError, match="m must be an integer"):
-        canonical_qae_circuit(problem, 0)
+        AmplitudeCircuits(problem).qpe_circuit(0)
     with pytest.raises(ValueError, match="Grover power"):
         AmplitudeCircuits(problem).power_circuit(-1)

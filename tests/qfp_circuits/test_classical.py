@@ -5,9 +5,9 @@ import math
 import numpy as np
 import pytest
 
-from qfp_circuits.classical import ExactSum, MonteCarlo, Quadrature, QuasiMonteCarlo
-from qfp_circuits.problem import PAPER_POTENTIAL, FPProblem
-from qfp_circuits.results import AmplitudeResult, Cost
+from qfp_circuits.estimators.classical import ExactSum, MonteCarlo, Quadrature, QuasiMonteCarlo
+from qfp_circuits.estimators.results import AmplitudeResult, Cost
+from qfp_circuits.physics.problem import PAPER_POTENTIAL, FPProblem
 from qfp_circuits.rng import as_generator
 
 

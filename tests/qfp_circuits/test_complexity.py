@@ -6,8 +6,8 @@ import math
 import numpy as np
 import pytest
 
-from qfp_circuits.commands import complexity as cmd
-from qfp_circuits.complexity import (
+from qfp_circuits.cli import main
+from qfp_circuits.studies.complexity import (
     COLUMNS,
     StudyConfig,
     canonical_eval_qubits,
@@ -94,13 +94,13 @@ def test_sizing_rules():
 def test_eps_outside_range_is_an_error_naming_it(bad, capsys):
     with pytest.raises(ValueError, match=repr(bad)):
         StudyConfig(eps=(0.1, bad))
-    assert cmd.main(["--eps", str(bad), "--no-plot", "--out", "unused"]) == 2
+    assert main(["complexity", "--eps", str(bad), "--no-plot", "--out", "unused"]) == 2
     assert str(bad) in capsys.readouterr().err
 
 
 def test_cli_json(tmp_path, capsys):
-    rc = cmd.main(["--eps", "0.1", "0.04", "0.015", "--trials", "2", "--methods", "canonical", "quadrature",
-                   "--problems", "harmonic", "--out", str(tmp_path), "--json", "--no-plot"])
+    rc = main(["complexity", "--eps", "0.1", "0.04", "0.015", "--trials", "2", "--methods", "canonical",
+               "quadrature", "--problems", "harmonic", "--out", str(tmp_path), "--json", "--no-plot"])
     assert rc == 0
     out = json.loads(capsys.readouterr().out)
     assert set(out["methods"]) == {"harmonic/canonical", "harmonic/quadrature"}

@@ -12,7 +12,7 @@ import pytest
 from scipy.stats import norm
 
 from qfp_circuits.estimators import CanonicalQAE, IterativeQAE, MaximumLikelihoodQAE
-from qfp_circuits.problem import FPProblem
+from qfp_circuits.physics.problem import FPProblem
 from qfp_circuits.theory import bhmt_error_bound, grid_estimate, qae_outcome_distribution
 
 POTENTIALS = [("0.5*(x**2-2)**2 + 0.3*sin(3*x)", 0.3, (-3.0, 3.0)),

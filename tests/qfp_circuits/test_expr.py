@@ -5,8 +5,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from qfp_circuits.expr import Potential, parse_potential, validate_expression
-from qfp_circuits.problem import PAPER_POTENTIAL
+from qfp_circuits.physics.expr import Potential, parse_potential, validate_expression
+from qfp_circuits.physics.problem import PAPER_POTENTIAL
 
 
 def test_paper_potential_matches_numpy():

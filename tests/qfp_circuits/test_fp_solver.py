@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 import scipy.sparse as sp
 
-from qfp_circuits.fp_solver import (
+from qfp_circuits.physics.fp_solver import (
     bernoulli,
     crank_nicolson_max_dt,
     evolve,
@@ -12,7 +12,7 @@ from qfp_circuits.fp_solver import (
     solve_problem,
     stationary,
 )
-from qfp_circuits.problem import FPProblem
+from qfp_circuits.physics.problem import FPProblem
 
 DOUBLE_WELL_2D = "0.5*(x1**2-2)**2 + 0.3*sin(3*x1) + 0.5*(x2**2-2)**2 + 0.2*x1*x2"
 

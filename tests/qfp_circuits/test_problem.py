@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-import qfp_circuits.problem as problem_module
-from qfp_circuits.expr import parse_potential
-from qfp_circuits.problem import PAPER_POTENTIAL, FPProblem
+import qfp_circuits.physics.problem as problem_module
+from qfp_circuits.physics.expr import parse_potential
+from qfp_circuits.physics.problem import PAPER_POTENTIAL, FPProblem
 
 
 def paper_V(x):

@@ -6,8 +6,8 @@ import math
 import numpy as np
 import pytest
 
-from qfp_circuits.problem import FPProblem
-from qfp_circuits.scaling import (
+from qfp_circuits.physics.problem import FPProblem
+from qfp_circuits.studies.scaling import (
     TIME_SERIES,
     continuum_density,
     double_well_sum,

@@ -22,7 +22,7 @@ def test_checks_fail_when_the_closed_form_is_wrong(monkeypatch):
 
 
 def test_checks_fail_for_a_grover_operator_without_its_sign(monkeypatch):
-    from qfp_circuits import grover
+    from qfp_circuits.circuits import grover
 
     orig = grover.good_state_reflection
     monkeypatch.setattr(grover, "good_state_reflection", lambda n, negate=True: orig(n, negate=False))

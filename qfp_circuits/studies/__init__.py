@@ -1,0 +1,2 @@
+"""Studies that measure: oracle queries versus precision (complexity) and cost versus grid and dimension
+(scaling)."""
