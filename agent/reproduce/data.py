@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from qfp_circuits.problem import PAPER_DOMAIN, PAPER_POTENTIAL, FPProblem
+from qfp_circuits.physics.problem import PAPER_DOMAIN, PAPER_POTENTIAL, FPProblem
 
 __all__ = [
     "KL_EPS",

@@ -5,7 +5,7 @@ report are always recomputed from the files).
 Layout of ``out``::
 
     runs/<key>/                 one agent.training.train directory per (agent, variant, backend, start)
-    complexity/                 qfp_circuits.complexity study (trials CSV/JSON, summary, its own PNG)
+    complexity/                 qfp_circuits.studies.complexity study (trials CSV/JSON, summary, its own PNG)
     data/fp_distributions.json  V, rho* exact / circuit / Algorithm 1 / FP PDE at n = 7 and 9, evolution
     data/phase.json             drift field and 2-D stationary density (scaling.phase_portrait)
     data/qubit_ablation.csv     scaling.qubit_ablation rows
@@ -279,12 +279,12 @@ class _Stages:
 
 def stage_fp(out: Path, scale: Scale, progress: bool = True) -> None:
     """V, rho* (exact, continuum, circuit, Algorithm 1, FP PDE) at each n, and the FP evolution."""
-    from qfp_circuits.annealed import run_annealed
     from qfp_circuits.backends import make_backend
-    from qfp_circuits.divergence import total_variation
-    from qfp_circuits.fp_solver import evolve, fp_operator, stationary
-    from qfp_circuits.problem import FPProblem
-    from qfp_circuits.scaling import continuum_density
+    from qfp_circuits.physics.annealed import run_annealed
+    from qfp_circuits.physics.divergence import total_variation
+    from qfp_circuits.physics.fp_solver import evolve, fp_operator, stationary
+    from qfp_circuits.physics.problem import FPProblem
+    from qfp_circuits.studies.scaling import continuum_density
 
     result: dict[str, Any] = {
         "problem": "V = 0.5 (x^2 - 2)^2 + 0.3 sin(3x), D = 0.3, domain (-3, 3)",
@@ -338,7 +338,7 @@ def stage_fp(out: Path, scale: Scale, progress: bool = True) -> None:
 
 
 def stage_phase(out: Path, scale: Scale, progress: bool = True) -> None:
-    from qfp_circuits.scaling import PHASE_POTENTIAL, phase_portrait
+    from qfp_circuits.studies.scaling import PHASE_POTENTIAL, phase_portrait
 
     pp = phase_portrait(num_index_qubits=5 if scale.name != "tiny" else 4)
     _write_json(
@@ -352,22 +352,20 @@ def stage_phase(out: Path, scale: Scale, progress: bool = True) -> None:
 
 
 def complexity_config(scale: Scale):
-    from qfp_circuits.complexity import StudyConfig
+    from qfp_circuits.studies.complexity import QUICK_EPS, QUICK_TRIALS, StudyConfig
 
     if scale.complexity == "tiny":
         return StudyConfig(
             eps=(0.1, 0.03, 0.01), trials=2, methods=("canonical", "monte_carlo"), problems=("paper",)
         )
     if scale.complexity == "quick":
-        from qfp_circuits.commands.complexity import QUICK_EPS, QUICK_TRIALS
-
         return StudyConfig(eps=QUICK_EPS, trials=QUICK_TRIALS)
     return StudyConfig()
 
 
 def stage_complexity(out: Path, scale: Scale, progress: bool = True) -> None:
-    """qfp_circuits.complexity (``qfpflow complexity --quick --out DIR/complexity`` at quick scale)."""
-    from qfp_circuits.complexity import plot_study, run_study, summarize
+    """qfp_circuits.studies.complexity (``qfpflow complexity --quick --out DIR/complexity``, quick scale)."""
+    from qfp_circuits.studies.complexity import plot_study, run_study, summarize
 
     config = complexity_config(scale)
     cdir = out / "complexity"
@@ -386,7 +384,7 @@ def stage_complexity(out: Path, scale: Scale, progress: bool = True) -> None:
 
 
 def stage_ablation(out: Path, scale: Scale, progress: bool = True) -> None:
-    from qfp_circuits.scaling import qubit_ablation, write_rows_csv
+    from qfp_circuits.studies.scaling import qubit_ablation, write_rows_csv
 
     path = out / "data" / "qubit_ablation.csv"
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -398,7 +396,7 @@ def stage_ablation(out: Path, scale: Scale, progress: bool = True) -> None:
 
 
 def stage_scaling(out: Path, scale: Scale, progress: bool = True) -> None:
-    from qfp_circuits.scaling import scaling_exponents, time_vs_dimension, write_rows_csv
+    from qfp_circuits.studies.scaling import scaling_exponents, time_vs_dimension, write_rows_csv
 
     kwargs = dict(scale.tvd_kwargs)
     dims = kwargs.pop("dims", (1, 2, 3, 4))

@@ -59,7 +59,7 @@ def _config_field_docs() -> list[str]:
 def ambiguity_readings() -> dict[str, str]:
     """Where the paper is ambiguous, the reading the code takes (from the modules' own docstrings)."""
     from agent import config, env, quantfpflow
-    from qfp_circuits import problem
+    from qfp_circuits.physics import problem
 
     fields = "\n".join(f"- {line}" for line in _config_field_docs())
     return {
