@@ -18,6 +18,7 @@ import numbers
 from typing import Any
 
 from agent.env import START_NAMES
+from qfp_circuits import paper
 
 VARIANTS = ("paper", "corrected")
 FP_POTENTIALS = ("double_well", "negative_reward", "critic")
@@ -40,9 +41,9 @@ class QuantFPFlowConfig:
     # ------------------------------------------------------------------ the paper's appendix table
     alpha: float = 0.5
     """alpha: exploration coefficient of the bonus alpha log(1/rho*(s)), eq. (bonus); 0 turns it off."""
-    beta: float = 1.5
+    beta: float = paper.BETA
     """beta: FP inverse temperature of QAE(V_FP, beta), Algorithm 2: rho* = exp(-beta V_FP) / Z."""
-    D: float = 0.3
+    D: float = paper.D
     """D: diffusion coefficient, target of the FP consistency update sigma^2 -> D, eq. (fp_consistency)."""
     actor_lr: float = 5e-3
     """eta_a: actor learning rate (mu and log sigma), eq. (actor_grad) and eq. (fp_consistency)."""
@@ -55,7 +56,7 @@ class QuantFPFlowConfig:
     ent_coef: float = 0.15
     """Entropy coefficient (table; the paper never says where it enters): unused unless
     ``sigma_entropy_bonus`` (corrected variant only)."""
-    index_qubits: int = 7
+    index_qubits: int = paper.NUM_INDEX_QUBITS
     """n: QAE (index) qubits, a grid of 2^n points on ``fp_domain`` (Algorithm 1, line 1)."""
     refresh_every: int = 10
     """QAE cache refresh: rho* is re-estimated every this many environment steps (Algorithm 2)."""
@@ -63,9 +64,9 @@ class QuantFPFlowConfig:
     """Grover iterations of Algorithm 1 (inner loop, lines 5-8); used by the ``annealed`` backend."""
     annealing_steps: int = 6
     """Annealing steps of Algorithm 1 (schedule linspace(0.3 beta, beta, 6)); ``annealed`` backend."""
-    episodes: int = 400
+    episodes: int = paper.EPISODES
     """T: training episodes (Section "Baselines": all agents train for 400 episodes)."""
-    horizon: int = 200
+    horizon: int = paper.HORIZON
     """H: episode horizon; our step loop truncates at H steps, as gymnasium's TimeLimit does."""
     state_dim: int = 4
     """d: state dimension of MultimodalRewardEnv."""
@@ -90,7 +91,7 @@ class QuantFPFlowConfig:
     the paper gives, V(x) = 0.5 (x^2 - 2)^2 + 0.3 sin(3x) of Sec. 5.4, whose two wells "correspond to
     the two reward modes"; "negative_reward": V(x_1) = -r(x_1, 0, ..., 0), shifted to min 0;
     "critic": V(x_1) = -phi^T (x_1, 0, ..., 0), the Limitations' "approximated via the critic"."""
-    fp_domain: tuple[float, float] = (-3.0, 3.0)
+    fp_domain: tuple[float, float] = paper.DOMAIN
     """[a, b] of the 1-D grid along x_1 (not stated in the paper; qfp_circuits.PAPER_DOMAIN)."""
     init_log_sigma: float = 0.0
     """log sigma at initialisation (not stated; 0 as SB3's log_std_init), the same in every action dim."""

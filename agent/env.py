@@ -33,8 +33,10 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
+from qfp_circuits import paper
+
 ENV_ID = "qfpflow/MultimodalReward-v0"
-HORIZON = 200
+HORIZON = paper.HORIZON
 """Episode horizon H (appendix hyperparameters), applied by registration's TimeLimit."""
 
 LOCAL_CENTER, LOCAL_HEIGHT = -1.5, 8.0

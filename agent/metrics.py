@@ -23,6 +23,8 @@ from collections.abc import Callable, Mapping
 import numpy as np
 from scipy import stats
 
+from qfp_circuits import paper
+
 Rng = np.random.Generator | int
 
 
@@ -174,7 +176,8 @@ def uniform_box_entropy(low, high) -> float:
 # ---------------------------------------------------------------------------------------------- Table 1
 
 
-def table1_metrics(returns, global_rates, final: int = 80, steps=200) -> dict[str, float]:
+def table1_metrics(returns, global_rates, final: int = paper.FINAL_EPISODES,
+                   steps=paper.HORIZON) -> dict[str, float]:
     """Table 1's columns from one run's per-episode arrays (in training order).
 
     * ``mean_return``, ``std_return``: mean and std (ddof=0) of the return over the final ``final``

@@ -72,6 +72,7 @@ import numpy as np
 from agent import env as env_mod
 from agent.config import QuantFPFlowConfig
 from agent.metrics import EpisodeMetrics
+from qfp_circuits import paper
 from qfp_circuits.backends import DensityBackend, make_backend
 from qfp_circuits.physics.problem import PAPER_POTENTIAL, FPProblem
 
@@ -146,8 +147,8 @@ def fp_potential(name: str, phi1: float = 0.0) -> tuple[Callable, Callable]:
     V is shifted by a constant (irrelevant to the density); f_FP takes and returns floats or arrays.
     """
     if name == "double_well":
-        V = lambda x: 0.5 * (np.asarray(x) ** 2 - 2) ** 2 + 0.3 * np.sin(3 * np.asarray(x))
-        f = lambda x: -(2 * x * (x * x - 2) + 0.9 * np.cos(3 * x))
+        V = paper.potential
+        f = lambda x: -paper.potential_derivative(x)
     elif name == "negative_reward":
         V = lambda x: -_reward_x1(x)[0]
         f = lambda x: _reward_x1(x)[1]

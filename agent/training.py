@@ -69,6 +69,7 @@ from agent.config import QuantFPFlowConfig
 from agent.env import ENV_ID, register_env
 from agent.metrics import ROW_KEYS, aggregate_seeds, table1_metrics
 from agent.quantfpflow import EXTRA_KEYS, QuantFPFlow, TrainingStopped
+from qfp_circuits import paper
 from qfp_circuits.backends import make_backend
 
 __all__ = ["AGENTS", "CSV_COLUMNS", "VISITATION", "VISITATION_COLUMNS", "make_agent", "make_env",
@@ -77,9 +78,9 @@ __all__ = ["AGENTS", "CSV_COLUMNS", "VISITATION", "VISITATION_COLUMNS", "make_ag
 AGENTS = ("quantfpflow", "sac", "ddpg", "random")
 CSV_COLUMNS = (*ROW_KEYS, *EXTRA_KEYS)
 RESUMABLE = ("quantfpflow", "random")
-FINAL_EPISODES = 80
+FINAL_EPISODES = paper.FINAL_EPISODES
 """Table 1 averages over the final 80 episodes (fewer if a seed has fewer)."""
-VISITATION = {"low": -3.0, "high": 3.0, "bins": 60}
+VISITATION = {"low": paper.DOMAIN[0], "high": paper.DOMAIN[1], "bins": 60}
 """Bins of the per-episode x_1 visitation histogram: ``bins`` equal bins on [low, high) (= fp_domain)."""
 VISITATION_COLUMNS = ("seed", "episode", "below", *(f"b{k}" for k in range(VISITATION["bins"])), "above")
 STAGING = ".seeds"

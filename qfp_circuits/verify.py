@@ -24,7 +24,7 @@ import numpy as np
 
 from qfp_circuits.circuits.execution import AmplitudeCircuits
 from qfp_circuits.circuits.oracle import stationary_state_circuit
-from qfp_circuits.physics.problem import PAPER_POTENTIAL, FPProblem
+from qfp_circuits.physics.problem import PAPER_D, PAPER_DOMAIN, PAPER_POTENTIAL, FPProblem
 from qfp_circuits.theory import bhmt_error_bound, grid_estimate, qae_outcome_distribution
 from statevector import Operator, Statevector
 
@@ -54,14 +54,14 @@ def default_problems(quick: bool = False) -> list[tuple[str, FPProblem]]:
     """The paper's potential at several grid sizes, a harmonic well, a narrow well (small a) and a
     2-D double well."""
     probs = [
-        ("paper n=3", FPProblem(PAPER_POTENTIAL, 0.3, (-3, 3), 3)),
-        ("paper n=5", FPProblem(PAPER_POTENTIAL, 0.3, (-3, 3), 5)),
+        ("paper n=3", FPProblem(PAPER_POTENTIAL, PAPER_D, PAPER_DOMAIN, 3)),
+        ("paper n=5", FPProblem(PAPER_POTENTIAL, PAPER_D, PAPER_DOMAIN, 5)),
         ("harmonic n=4", FPProblem("0.5*x**2", 0.5, (-4, 4), 4)),
         ("narrow well n=4", FPProblem("4*(x-1)**2", 0.1, (-3, 3), 4)),
     ]
     if not quick:
         probs += [
-            ("paper n=7", FPProblem(PAPER_POTENTIAL, 0.3, (-3, 3), 7)),
+            ("paper n=7", FPProblem(PAPER_POTENTIAL, PAPER_D, PAPER_DOMAIN, 7)),
             ("double well 2-D n=2", FPProblem("0.5*(x1**2-2)**2 + 0.5*x2**2", 0.5, (-3, 3), 2, dim=2)),
         ]
     return probs

@@ -21,20 +21,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from qfp_circuits.paper import DOMAIN as PAPER_DOMAIN
+from qfp_circuits.paper import NUM_INDEX_QUBITS as PAPER_NUM_INDEX_QUBITS
+from qfp_circuits.paper import POTENTIAL as PAPER_POTENTIAL
+from qfp_circuits.paper import D as PAPER_D
 from qfp_circuits.physics.expr import Potential, parse_potential
 
 __all__ = [
     "FPProblem", "PAPER_D", "PAPER_DOMAIN", "PAPER_NUM_INDEX_QUBITS", "PAPER_POTENTIAL", "MAX_GRID_POINTS",
 ]
 
-PAPER_POTENTIAL = "0.5*(x**2-2)**2 + 0.3*sin(3*x)"
-"""V(x) of the paper's Fokker--Planck experiment (Section 5.4)."""
-PAPER_D = 0.3
-"""Diffusion D (hyperparameter table)."""
-PAPER_DOMAIN = (-3.0, 3.0)
-"""Our choice: the paper does not state the range [a, b] of Algorithm 1."""
-PAPER_NUM_INDEX_QUBITS = 7
-"""QAE qubits n (hyperparameter table)."""
 MAX_GRID_POINTS = 2**30
 
 

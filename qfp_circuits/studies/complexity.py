@@ -46,6 +46,7 @@ from pathlib import Path
 import numpy as np
 from scipy import stats
 
+from qfp_circuits import paper
 from qfp_circuits.circuits.execution import AmplitudeCircuits
 from qfp_circuits.estimators import CanonicalQAE, IterativeQAE, MaximumLikelihoodQAE
 from qfp_circuits.estimators.classical import MonteCarlo, Quadrature, QuasiMonteCarlo
@@ -53,7 +54,8 @@ from qfp_circuits.physics.problem import FPProblem
 from qfp_circuits.theory import bhmt_error_bound
 
 __all__ = [
-    "COLUMNS", "METHODS", "PROBLEMS", "QUICK_EPS", "QUICK_TRIALS", "QUANTUM_METHODS", "StudyConfig", "canonical_eval_qubits",
+    "COLUMNS", "METHODS", "PROBLEMS", "QUICK_EPS", "QUICK_TRIALS", "QUANTUM_METHODS", "StudyConfig",
+    "canonical_eval_qubits",
     "fit_slope", "make_problem", "mc_samples", "mlae_eval_qubits", "plot_study", "quadrature_points",
     "read_rows", "run_study", "summarize",
 ]
@@ -61,7 +63,7 @@ __all__ = [
 METHODS = ("canonical", "canonical_mle", "iqae", "mlae", "monte_carlo", "quasi_monte_carlo", "quadrature")
 QUANTUM_METHODS = ("canonical", "canonical_mle", "iqae", "mlae")
 PROBLEMS = {
-    "paper": ("0.5*(x**2-2)**2 + 0.3*sin(3*x)", 0.3, (-3.0, 3.0)),
+    "paper": (paper.POTENTIAL, paper.D, paper.DOMAIN),
     "harmonic": ("0.5*x**2", 0.5, (-4.0, 4.0)),
     "narrow": ("8*x**2", 0.1, (-4.0, 4.0)),
 }
@@ -103,7 +105,7 @@ class StudyConfig:
     """Subset of METHODS."""
     problems: tuple[str, ...] = tuple(PROBLEMS)
     """Subset of PROBLEMS."""
-    num_index_qubits: int = 7
+    num_index_qubits: int = paper.NUM_INDEX_QUBITS
     """n: index qubits (the paper's value)."""
     source: str = "circuit"
     """Where quantum methods get their outcome statistics: 'circuit' (simulated) or 'analytic'."""
