@@ -25,6 +25,7 @@ from typing import Protocol, runtime_checkable
 import numpy as np
 
 from qfp_circuits.estimators.canonical import CanonicalQAE
+from qfp_circuits.estimators.engines import make_engine
 from qfp_circuits.estimators.results import Cost
 from qfp_circuits.physics.annealed import run_annealed
 from qfp_circuits.physics.problem import FPProblem
@@ -57,11 +58,12 @@ def _problem_key(problem: FPProblem) -> bytes:
 class _QAEBackend:
     """Shared by ``circuit`` and ``analytic``: canonical QAE with m evaluation qubits and K shots."""
 
-    source = "circuit"
+    name = "circuit"
+    """Also the name of the execution engine (qfp_circuits.estimators.engines.ENGINES) it runs on."""
 
     def __init__(self, eval_qubits: int = 8, shots: int = 16, refine: str = "mle"):
         self.eval_qubits, self.shots, self.refine = eval_qubits, shots, refine
-        self._estimator = CanonicalQAE(eval_qubits, shots=shots, refine=refine, source=self.source)
+        self._estimator = CanonicalQAE(eval_qubits, shots=shots, refine=refine, engine=make_engine(self.name))
         self._cache: dict[bytes, tuple] = {}
 
     def density(self, problem: FPProblem, seed) -> DensityEstimate:
@@ -80,12 +82,10 @@ class _QAEBackend:
 
 class CircuitBackend(_QAEBackend):
     name = "circuit"
-    source = "circuit"
 
 
 class AnalyticBackend(_QAEBackend):
     name = "analytic"
-    source = "analytic"
 
 
 class AnnealedBackend:

@@ -30,8 +30,9 @@ def _build(parser: argparse.ArgumentParser) -> argparse.ArgumentParser:
                         help="target precisions in a (default: 12 log-spaced from 1e-1 to 1e-4)")
     parser.add_argument("--methods", nargs="+", choices=METHODS, default=list(METHODS))
     parser.add_argument("--problems", nargs="+", choices=list(PROBLEMS), default=list(PROBLEMS))
-    parser.add_argument("--source", choices=("circuit", "analytic"), default="circuit",
-                        help="quantum statistics from simulated circuits or the closed forms")
+    parser.add_argument("--engine", choices=("circuit", "analytic"), default="circuit",
+                        help="execution engine of the quantum methods: 'circuit' simulates the circuits "
+                             "(default), 'analytic' draws from their closed-form statistics")
     parser.add_argument("--max-circuit-m", type=int, default=13,
                         help="canonical QAE above this m uses the closed-form distribution")
     parser.add_argument("--json", action="store_true", help="print the summary as JSON")
@@ -53,7 +54,7 @@ def config_from_args(args):
     eps = args.eps if args.eps is not None else (QUICK_EPS if args.quick else None)
     trials = args.trials if args.trials is not None else (QUICK_TRIALS if args.quick else 50)
     kwargs = dict(trials=trials, seed=args.seed, methods=tuple(args.methods), problems=tuple(args.problems),
-                  source=args.source, max_circuit_m=args.max_circuit_m)
+                  engine=args.engine, max_circuit_m=args.max_circuit_m)
     if eps is not None:
         kwargs["eps"] = tuple(eps)
     return StudyConfig(**kwargs)
@@ -88,7 +89,7 @@ def run(args) -> int:
     rows = run_study(config, out, progress=True)
     summary = summarize(rows)
     summary["config"] = {"eps": list(config.eps), "trials": config.trials, "seed": config.seed,
-                         "source": config.source, "max_circuit_m": config.max_circuit_m,
+                         "engine": config.engine, "max_circuit_m": config.max_circuit_m,
                          "num_index_qubits": config.num_index_qubits}
     (out / "complexity_summary.json").write_text(json.dumps(summary, indent=1) + "\n")
     if not args.no_plot:

@@ -7,6 +7,7 @@ import json
 from qfp_circuits.commands.problem_args import add_problem_args, problem_from_args
 from qfp_circuits.estimators import CanonicalQAE, IterativeQAE, MaximumLikelihoodQAE
 from qfp_circuits.estimators.classical import ExactSum, MonteCarlo, Quadrature, QuasiMonteCarlo
+from qfp_circuits.estimators.engines import ENGINES, make_engine
 
 __all__ = ["add_parser", "run", "METHODS"]
 
@@ -22,15 +23,21 @@ def add_parser(subparsers):
                     "sin^2(pi y / 2^m).")
     add_problem_args(p)
     p.add_argument("--method", choices=METHODS, default="canonical")
-    p.add_argument("--eval-qubits", type=int, default=6, help="m for canonical / MLAE (default 6)")
+    p.add_argument("--eval-qubits", type=int, default=6,
+                   help="m: evaluation qubits of canonical QAE (default 6)")
+    p.add_argument("--schedule-length", type=int, default=6,
+                   help="MLAE: circuits Q^k A in its schedule k = 0, 1, 2, 4, ..., 2^(K-2) (default 6)")
     p.add_argument("--shots", type=int, default=None,
                    help="shots (canonical: sampled run; iqae: per round, default 100; mlae: per circuit, "
                         "default 100; mc/qmc: samples, default 1000; quadrature: points per dimension)")
     p.add_argument("--epsilon", type=float, default=1e-3, help="target half-width for iqae (default 1e-3)")
-    p.add_argument("--alpha", type=float, default=0.05, help="1 - confidence for iqae / mlae (default 0.05)")
+    p.add_argument("--ci-alpha", type=float, default=0.05,
+                   help="iqae / mlae: the interval holds with probability 1 - ci_alpha (qiskit-algorithms' "
+                        "alpha; default 0.05)")
     p.add_argument("--refine", choices=("grid", "mle"), default="grid", help="canonical read-out")
-    p.add_argument("--source", choices=("circuit", "analytic"), default="circuit",
-                   help="simulate the circuits (default) or draw from the closed-form statistics")
+    p.add_argument("--engine", choices=sorted(ENGINES), default="circuit",
+                   help="execution engine of the quantum methods: 'circuit' simulates the circuits "
+                        "(default), 'analytic' draws from their closed-form statistics")
     p.add_argument("--seed", type=int, default=0, help="seed of the sampled estimates (default 0)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
@@ -40,12 +47,14 @@ def add_parser(subparsers):
 def _estimator(args):
     m = args.method
     if m == "canonical":
-        return CanonicalQAE(args.eval_qubits, shots=args.shots, refine=args.refine, source=args.source)
+        return CanonicalQAE(args.eval_qubits, shots=args.shots, refine=args.refine,
+                            engine=make_engine(args.engine))
     if m == "iqae":
-        return IterativeQAE(args.epsilon, alpha=args.alpha, shots=args.shots or 100, source=args.source)
+        return IterativeQAE(args.epsilon, alpha=args.ci_alpha, shots=args.shots or 100,
+                            engine=make_engine(args.engine))
     if m == "mlae":
-        return MaximumLikelihoodQAE(args.eval_qubits, shots=args.shots or 100, alpha=args.alpha,
-                                    source=args.source)
+        return MaximumLikelihoodQAE(args.schedule_length, shots=args.shots or 100, alpha=args.ci_alpha,
+                                    engine=make_engine(args.engine))
     if m == "mc":
         return MonteCarlo(args.shots or 1000)
     if m == "qmc":

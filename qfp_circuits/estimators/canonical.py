@@ -8,11 +8,12 @@ import numpy as np
 
 from qfp_circuits.circuits.execution import AmplitudeCircuits
 from qfp_circuits.circuits.qpe import check_eval_qubits
-from qfp_circuits.estimators.engines import StatisticsSource
+from qfp_circuits.estimators.engines import Engine, check_engine
 from qfp_circuits.estimators.results import AmplitudeResult, Cost
 from qfp_circuits.physics.problem import FPProblem
 from qfp_circuits.rng import _require_seed, as_generator
-from qfp_circuits.theory import bhmt_error_bound, grid_estimate, mle_canonical, qae_outcome_distribution
+from qfp_circuits.theory import bhmt_error_bound, grid_estimate, mle_canonical
+from statevector import QuantumCircuit
 
 __all__ = ["CanonicalQAE"]
 
@@ -32,42 +33,33 @@ class CanonicalQAE:
     (``refine="grid"``) or the maximum-likelihood refinement over the closed-form likelihood
     (``refine="mle"``); with ``shots=None`` it uses the most likely outcome of the exact distribution
     (one circuit run is charged, and the refinement uses that one outcome only).
-    ``source="analytic"`` draws the same statistics from the closed-form distribution (no circuit is
-    simulated; the queries charged are those the circuit would use: 1 + 2 (2^m - 1) A's per shot).
+    ``engine`` runs the circuit (default a new :class:`~qfp_circuits.estimators.engines.CircuitEngine`);
+    an :class:`~qfp_circuits.estimators.engines.AnalyticEngine` draws the same statistics from the
+    closed-form distribution (the queries charged are those the circuit uses: 1 + 2 (2^m - 1) A's per shot).
 
     The confidence interval is the BHMT interval a_est +- (2 pi sqrt(a(1-a))/M + pi^2/M^2), which holds
     with probability >= 8/pi^2 per shot (thm:complexity Part 2).
     """
 
-    def __init__(self, m: int, shots: int | None = None, refine: str = "grid", source: str = "circuit"):
+    def __init__(self, m: int, shots: int | None = None, refine: str = "grid", engine: Engine | None = None):
         self.m = check_eval_qubits(m)
         self.shots = _check_shots(shots)
         if refine not in ("grid", "mle"):
             raise ValueError(f"refine must be 'grid' or 'mle', got {refine!r}")
-        self.refine, self.source = refine, source
-        self._stats = StatisticsSource(source)
+        self.refine = refine
+        self.engine = check_engine(engine)
 
     @property
     def name(self) -> str:
         return f"canonical(m={self.m})"
 
-    def circuits(self, problem: FPProblem) -> AmplitudeCircuits:
-        return self._stats.circuits(problem)
-
-    def share_circuits(self, circuits: AmplitudeCircuits) -> None:
-        """Simulate on ``circuits`` (an AmplitudeCircuits shared with other estimators)."""
-        self._stats.share(circuits)
-
-    def construct_circuit(self, problem: FPProblem):
-        return self.circuits(problem).qpe_circuit(self.m)
+    def construct_circuit(self, problem: FPProblem) -> QuantumCircuit:
+        """The canonical-QAE circuit this estimator runs on ``problem``'s A and Q."""
+        return AmplitudeCircuits(problem).qpe_circuit(self.m)
 
     def distribution(self, problem: FPProblem) -> tuple[np.ndarray, int, int]:
         """(P(y) for y = 0..M-1, oracle queries per run, Grover applications per run)."""
-        M = 2 ** self.m
-        if self.source == "analytic":
-            return qae_outcome_distribution(problem.amplitude, self.m), 1 + 2 * (M - 1), M - 1
-        run = self.circuits(problem).qpe_run(self.m)
-        return run.probabilities, run.oracle_queries, run.grover_applications
+        return self.engine.qpe_distribution(problem, self.m)
 
     def estimate(self, problem: FPProblem, seed=None) -> AmplitudeResult:
         return self.estimate_from_distribution(problem, *self.distribution(problem), seed=seed)
@@ -100,6 +92,6 @@ class CanonicalQAE:
                       shots=0 if self.shots is None else self.shots, potential_evaluations=0),
             Z_estimate=problem.Z_from_amplitude(a_hat),
             details={"m": self.m, "y": y_best, "grid_estimate": a_grid, "mle_estimate": a_mle,
-                     "source": self.source, "exact_distribution": self.shots is None,
+                     "engine": self.engine.name, "exact_distribution": self.shots is None,
                      "confidence_level": 8 / math.pi ** 2},
         )

@@ -12,7 +12,7 @@ import math
 
 from scipy.stats import beta as beta_dist
 
-from qfp_circuits.estimators.engines import StatisticsSource
+from qfp_circuits.estimators.engines import Engine, check_engine
 from qfp_circuits.estimators.results import AmplitudeResult, Cost
 from qfp_circuits.physics.problem import FPProblem
 from qfp_circuits.rng import _require_seed, as_generator
@@ -48,7 +48,7 @@ class IterativeQAE:
     """
 
     def __init__(self, epsilon: float, alpha: float = 0.05, shots: int = 100, confint: str = "beta",
-                 min_ratio: float = 2.0, source: str = "circuit"):
+                 min_ratio: float = 2.0, engine: Engine | None = None):
         if not isinstance(epsilon, (int, float)) or not 0 < epsilon < 0.5:
             raise ValueError(f"the target epsilon must be in (0, 0.5), but is {epsilon!r}")
         if not 0 < alpha < 1:
@@ -60,19 +60,12 @@ class IterativeQAE:
         if min_ratio <= 1:
             raise ValueError(f"min_ratio must be > 1, but is {min_ratio!r}")
         self.epsilon, self.alpha, self.shots = float(epsilon), float(alpha), shots
-        self.confint, self.min_ratio, self.source = confint, min_ratio, source
-        self._stats = StatisticsSource(source)
+        self.confint, self.min_ratio = confint, min_ratio
+        self.engine = check_engine(engine)
 
     @property
     def name(self) -> str:
         return f"iqae(eps={self.epsilon:g})"
-
-    def share_circuits(self, circuits) -> None:
-        """Simulate on ``circuits`` (an AmplitudeCircuits shared with other estimators)."""
-        self._stats.share(circuits)
-
-    def _good_probability(self, problem: FPProblem, k: int) -> tuple[float, int, int]:
-        return self._stats.good_probability(problem, k)
 
     def _interval(self, ones: int, shots: int, max_rounds: int) -> tuple[float, float]:
         if self.confint == "chernoff":
@@ -100,7 +93,7 @@ class IterativeQAE:
             shots = self.shots
             if big_k > math.ceil(l_max / eps):  # no-overshooting condition
                 shots = max(1, math.ceil(self.shots * l_max / (eps * big_k * 10)))
-            prob, qa, qq = self._good_probability(problem, k)
+            prob, qa, qq = self.engine.good_probability(problem, k)
             ones = int(rng.binomial(shots, min(max(prob, 0.0), 1.0)))
             n_a, n_q, total_shots = n_a + shots * qa, n_q + shots * qq, total_shots + shots
             history.append((k, shots, ones))
@@ -138,5 +131,5 @@ class IterativeQAE:
             Z_estimate=problem.Z_from_amplitude(a_hat),
             details={"epsilon": eps, "alpha": self.alpha, "rounds": len(history),
                      "powers": tuple(h[0] for h in history), "shots_per_round": tuple(h[1] for h in history),
-                     "source": self.source, "confidence_level": 1 - self.alpha},
+                     "engine": self.engine.name, "confidence_level": 1 - self.alpha},
         )

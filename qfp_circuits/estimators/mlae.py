@@ -15,7 +15,7 @@ import numpy as np
 from scipy.optimize import minimize_scalar
 from scipy.stats import chi2, norm
 
-from qfp_circuits.estimators.engines import StatisticsSource
+from qfp_circuits.estimators.engines import Engine, check_engine
 from qfp_circuits.estimators.results import AmplitudeResult, Cost
 from qfp_circuits.physics.problem import FPProblem
 from qfp_circuits.rng import _require_seed, as_generator
@@ -38,7 +38,7 @@ class MaximumLikelihoodQAE:
     incremental sequence) and ``shots`` per circuit; ``schedule`` overrides the powers."""
 
     def __init__(self, m: int, shots: int = 100, schedule=None, alpha: float = 0.05,
-                 interval: str = "fisher", source: str = "circuit"):
+                 interval: str = "fisher", engine: Engine | None = None):
         if isinstance(m, bool) or not isinstance(m, int) or not 1 <= m <= 24:
             raise ValueError(f"m must be an integer in 1..24, got {m!r}")
         if isinstance(shots, bool) or not isinstance(shots, int) or shots < 1:
@@ -51,19 +51,12 @@ class MaximumLikelihoodQAE:
         if not powers or any(isinstance(k, bool) or not isinstance(k, int) or k < 0 for k in powers):
             raise ValueError(f"schedule must be a non-empty list of integers >= 0, got {schedule!r}")
         self.m, self.shots, self.powers = m, shots, tuple(powers)
-        self.alpha, self.interval, self.source = alpha, interval, source
-        self._stats = StatisticsSource(source)
+        self.alpha, self.interval = alpha, interval
+        self.engine = check_engine(engine)
 
     @property
     def name(self) -> str:
         return f"mlae(m={self.m})"
-
-    def share_circuits(self, circuits) -> None:
-        """Simulate on ``circuits`` (an AmplitudeCircuits shared with other estimators)."""
-        self._stats.share(circuits)
-
-    def _good_probability(self, problem: FPProblem, k: int) -> tuple[float, int, int]:
-        return self._stats.good_probability(problem, k)
 
     def theta_mle(self, ones) -> float:
         """Global maximiser over [0, pi/2]: a grid finer than the fastest oscillation, then bounded
@@ -82,7 +75,7 @@ class MaximumLikelihoodQAE:
         rng = as_generator(_require_seed(seed))
         ones, n_a, n_q = [], 0, 0
         for k in self.powers:
-            prob, qa, qq = self._good_probability(problem, k)
+            prob, qa, qq = self.engine.good_probability(problem, k)
             ones.append(int(rng.binomial(self.shots, min(max(prob, 0.0), 1.0))))
             n_a, n_q = n_a + self.shots * qa, n_q + self.shots * qq
         theta = self.theta_mle(ones)
@@ -101,7 +94,7 @@ class MaximumLikelihoodQAE:
                       potential_evaluations=0),
             Z_estimate=problem.Z_from_amplitude(a_hat),
             details={"powers": self.powers, "ones": tuple(ones), "shots_per_circuit": self.shots,
-                     "theta": theta, "interval": self.interval, "source": self.source,
+                     "theta": theta, "interval": self.interval, "engine": self.engine.name,
                      "confidence_level": 1 - self.alpha},
         )
 

@@ -21,11 +21,11 @@ method gets the same oracle knowledge, so the comparison is of scaling, not of t
 * ``quadrature``: the smallest number of nodes in ``2..N1`` whose error is ``<= eps``
   (deterministic, so one trial per ``eps``).
 
-Quantum methods run their circuits on our simulator (``source="circuit"``), sharing one
-:class:`~qfp_circuits.circuits.execution.AmplitudeCircuits` per problem, so every distinct circuit is
+Quantum methods run their circuits on our simulator (``engine="circuit"``), sharing one
+:class:`~qfp_circuits.estimators.engines.CircuitEngine` per problem, so every distinct circuit is
 simulated once and its exact outcome distribution re-sampled per trial.  Canonical QAE with
-``m > max_circuit_m`` falls back to the closed-form distribution (``source="analytic"``), and the row
-says so in its ``source`` column.
+``m > max_circuit_m`` falls back to the closed-form distribution (the ``analytic`` engine), and the row
+names the engine in its ``source`` column (the column keeps its name, so earlier trial files resume).
 
 Slopes: per (problem, method), ordinary least squares of ``log(median |error|)`` on
 ``log(mean N_A)`` over the eps points, with a 95 % Student-t interval on the slope; points whose
@@ -47,9 +47,9 @@ import numpy as np
 from scipy import stats
 
 from qfp_circuits import paper
-from qfp_circuits.circuits.execution import AmplitudeCircuits
 from qfp_circuits.estimators import CanonicalQAE, IterativeQAE, MaximumLikelihoodQAE
 from qfp_circuits.estimators.classical import MonteCarlo, Quadrature, QuasiMonteCarlo
+from qfp_circuits.estimators.engines import ENGINES, AnalyticEngine, make_engine
 from qfp_circuits.physics.problem import FPProblem
 from qfp_circuits.theory import bhmt_error_bound
 
@@ -107,8 +107,9 @@ class StudyConfig:
     """Subset of PROBLEMS."""
     num_index_qubits: int = paper.NUM_INDEX_QUBITS
     """n: index qubits (the paper's value)."""
-    source: str = "circuit"
-    """Where quantum methods get their outcome statistics: 'circuit' (simulated) or 'analytic'."""
+    engine: str = "circuit"
+    """The execution engine of the quantum methods (qfp_circuits.estimators.engines.ENGINES):
+    'circuit' (simulated) or 'analytic' (closed forms)."""
     max_circuit_m: int = 13
     """Canonical QAE with more evaluation qubits uses the closed-form distribution."""
 
@@ -129,8 +130,8 @@ class StudyConfig:
             if bad or not getattr(self, name):
                 raise ValueError(
                     f"{name} must be a non-empty subset of {allowed}, got {getattr(self, name)!r}")
-        if self.source not in ("circuit", "analytic"):
-            raise ValueError(f"source must be 'circuit' or 'analytic', got {self.source!r}")
+        if self.engine not in ENGINES:
+            raise ValueError(f"engine must be one of {sorted(ENGINES)}, got {self.engine!r}")
 
 
 def make_problem(name: str, num_index_qubits: int = 7) -> FPProblem:
@@ -172,41 +173,35 @@ def quadrature_points(problem: FPProblem, eps: float) -> int:
 
 
 class _Plan:
-    """Estimators for one problem, built once per (method, eps) and sharing one AmplitudeCircuits."""
+    """Estimators for one problem, built once per (method, eps) and sharing one engine: each distinct
+    circuit (Q^k A, or QPE with m qubits) is simulated once per problem, not once per (method, eps)."""
 
     def __init__(self, problem: FPProblem, config: StudyConfig):
         self.problem, self.config = problem, config
-        self.circuits = AmplitudeCircuits(problem) if config.source == "circuit" else None
+        self.engine = make_engine(config.engine)
         self._cache: dict = {}
 
     def get(self, method: str, eps: float):
-        """(estimator, size parameter, source, deterministic)."""
+        """(estimator, size parameter, engine name, deterministic)."""
         key = (method, eps)
         if key not in self._cache:
             self._cache[key] = self._build(method, eps)
         return self._cache[key]
-
-    def _share(self, est):
-        # One shared AmplitudeCircuits: each distinct circuit (Q^k A, or QPE with m qubits) is
-        # simulated once per problem instead of once per (method, eps).
-        if self.circuits is not None and est.source == "circuit":
-            est.share_circuits(self.circuits)
-        return est
 
     def _build(self, method: str, eps: float):
         p, cfg, a = self.problem, self.config, self.problem.amplitude
         if method in ("canonical", "canonical_mle"):
             shots = 1 if method == "canonical" else CANONICAL_MLE_SHOTS
             m = canonical_eval_qubits(a, eps, shots)
-            source = cfg.source if m <= cfg.max_circuit_m else "analytic"
+            engine = self.engine if m <= cfg.max_circuit_m else AnalyticEngine()
             refine = "grid" if method == "canonical" else "mle"
-            return self._share(CanonicalQAE(m, shots=shots, refine=refine, source=source)), m, source, False
+            return CanonicalQAE(m, shots=shots, refine=refine, engine=engine), m, engine.name, False
         if method == "iqae":
-            return self._share(IterativeQAE(eps, alpha=0.05, source=cfg.source)), 0, cfg.source, False
+            return IterativeQAE(eps, alpha=0.05, engine=self.engine), 0, self.engine.name, False
         if method == "mlae":
             m = mlae_eval_qubits(a, eps)
-            est = MaximumLikelihoodQAE(m, shots=MLAE_SHOTS, source=cfg.source)
-            return self._share(est), m, cfg.source, False
+            est = MaximumLikelihoodQAE(m, shots=MLAE_SHOTS, engine=self.engine)
+            return est, m, self.engine.name, False
         if method == "monte_carlo":
             k = mc_samples(p, eps)
             return MonteCarlo(k), k, "classical", False

@@ -113,7 +113,7 @@ def test_cli_json(tmp_path, capsys):
 @pytest.mark.slow
 def test_fitted_slopes_mc_half_iqae_one(tmp_path):
     config = StudyConfig(eps=tuple(np.logspace(-1.5, -3.5, 6)), trials=20, methods=("monte_carlo", "iqae"),
-                         problems=("paper",), source="analytic")
+                         problems=("paper",), engine="analytic")
     summary = summarize(run_study(config, tmp_path, progress=False))
     assert summary["methods"]["paper/monte_carlo"]["slope"] == pytest.approx(-0.5, abs=0.12)
     assert summary["methods"]["paper/iqae"]["slope"] == pytest.approx(-1.0, abs=0.25)

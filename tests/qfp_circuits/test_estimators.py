@@ -12,6 +12,7 @@ import pytest
 from scipy.stats import norm
 
 from qfp_circuits.estimators import CanonicalQAE, IterativeQAE, MaximumLikelihoodQAE
+from qfp_circuits.estimators.engines import AnalyticEngine, CircuitEngine
 from qfp_circuits.physics.problem import FPProblem
 from qfp_circuits.theory import bhmt_error_bound, grid_estimate, qae_outcome_distribution
 
@@ -44,8 +45,8 @@ def test_canonical_circuit_distribution_matches_closed_form(n, which):
 
 @pytest.mark.parametrize("m", [2, 4, 6])
 def test_analytic_source_equals_circuit_source(small, m):
-    circuit = CanonicalQAE(m, source="circuit").distribution(small)
-    analytic = CanonicalQAE(m, source="analytic").distribution(small)
+    circuit = CanonicalQAE(m, engine=CircuitEngine()).distribution(small)
+    analytic = CanonicalQAE(m, engine=AnalyticEngine()).distribution(small)
     np.testing.assert_allclose(circuit[0], analytic[0], atol=1e-10, rtol=0)
     assert circuit[1:] == analytic[1:]
 
@@ -145,7 +146,7 @@ def test_iqae_coverage_width_and_queries(small, confint):
 
 def test_iqae_reproducible_and_circuit_equals_analytic(small):
     circuit = IterativeQAE(0.005)
-    analytic = IterativeQAE(0.005, source="analytic")
+    analytic = IterativeQAE(0.005, engine=AnalyticEngine())
     for s in range(5):
         r1, r2 = circuit.estimate(small, seed=s), analytic.estimate(small, seed=s)
         assert r1.estimate == circuit.estimate(small, seed=s).estimate
@@ -174,7 +175,7 @@ def test_mlae_within_few_fisher_sigma_and_queries(small):
 @pytest.mark.parametrize("interval", ["fisher", "likelihood_ratio"])
 def test_mlae_ci_coverage(interval):
     problem = _problem(1, 4)
-    est = MaximumLikelihoodQAE(4, shots=100, interval=interval, source="analytic")
+    est = MaximumLikelihoodQAE(4, shots=100, interval=interval, engine=AnalyticEngine())
     seeds = 300
     hits = sum(lo <= problem.amplitude <= hi
                for lo, hi in (est.estimate(problem, seed=s).confidence_interval for s in range(seeds)))
@@ -189,7 +190,7 @@ def test_mlae_ci_coverage(interval):
 
 def test_mlae_circuit_equals_analytic(small):
     c = MaximumLikelihoodQAE(4, shots=50)
-    a = MaximumLikelihoodQAE(4, shots=50, source="analytic")
+    a = MaximumLikelihoodQAE(4, shots=50, engine=AnalyticEngine())
     for s in range(3):
         expected = a.estimate(small, seed=s).estimate
         assert c.estimate(small, seed=s).estimate == pytest.approx(expected, abs=1e-9)
