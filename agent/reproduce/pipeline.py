@@ -375,7 +375,7 @@ def stage_complexity(out: Path, scale: Scale, progress: bool = True) -> None:
         "eps": list(config.eps),
         "trials": config.trials,
         "seed": config.seed,
-        "source": config.source,
+        "source": config.engine,
         "max_circuit_m": config.max_circuit_m,
         "num_index_qubits": config.num_index_qubits,
     }
