@@ -24,6 +24,7 @@ import numpy as np
 from scipy import stats
 
 from qfp_circuits import paper
+from qfp_circuits.rng import as_generator
 
 Rng = np.random.Generator | int
 
@@ -145,7 +146,7 @@ def squashed_gaussian_entropy(mu, log_std, rng: Rng, n_samples: int = 4096) -> f
     if mu.ndim == 0 or not (np.all(np.isfinite(mu)) and np.all(np.isfinite(log_std))):
         raise ValueError(f"mu and log_std must be finite with shape (..., m), but are {mu!r}, {log_std!r}")
     sigma = np.exp(log_std)
-    u = mu + sigma * np.random.default_rng(rng).standard_normal((int(n_samples), *mu.shape))
+    u = mu + sigma * as_generator(rng).standard_normal((int(n_samples), *mu.shape))
     correction = np.mean(np.sum(_log1m_tanh_sq(u), axis=-1), axis=0)
     h = gaussian_entropy(sigma) + correction
     return float(h) if np.ndim(h) == 0 else h
@@ -251,7 +252,7 @@ def stratified_bootstrap_ci(
         raise ValueError(
             f"need reps >= 1 and 0 < confidence < 1, but reps={reps!r}, confidence={confidence!r}"
         )
-    gen = np.random.default_rng(rng)
+    gen = as_generator(rng)
     point = float(statistic(np.concatenate(groups)))
     idx = [gen.integers(0, g.size, size=(int(reps), g.size)) for g in groups]
     boot = np.array(

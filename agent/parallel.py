@@ -33,7 +33,8 @@ from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wai
 from pathlib import Path
 from typing import Any
 
-from agent.training import SeedTask, _atomic_write, staging_dir, train_seed
+from agent.training import SeedTask, staging_dir, train_seed
+from qfp_circuits.files import atomic_write_text
 
 __all__ = ["POLL_SECONDS", "import_ray", "run_in_processes", "run_on_ray"]
 
@@ -153,8 +154,9 @@ def run_on_ray(tasks: list[SeedTask], out, address: str, bar, on_seed_end: OnSee
                 folder = staging_dir(out, task.seed)
                 folder.mkdir(parents=True, exist_ok=True)
                 for name, text in got["files"].items():
-                    _atomic_write(folder / name, text)
-                _atomic_write(out / "checkpoints" / f"seed_{task.seed}.json", json.dumps(got["checkpoint"]))
+                    atomic_write_text(folder / name, text)
+                ck_path = out / "checkpoints" / f"seed_{task.seed}.json"
+                atomic_write_text(ck_path, json.dumps(got["checkpoint"]))
                 bar.update(got["result"]["episodes_done"] - _done_at_start(task))
                 on_seed_end(task.seed, got["result"])
     finally:

@@ -71,6 +71,7 @@ from agent.metrics import ROW_KEYS, aggregate_seeds, table1_metrics
 from agent.quantfpflow import EXTRA_KEYS, QuantFPFlow, TrainingStopped
 from qfp_circuits import paper
 from qfp_circuits.backends import make_backend
+from qfp_circuits.files import atomic_write_text
 
 __all__ = ["AGENTS", "CSV_COLUMNS", "VISITATION", "VISITATION_COLUMNS", "make_agent", "make_env",
            "read_episodes", "read_visitation", "train", "train_seed", "visitation_counts"]
@@ -142,15 +143,6 @@ def _diff_keys(a: Any, b: Any, prefix: str = "") -> list[str]:
             out += [key] if (k not in a or k not in b) else _diff_keys(a[k], b[k], key)
         return out
     return [] if a == b else [prefix]
-
-
-def _atomic_write(path: Path, text: str) -> None:
-    tmp = path.with_name(path.name + ".tmp")
-    with open(tmp, "w") as f:
-        f.write(text)
-        f.flush()
-        os.fsync(f.fileno())
-    os.replace(tmp, path)
 
 
 def _format(value) -> str:
@@ -269,7 +261,7 @@ def merge_rows(out, seeds: list[int], done: dict[int, int], staged_seeds: list[i
         rows = _read_csv(out / name)
         for folder in staged:
             rows += _read_csv(folder / name)
-        _atomic_write(out / name, _csv_text(_ordered(rows, seeds, done), columns))
+        atomic_write_text(out / name, _csv_text(_ordered(rows, seeds, done), columns))
     for folder in staged:  # only once both files hold their rows
         shutil.rmtree(folder)
     if (out / STAGING).exists() and not any((out / STAGING).iterdir()):
@@ -278,7 +270,7 @@ def merge_rows(out, seeds: list[int], done: dict[int, int], staged_seeds: list[i
 
 def _start_csv(path: Path, columns) -> None:
     if not path.exists():
-        _atomic_write(path, _csv_text([], columns))
+        atomic_write_text(path, _csv_text([], columns))
 
 
 def _summary(rows: list[dict[str, str]], seeds: list[int], status: dict[int, dict]) -> dict[str, Any]:
@@ -368,7 +360,7 @@ def train(agent_name: str, config: QuantFPFlowConfig, seeds, episodes: int | Non
             diff = []  # the same run extended by more seeds: the finished ones are kept
         if diff:
             raise ValueError(f"cannot resume {out}: its config.json differs from this run in {diff}")
-    _atomic_write(cfg_path, json.dumps({**run, "versions": _versions()}, indent=2))
+    atomic_write_text(cfg_path, json.dumps({**run, "versions": _versions()}, indent=2))
 
     # ---- reconcile what is on disk (including a killed parallel run's staging rows) with the checkpoints
     status: dict[int, dict] = {}
@@ -427,7 +419,7 @@ def train(agent_name: str, config: QuantFPFlowConfig, seeds, episodes: int | Non
     finally:
         bar.close()
     summary = _summary(read_episodes(csv_path), seeds, status)
-    _atomic_write(out / "summary.json", json.dumps(summary, indent=2))
+    atomic_write_text(out / "summary.json", json.dumps(summary, indent=2))
     return summary
 
 
@@ -490,7 +482,7 @@ def train_seed(task: SeedTask, rows_dir, ck_path=None, backend=None, bar=None) -
             last["episodes_done"] = metrics.episode + 1
             last["agent_state"] = agent.state_dict() if resumable else None
             fin = last["episodes_done"] >= config.episodes
-            _atomic_write(ck_path, json.dumps({"status": "finished" if fin else "running", **last}))
+            atomic_write_text(ck_path, json.dumps({"status": "finished" if fin else "running", **last}))
             if bar is not None:
                 bar.update(1)
                 bar.set_postfix(seed=seed, ret=f"{metrics.ret:.1f}", glob=f"{metrics.global_rate:.2f}")
@@ -500,7 +492,7 @@ def train_seed(task: SeedTask, rows_dir, ck_path=None, backend=None, bar=None) -
             agent.learn(config.episodes - done, callback=on_episode)
         except TrainingStopped as exc:
             msg = str(exc)
-            _atomic_write(ck_path, json.dumps({"status": "stopped", "message": msg, **last}))
+            atomic_write_text(ck_path, json.dumps({"status": "stopped", "message": msg, **last}))
             return {"status": "stopped", "episodes_done": last["episodes_done"], "message": msg}
         finally:
             env.close()

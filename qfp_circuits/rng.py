@@ -1,4 +1,7 @@
-"""Random-number plumbing: every stochastic function takes a ``Generator`` or an int seed."""
+"""Random-number plumbing: every stochastic function takes a ``Generator`` or an int seed.
+
+:func:`as_generator` is the one coercion qfp_circuits and agent use, with one rule for None: refused.
+"""
 
 from __future__ import annotations
 
@@ -17,13 +20,10 @@ def as_generator(seed_or_rng: np.random.Generator | int) -> np.random.Generator:
     """
     if isinstance(seed_or_rng, np.random.Generator):
         return seed_or_rng
+    if seed_or_rng is None:
+        raise ValueError("a seed is needed (an int >= 0 or a numpy.random.Generator), got None: "
+                         "pass an explicit seed to make the run reproducible")
     if isinstance(seed_or_rng, numbers.Integral) and not isinstance(seed_or_rng, bool) and seed_or_rng >= 0:
         return np.random.default_rng(int(seed_or_rng))
     raise ValueError(f"expected a numpy.random.Generator or an int seed >= 0, got {seed_or_rng!r}")
 
-
-def _require_seed(seed):
-    """Sampled estimates are reproducible by construction: refuse a missing seed."""
-    if seed is None:
-        raise ValueError("a sampled estimate needs seed= (an int or a numpy.random.Generator); got None")
-    return seed

@@ -13,6 +13,7 @@ import argparse
 import json
 from pathlib import Path
 
+from qfp_circuits.files import write_json
 from qfp_circuits.studies.complexity import QUICK_EPS, QUICK_TRIALS
 
 __all__ = ["add_parser", "run", "config_from_args"]
@@ -91,7 +92,7 @@ def run(args) -> int:
     summary["config"] = {"eps": list(config.eps), "trials": config.trials, "seed": config.seed,
                          "engine": config.engine, "max_circuit_m": config.max_circuit_m,
                          "num_index_qubits": config.num_index_qubits}
-    (out / "complexity_summary.json").write_text(json.dumps(summary, indent=1) + "\n")
+    write_json(out / "complexity_summary.json", summary)
     if not args.no_plot:
         plot_study(rows, summary, out / "complexity.png", config.num_index_qubits)
     if args.json:

@@ -11,7 +11,7 @@ from qfp_circuits.circuits.qpe import check_eval_qubits
 from qfp_circuits.estimators.engines import Engine, check_engine
 from qfp_circuits.estimators.results import AmplitudeResult, Cost
 from qfp_circuits.physics.problem import FPProblem
-from qfp_circuits.rng import _require_seed, as_generator
+from qfp_circuits.rng import as_generator
 from qfp_circuits.theory import bhmt_error_bound, grid_estimate, mle_canonical
 from statevector import QuantumCircuit
 
@@ -75,7 +75,7 @@ class CanonicalQAE:
             runs = 1
         else:
             p = np.clip(probs, 0.0, None)
-            counts = as_generator(_require_seed(seed)).multinomial(self.shots, p / p.sum())
+            counts = as_generator(seed).multinomial(self.shots, p / p.sum())
             y_best = int(np.argmax(counts))
             runs = self.shots
         a_grid = float(grid_estimate(y_best, self.m))

@@ -15,7 +15,7 @@ from scipy.stats import beta as beta_dist
 from qfp_circuits.estimators.engines import Engine, check_engine
 from qfp_circuits.estimators.results import AmplitudeResult, Cost
 from qfp_circuits.physics.problem import FPProblem
-from qfp_circuits.rng import _require_seed, as_generator
+from qfp_circuits.rng import as_generator
 
 __all__ = ["IterativeQAE", "find_next_k"]
 
@@ -77,7 +77,7 @@ class IterativeQAE:
         return lo, hi
 
     def estimate(self, problem: FPProblem, seed=None) -> AmplitudeResult:
-        rng = as_generator(_require_seed(seed))
+        rng = as_generator(seed)
         eps = self.epsilon
         max_rounds = int(math.log(self.min_ratio * math.pi / 8 / eps) / math.log(self.min_ratio)) + 1
         # L_max: the largest a-interval half-width a round's shots can certify (Algorithm 1)

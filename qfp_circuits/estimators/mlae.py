@@ -18,7 +18,7 @@ from scipy.stats import chi2, norm
 from qfp_circuits.estimators.engines import Engine, check_engine
 from qfp_circuits.estimators.results import AmplitudeResult, Cost
 from qfp_circuits.physics.problem import FPProblem
-from qfp_circuits.rng import _require_seed, as_generator
+from qfp_circuits.rng import as_generator
 
 __all__ = ["MaximumLikelihoodQAE", "log_likelihood"]
 
@@ -72,7 +72,7 @@ class MaximumLikelihoodQAE:
         return float(res.x) if -res.fun >= ll[i] else float(grid[i])
 
     def estimate(self, problem: FPProblem, seed=None) -> AmplitudeResult:
-        rng = as_generator(_require_seed(seed))
+        rng = as_generator(seed)
         ones, n_a, n_q = [], 0, 0
         for k in self.powers:
             prob, qa, qq = self.engine.good_probability(problem, k)

@@ -50,6 +50,7 @@ from qfp_circuits import paper
 from qfp_circuits.estimators import CanonicalQAE, IterativeQAE, MaximumLikelihoodQAE
 from qfp_circuits.estimators.classical import MonteCarlo, Quadrature, QuasiMonteCarlo
 from qfp_circuits.estimators.engines import ENGINES, AnalyticEngine, make_engine
+from qfp_circuits.files import atomic_write_text
 from qfp_circuits.physics.problem import FPProblem
 from qfp_circuits.theory import bhmt_error_bound
 
@@ -275,9 +276,7 @@ class _RowWriter:
         out.mkdir(parents=True, exist_ok=True)
         self.csv_path, self.json_path = out / "complexity_trials.csv", out / "complexity_trials.json"
         for path, text in ((self.csv_path, self._csv_text(rows)), (self.json_path, self._json_text(rows))):
-            tmp = path.with_suffix(path.suffix + ".tmp")
-            tmp.write_text(text)
-            os.replace(tmp, path)
+            atomic_write_text(path, text)
         self.n = len(rows)
 
     @staticmethod
