@@ -103,7 +103,7 @@ def _mean_std(stack: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 def fig_landscape(path) -> dict:
     """Eq. (reward) along x_1 (other dims 0) with both optima and the barrier marked."""
-    from agent.env import GLOBAL_CENTER, LOCAL_CENTER, reward
+    from agent.common.env import GLOBAL_CENTER, LOCAL_CENTER, reward
 
     x = np.linspace(-3, 3, 1201)
     r = reward(np.column_stack([x, np.zeros((x.size, 3))]))

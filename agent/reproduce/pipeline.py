@@ -138,7 +138,7 @@ class TrainRun:
     """Rough seconds per episode on the 2-core box (orders the process pool)."""
 
     def config(self):
-        from agent.config import QuantFPFlowConfig
+        from agent.quantfpflow.config import QuantFPFlowConfig
 
         return dataclasses.replace(QuantFPFlowConfig(), start=self.start, **dict(self.overrides))
 

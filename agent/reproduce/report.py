@@ -41,7 +41,7 @@ def _section(doc: str, start: str, stop: str | None = None) -> str:
 
 def _config_field_docs() -> list[str]:
     """The docstrings of QuantFPFlowConfig's own fields (after action_dim): our readings."""
-    from agent import config
+    from agent.quantfpflow import config
 
     tree = ast.parse(inspect.getsource(config))
     cls = next(n for n in tree.body if isinstance(n, ast.ClassDef) and n.name == "QuantFPFlowConfig")
@@ -58,7 +58,9 @@ def _config_field_docs() -> list[str]:
 
 def ambiguity_readings() -> dict[str, str]:
     """Where the paper is ambiguous, the reading the code takes (from the modules' own docstrings)."""
-    from agent import config, env, quantfpflow
+    from agent.common import env
+    from agent.quantfpflow import agent as quantfpflow
+    from agent.quantfpflow import config
     from qfp_circuits.physics import problem
 
     fields = "\n".join(f"- {line}" for line in _config_field_docs())

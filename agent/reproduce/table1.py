@@ -7,7 +7,7 @@ mean +- std of the environment return over the final 80 episodes (pooled over se
 final 80 episode returns), peak (mean over seeds of each seed's best episode: a maximum pooled over
 seeds would grow with the number of seeds), global-optimum rate over the final 80 episodes, and
 sample efficiency (mean per-step reward over training; the paper does not define it, see
-agent.metrics.table1_metrics). The last column is the interquartile mean of the per-seed final means
+agent.common.metrics.table1_metrics). The last column is the interquartile mean of the per-seed final means
 with a stratified-bootstrap 95 % interval (Agarwal et al. 2021).
 """
 
@@ -18,8 +18,8 @@ from pathlib import Path
 
 import numpy as np
 
-from agent.config import QuantFPFlowConfig
-from agent.metrics import aggregate_seeds, table1_metrics
+from agent.common.metrics import aggregate_seeds, table1_metrics
+from agent.quantfpflow.config import QuantFPFlowConfig
 from agent.training import read_episodes, train
 
 __all__ = ["PAPER_TABLE1", "AGENTS", "run_table1", "table1_rows", "table1_markdown"]
