@@ -4,10 +4,10 @@ agent (Algorithm 2) with its config, the SB3/random baselines and one training l
 Importing the package registers ``qfpflow/MultimodalReward-v0`` (horizon 200) with gymnasium.
 """
 
-from agent.baselines import RandomAgent, SB3Agent
-from agent.config import QuantFPFlowConfig
-from agent.env import ENV_ID, HORIZON, MultimodalRewardEnv, action_matrix, register_env, reward
-from agent.metrics import (
+from agent.baselines.random import RandomAgent
+from agent.baselines.sb3 import SB3Agent
+from agent.common.env import ENV_ID, HORIZON, MultimodalRewardEnv, action_matrix, register_env, reward
+from agent.common.metrics import (
     EpisodeMetrics,
     aggregate_seeds,
     gaussian_entropy,
@@ -18,7 +18,9 @@ from agent.metrics import (
     table1_metrics,
     uniform_box_entropy,
 )
-from agent.quantfpflow import QuantFPFlow, TrainingStopped
+from agent.common.protocol import TrainingStopped
+from agent.quantfpflow import QuantFPFlow
+from agent.quantfpflow.config import QuantFPFlowConfig
 from agent.training import make_env, train
 
 register_env()

@@ -17,8 +17,8 @@ from __future__ import annotations
 import argparse
 import dataclasses
 
-from agent.config import BACKEND_NAMES, FP_POTENTIALS, VARIANTS, QuantFPFlowConfig
-from agent.env import START_NAMES
+from agent.common.env import START_NAMES
+from agent.quantfpflow.config import BACKEND_NAMES, FP_POTENTIALS, VARIANTS, QuantFPFlowConfig
 from agent.training import AGENTS, train
 
 __all__ = ["add_train_parser", "config_from_args", "run_train"]

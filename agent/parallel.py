@@ -33,7 +33,8 @@ from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wai
 from pathlib import Path
 from typing import Any
 
-from agent.training import SeedTask, staging_dir, train_seed
+from agent.common.rundir import staging_dir
+from agent.runner import SeedTask, train_seed
 from qfp_circuits.files import atomic_write_text
 
 __all__ = ["POLL_SECONDS", "import_ray", "run_in_processes", "run_on_ray"]

@@ -49,11 +49,8 @@ message is printed, the other seeds go on, and ``summary["stopped"]`` lists it.
 
 from __future__ import annotations
 
-import csv
 import dataclasses
-import io
 import json
-import os
 import platform
 import shutil
 import sys
@@ -61,55 +58,35 @@ from importlib import metadata
 from pathlib import Path
 from typing import Any
 
-import gymnasium as gym
 import numpy as np
 from tqdm.auto import tqdm
 
-from agent.config import QuantFPFlowConfig
-from agent.env import ENV_ID, register_env
-from agent.metrics import ROW_KEYS, aggregate_seeds, table1_metrics
-from agent.quantfpflow import EXTRA_KEYS, QuantFPFlow, TrainingStopped
+from agent.common.env import ENV_ID
+from agent.common.metrics import aggregate_seeds, table1_metrics
+from agent.common.rundir import (
+    CSV_COLUMNS,
+    STAGING,
+    VISITATION,
+    VISITATION_COLUMNS,
+    merge_rows,
+    read_csv,
+    read_episodes,
+    read_visitation,
+    visitation_counts,
+)
+from agent.quantfpflow import QuantFPFlowConfig
+from agent.runner import AGENTS, SeedTask, make_agent, make_env, train_seed
 from qfp_circuits import paper
 from qfp_circuits.backends import make_backend
 from qfp_circuits.files import atomic_write_text
 
 __all__ = ["AGENTS", "CSV_COLUMNS", "VISITATION", "VISITATION_COLUMNS", "make_agent", "make_env",
-           "read_episodes", "read_visitation", "train", "train_seed", "visitation_counts"]
+           "read_episodes", "read_visitation", "resume_mismatch", "run_record", "train", "train_seed",
+           "visitation_counts"]
 
-AGENTS = ("quantfpflow", "sac", "ddpg", "random")
-CSV_COLUMNS = (*ROW_KEYS, *EXTRA_KEYS)
 RESUMABLE = ("quantfpflow", "random")
 FINAL_EPISODES = paper.FINAL_EPISODES
 """Table 1 averages over the final 80 episodes (fewer if a seed has fewer)."""
-VISITATION = {"low": paper.DOMAIN[0], "high": paper.DOMAIN[1], "bins": 60}
-"""Bins of the per-episode x_1 visitation histogram: ``bins`` equal bins on [low, high) (= fp_domain)."""
-VISITATION_COLUMNS = ("seed", "episode", "below", *(f"b{k}" for k in range(VISITATION["bins"])), "above")
-STAGING = ".seeds"
-"""Folder of out_dir where parallel workers append their seeds' rows until the parent merges them."""
-
-
-def make_env(config: QuantFPFlowConfig) -> gym.Env:
-    """``gymnasium.make`` of MultimodalRewardEnv with the config's d, m, start and horizon (TimeLimit)."""
-    register_env()
-    return gym.make(ENV_ID, d=config.state_dim, m=config.action_dim, start=config.start,
-                    max_episode_steps=config.horizon)
-
-
-def make_agent(agent_name: str, env, config: QuantFPFlowConfig, seed: int, backend=None, **agent_kwargs):
-    """An agent by name (``AGENTS``); ``backend`` is QuantFPFlow's density backend (default: built from
-    the config); ``agent_kwargs`` go to the SB3 constructor (sac/ddpg only)."""
-    if agent_name not in AGENTS:
-        raise ValueError(f"unknown agent {agent_name!r}; choose one of {AGENTS}")
-    if agent_kwargs and agent_name not in ("sac", "ddpg"):
-        raise ValueError(f"agent_kwargs are for sac/ddpg only, but got {sorted(agent_kwargs)} "
-                         f"for {agent_name!r}")
-    if agent_name == "quantfpflow":
-        return QuantFPFlow(env, config, seed=seed, backend=backend)
-    from agent.baselines import RandomAgent, SB3Agent
-
-    if agent_name == "random":
-        return RandomAgent(env, config, seed=seed)
-    return SB3Agent(agent_name, env, config, seed=seed, **agent_kwargs)
 
 
 def _versions() -> dict[str, str]:
@@ -123,10 +100,10 @@ def _versions() -> dict[str, str]:
 
 
 def _agent_hyperparameters(agent_name: str, config: QuantFPFlowConfig, agent_kwargs: dict) -> dict[str, Any]:
-    from agent import baselines
-
     if agent_name == "quantfpflow":
         return {"backend": config.backend, "backend_knobs": config.backend_knobs(), "variant": config.variant}
+    from agent.baselines import sb3 as baselines  # its constants only; SB3 itself is imported lazily
+
     if agent_name == "sac":
         return {**baselines.SAC_KWARGS, **agent_kwargs, "sb3_defaults": "all other SAC arguments"}
     if agent_name == "ddpg":
@@ -145,132 +122,29 @@ def _diff_keys(a: Any, b: Any, prefix: str = "") -> list[str]:
     return [] if a == b else [prefix]
 
 
-def _format(value) -> str:
-    if isinstance(value, (bool, np.bool_)):
-        return str(int(value))
-    if isinstance(value, (int, np.integer)):
-        return str(int(value))
-    return repr(float(value))
+def run_record(agent_name: str, config: QuantFPFlowConfig, seeds: list[int],
+               agent_kwargs: dict | None = None) -> dict[str, Any]:
+    """What config.json records of a run (its "versions" entry aside): the keys a resume compares."""
+    return {"agent": agent_name, "seeds": list(seeds), "config": config.to_dict(),
+            "agent_hyperparameters": _agent_hyperparameters(agent_name, config, dict(agent_kwargs or {})),
+            "env": {"id": ENV_ID, "d": config.state_dim, "m": config.action_dim, "start": config.start,
+                    "max_episode_steps": config.horizon},
+            "visitation": dict(VISITATION)}
 
 
-def read_episodes(path) -> list[dict[str, str]]:
-    """episodes.csv as a list of dicts of strings (empty if the file does not exist)."""
-    return _read_csv(path)
+def resume_mismatch(old: dict[str, Any], run: dict[str, Any]) -> list[str]:
+    """The keys in which a config.json ``old`` differs from ``run_record(...)`` ``run`` ([]: resumable).
 
-
-def _read_csv(path) -> list[dict[str, str]]:
-    path = Path(path)
-    if not path.exists():
-        return []
-    with open(path, newline="") as f:
-        return list(csv.DictReader(f))
-
-
-def visitation_edges(low: float = VISITATION["low"], high: float = VISITATION["high"],
-                     bins: int = VISITATION["bins"]) -> np.ndarray:
-    """The ``bins + 1`` bin edges ``linspace(low, high, bins + 1)`` of the visitation histogram."""
-    if not (int(bins) == bins and bins >= 1 and np.isfinite(low) and np.isfinite(high) and low < high):
-        raise ValueError(f"need an int bins >= 1 and finite low < high, but bins={bins!r}, low={low!r}, "
-                         f"high={high!r}")
-    return np.linspace(float(low), float(high), int(bins) + 1)
-
-
-def visitation_counts(x1, edges: np.ndarray | None = None) -> np.ndarray:
-    """``[below, b_0, ..., b_{bins-1}, above]`` (int64, length bins + 2) of the values ``x1``: b_k counts
-    ``edges[k] <= x < edges[k + 1]``, below ``x < edges[0]``, above ``x >= edges[-1]``."""
-    edges = visitation_edges() if edges is None else np.asarray(edges, dtype=np.float64)
-    x = np.asarray(x1, dtype=np.float64).ravel()
-    if not np.all(np.isfinite(x)):
-        raise ValueError(f"x1 must be finite, but has {int(np.sum(~np.isfinite(x)))} non-finite values")
-    idx = np.searchsorted(edges, x, side="right")  # 0: below, k + 1: bin k, len(edges): above
-    return np.bincount(idx, minlength=edges.size + 1).astype(np.int64)
-
-
-def read_visitation(path) -> tuple[np.ndarray, dict[int, np.ndarray]]:
-    """(bin_edges, {seed: int64 array [episode, bins + 2]}) from visitation.csv (or its run folder).
-
-    Columns of each array are ``below, b0, ..., b{bins-1}, above``; row i is episode i. The edges come
-    from the run's config.json ``"visitation"`` entry (``VISITATION`` if there is none).
-    """
-    path = Path(path)
-    if path.is_dir():
-        path = path / "visitation.csv"
-    cfg_path = path.with_name("config.json")
-    spec = json.loads(cfg_path.read_text()).get("visitation", VISITATION) if cfg_path.exists() else VISITATION
-    edges = visitation_edges(spec["low"], spec["high"], spec["bins"])
-    with open(path, newline="") as f:
-        reader = csv.reader(f)
-        header = next(reader)
-        data = np.array([[int(v) for v in row] for row in reader], dtype=np.int64)
-    expected = ["seed", "episode", "below", *(f"b{k}" for k in range(edges.size - 1)), "above"]
-    if header != expected:
-        raise ValueError(f"{path}: header has {len(header)} columns, expected {len(expected)} "
-                         f"(seed, episode, below, b0..b{edges.size - 2}, above) for the bins in config.json")
-    out: dict[int, np.ndarray] = {}
-    data = data.reshape(-1, len(expected))
-    for seed in dict.fromkeys(data[:, 0].tolist()):
-        mine = data[data[:, 0] == seed]
-        mine = mine[np.argsort(mine[:, 1], kind="stable")]
-        if not np.array_equal(mine[:, 1], np.arange(len(mine))):
-            raise ValueError(f"{path}: seed {seed} has episodes {mine[:, 1].tolist()}, "
-                             f"not 0..{len(mine) - 1}")
-        out[int(seed)] = mine[:, 2:]
-    return edges, out
-
-
-def _csv_text(rows: list[dict[str, str]], columns=CSV_COLUMNS) -> str:
-    buf = io.StringIO()
-    w = csv.DictWriter(buf, fieldnames=columns, lineterminator="\n")
-    w.writeheader()
-    w.writerows(rows)
-    return buf.getvalue()
-
-
-def _ordered(rows: list[dict[str, str]], seeds: list[int], done: dict[int, int]) -> list[dict[str, str]]:
-    """The rows of ``seeds`` with episode < done[seed], one per (seed, episode) (the first), in the order
-    of ``seeds`` then episode. A torn row (a kill mid-write: fields missing) is dropped."""
-    rank = {s: i for i, s in enumerate(seeds)}
-    unique: dict[tuple[int, int], dict[str, str]] = {}
-    for r in rows:
-        if None in r or None in r.values():
-            continue
-        try:
-            key = (int(r["seed"]), int(r["episode"]))
-        except ValueError:
-            continue
-        if key[0] in rank and key[1] < done.get(key[0], 0):
-            unique.setdefault(key, r)
-    return [unique[k] for k in sorted(unique, key=lambda k: (rank[k[0]], k[1]))]
-
-
-def staging_dir(out, seed: int) -> Path:
-    """Where a parallel worker appends seed ``seed``'s rows: ``out/.seeds/seed_<seed>``."""
-    return Path(out) / STAGING / f"seed_{seed}"
-
-
-def merge_rows(out, seeds: list[int], done: dict[int, int], staged_seeds: list[int] | None = None) -> None:
-    """Merge the staged rows of ``staged_seeds`` (default: every folder in ``out/.seeds``) into
-    episodes.csv and visitation.csv, keeping one row per (seed, episode < done[seed]) in the file order
-    (atomic rewrites), then delete those staging folders."""
-    out = Path(out)
-    if staged_seeds is None:
-        staged = sorted((out / STAGING).glob("seed_*")) if (out / STAGING).exists() else []
-    else:
-        staged = [staging_dir(out, s) for s in staged_seeds]
-    for name, columns in (("episodes.csv", CSV_COLUMNS), ("visitation.csv", VISITATION_COLUMNS)):
-        rows = _read_csv(out / name)
-        for folder in staged:
-            rows += _read_csv(folder / name)
-        atomic_write_text(out / name, _csv_text(_ordered(rows, seeds, done), columns))
-    for folder in staged:  # only once both files hold their rows
-        shutil.rmtree(folder)
-    if (out / STAGING).exists() and not any((out / STAGING).iterdir()):
-        (out / STAGING).rmdir()
-
-
-def _start_csv(path: Path, columns) -> None:
-    if not path.exists():
-        atomic_write_text(path, _csv_text([], columns))
+    "versions" is not compared; config fields added after ``old`` was written take their defaults (new
+    fields keep the old behaviour at their default); more seeds than before is the same run extended
+    when the old seed list is a prefix of the new one."""
+    old = {k: v for k, v in old.items() if k != "versions"}
+    if isinstance(old.get("config"), dict) and set(old["config"]) < set(run["config"]):
+        old["config"] = QuantFPFlowConfig.from_dict(old["config"]).to_dict()
+    diff = _diff_keys(old, json.loads(json.dumps(run)))
+    if diff == ["seeds"] and old["seeds"] == run["seeds"][:len(old["seeds"])]:
+        diff = []
+    return diff
 
 
 def _summary(rows: list[dict[str, str]], seeds: list[int], status: dict[int, dict]) -> dict[str, Any]:
@@ -339,25 +213,13 @@ def train(agent_name: str, config: QuantFPFlowConfig, seeds, episodes: int | Non
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     (out / "checkpoints").mkdir(exist_ok=True)
-    run = {"agent": agent_name, "seeds": seeds, "config": config.to_dict(),
-           "agent_hyperparameters": _agent_hyperparameters(agent_name, config, agent_kwargs),
-           "env": {"id": ENV_ID, "d": config.state_dim, "m": config.action_dim, "start": config.start,
-                   "max_episode_steps": config.horizon},
-           "visitation": dict(VISITATION)}
+    run = run_record(agent_name, config, seeds, agent_kwargs)
     cfg_path, csv_path, vis_path = out / "config.json", out / "episodes.csv", out / "visitation.csv"
     if cfg_path.exists():
-        old = json.loads(cfg_path.read_text())
-        old.pop("versions", None)
         if not resume:
             raise ValueError(f"{out} already holds a run (config.json); pass resume=True (--resume) to "
                              f"continue it, or choose another output directory")
-        if isinstance(old.get("config"), dict) and set(old["config"]) < set(run["config"]):
-            # written before a config field existed: new fields are added with the old behaviour as
-            # their default, so the missing ones take their defaults
-            old["config"] = QuantFPFlowConfig.from_dict(old["config"]).to_dict()
-        diff = _diff_keys(old, json.loads(json.dumps(run)))
-        if diff == ["seeds"] and old["seeds"] == seeds[:len(old["seeds"])]:
-            diff = []  # the same run extended by more seeds: the finished ones are kept
+        diff = resume_mismatch(json.loads(cfg_path.read_text()), run)
         if diff:
             raise ValueError(f"cannot resume {out}: its config.json differs from this run in {diff}")
     atomic_write_text(cfg_path, json.dumps({**run, "versions": _versions()}, indent=2))
@@ -385,7 +247,7 @@ def train(agent_name: str, config: QuantFPFlowConfig, seeds, episodes: int | Non
             path.unlink(missing_ok=True)
         shutil.rmtree(out / STAGING, ignore_errors=True)
     merge_rows(out, seeds, done)
-    keys = [[(r["seed"], r["episode"]) for r in _read_csv(p)] for p in (csv_path, vis_path)]
+    keys = [[(r["seed"], r["episode"]) for r in read_csv(p)] for p in (csv_path, vis_path)]
     if keys[0] != keys[1]:
         raise ValueError(f"cannot resume {out}: episodes.csv and visitation.csv hold different episodes "
                          f"below the checkpoints ({len(keys[0])} and {len(keys[1])} rows); a file was edited "
@@ -429,71 +291,3 @@ def _record(status: dict[int, dict], seed: int, result: dict, bar) -> None:
         bar.write(result["message"], file=sys.stderr)
 
 
-@dataclasses.dataclass(frozen=True)
-class SeedTask:
-    """One seed's share of a run: what ``train_seed`` needs (picklable, for worker processes)."""
-
-    agent_name: str
-    config: QuantFPFlowConfig
-    seed: int
-    checkpoint: dict | None
-    """The seed's checkpoint to continue from (None: from scratch)."""
-    agent_kwargs: dict
-
-
-def train_seed(task: SeedTask, rows_dir, ck_path=None, backend=None, bar=None) -> dict[str, Any]:
-    """Train one seed to ``task.config.episodes``, appending each episode's rows to ``rows_dir``'s
-    episodes.csv and visitation.csv (created with their headers if missing; flush + fsync) and then
-    writing its checkpoint atomically to ``ck_path`` (default ``rows_dir/checkpoints/seed_<s>.json``).
-
-    Returns ``{"status": "finished" | "stopped", "episodes_done": n, "message": ...}``; a
-    ``TrainingStopped`` is caught and reported, any other exception propagates.
-    """
-    agent_name, config, seed, ck = task.agent_name, task.config, task.seed, task.checkpoint
-    rows_dir = Path(rows_dir)
-    ck_path = Path(ck_path) if ck_path is not None else rows_dir / "checkpoints" / f"seed_{seed}.json"
-    ep_path, vis_path = rows_dir / "episodes.csv", rows_dir / "visitation.csv"
-    _start_csv(ep_path, CSV_COLUMNS)
-    _start_csv(vis_path, VISITATION_COLUMNS)
-    edges = visitation_edges()
-    env = make_env(config)
-    agent = make_agent(agent_name, env, config, seed, backend=backend, **task.agent_kwargs)
-    done = 0
-    if ck is not None:
-        agent.load_state_dict(ck["agent_state"])
-        done = int(ck["episodes_done"])
-    resumable = hasattr(agent, "state_dict")
-    last = {"episodes_done": done, "agent_state": ck["agent_state"] if ck else None}
-
-    with open(ep_path, "a", newline="") as f_ep, open(vis_path, "a", newline="") as f_vis:
-        ep_writer = csv.DictWriter(f_ep, fieldnames=CSV_COLUMNS, lineterminator="\n")
-        vis_writer = csv.writer(f_vis, lineterminator="\n")
-
-        def on_episode(metrics, extra) -> bool:
-            row = {**metrics.to_row(), **extra}
-            ep_writer.writerow({k: _format(row[k]) for k in CSV_COLUMNS})
-            f_ep.flush()
-            os.fsync(f_ep.fileno())
-            counts = visitation_counts(extra["x1"], edges)
-            assert counts.sum() == metrics.steps
-            vis_writer.writerow([seed, metrics.episode, *counts.tolist()])
-            f_vis.flush()
-            os.fsync(f_vis.fileno())
-            last["episodes_done"] = metrics.episode + 1
-            last["agent_state"] = agent.state_dict() if resumable else None
-            fin = last["episodes_done"] >= config.episodes
-            atomic_write_text(ck_path, json.dumps({"status": "finished" if fin else "running", **last}))
-            if bar is not None:
-                bar.update(1)
-                bar.set_postfix(seed=seed, ret=f"{metrics.ret:.1f}", glob=f"{metrics.global_rate:.2f}")
-            return True
-
-        try:
-            agent.learn(config.episodes - done, callback=on_episode)
-        except TrainingStopped as exc:
-            msg = str(exc)
-            atomic_write_text(ck_path, json.dumps({"status": "stopped", "message": msg, **last}))
-            return {"status": "stopped", "episodes_done": last["episodes_done"], "message": msg}
-        finally:
-            env.close()
-    return {"status": "finished", "episodes_done": last["episodes_done"]}

@@ -1,7 +1,7 @@
 """Benchmark: environment steps per second of every agent, and the time of one full paper run.
 
 Everything goes through the library's own objects, the code path users run: ``make_env(config)`` and
-``make_agent(name, env, config, seed)`` from ``agent.training``, then ``agent.learn(episodes)``.
+``make_agent(name, env, config, seed)`` from ``agent.runner``, then ``agent.learn(episodes)``.
 
 * Steps per second, in the same run, for QuantFPFlow with each density backend (circuit, analytic,
   annealed, exact; config defaults otherwise: corrected variant, m = 8 evaluation qubits, n = 7 index
@@ -44,8 +44,8 @@ from importlib import metadata
 import numpy as np
 from threadpoolctl import threadpool_info, threadpool_limits
 
-from agent.config import BACKEND_NAMES, QuantFPFlowConfig
-from agent.training import make_agent, make_env
+from agent.quantfpflow.config import BACKEND_NAMES, QuantFPFlowConfig
+from agent.runner import make_agent, make_env
 
 PAPER_EPISODES = 400
 QUICK_FULL_EPISODES = 50

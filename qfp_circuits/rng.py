@@ -1,6 +1,7 @@
 """Random-number plumbing: every stochastic function takes a ``Generator`` or an int seed.
 
-:func:`as_generator` is the one coercion qfp_circuits and agent use, with one rule for None: refused.
+:func:`as_generator` is the one coercion this package and every package above it use, with one rule for
+None: refused.
 """
 
 from __future__ import annotations

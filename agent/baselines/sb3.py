@@ -1,6 +1,6 @@
-"""The paper's baselines (Section "Baselines"): SB3's SAC and DDPG, and a uniform random agent.
+"""The paper's SB3 baselines (Section "Baselines"): SAC and DDPG (the random agent is agent.baselines.random).
 
-All share QuantFPFlow's episode API: ``learn(total_episodes, callback)`` with
+Both share QuantFPFlow's episode API (agent.common.protocol): ``learn(total_episodes, callback)`` with
 ``callback(EpisodeMetrics, extra) -> bool | None`` after each episode (False stops), returning self.
 
 * SAC: ``stable_baselines3.SAC("MlpPolicy", ent_coef=0.2, learning_rate=5e-3)`` (the paper's
@@ -13,10 +13,8 @@ All share QuantFPFlow's episode API: ``learn(total_episodes, callback)`` with
   sigma=0.2))`` (the paper's sigma_OU; SB3's theta 0.15, dt 1e-2), otherwise SB3 defaults
   (learning_rate 1e-3, buffer 1e6, learning_starts 100, batch 256, train_freq 1, gradient_steps 1,
   net_arch [400, 300]). Entropy: ``ou_stationary_entropy(0.2, theta=0.15, dt=1e-2)`` (constant).
-* Random: uniform on [-1, 1]^m from its own seeded generator; entropy m log 2.
-
 ``extra["sigma_sq"]`` is the per-dim variance of the exploration distribution: SAC's pre-tanh
-exp(2 log_std) averaged over the sampled states, DDPG's OU stationary variance, Random's 1/3.
+exp(2 log_std) averaged over the sampled states, DDPG's OU stationary variance.
 ``extra["x1"]`` is a tuple of floats, x_1 of the state each step's reward was evaluated at
 (``info["x1"]``), as QuantFPFlow's is.
 All run on ``device="cpu"``; ``SB3Agent`` sets ``torch.set_num_threads(torch_threads)`` (default 1, a
@@ -32,16 +30,11 @@ from typing import Any
 
 import numpy as np
 
-from agent.config import QuantFPFlowConfig
-from agent.metrics import (
-    EpisodeMetrics,
-    ou_stationary_entropy,
-    squashed_gaussian_entropy,
-    uniform_box_entropy,
-)
-from agent.quantfpflow import EpisodeCallback, TrainingStopped
+from agent.common.metrics import EpisodeMetrics, ou_stationary_entropy, squashed_gaussian_entropy
+from agent.common.protocol import EpisodeCallback, TrainingStopped
+from agent.quantfpflow.config import QuantFPFlowConfig
 
-__all__ = ["DDPG_KWARGS", "ENTROPY_EVERY", "RandomAgent", "SAC_KWARGS", "SB3Agent", "OU_SIGMA"]
+__all__ = ["DDPG_KWARGS", "ENTROPY_EVERY", "SAC_KWARGS", "SB3Agent", "OU_SIGMA"]
 
 SAC_KWARGS: dict[str, Any] = {"ent_coef": 0.2, "learning_rate": 5e-3}
 """The paper's SAC settings; the rest are SB3's defaults."""
@@ -54,12 +47,6 @@ DDPG_KWARGS: dict[str, Any] = {}
 ENTROPY_EVERY = 10
 """SAC's entropy is evaluated at every 10th step's state."""
 ENTROPY_SAMPLES = 1024
-
-
-def _rows(env_r, glob, loc, ent, seed, episode, wall):
-    n = len(env_r)
-    return EpisodeMetrics.from_steps(seed, episode, np.asarray(env_r), np.zeros(n), np.asarray(glob),
-                                     np.asarray(loc), np.asarray(ent), wall)
 
 
 class SB3Agent:
@@ -161,7 +148,8 @@ class SB3Agent:
             ent = ou_stationary_entropy(np.full(self.config.action_dim, OU_SIGMA), OU_THETA, OU_DT)
             var = OU_SIGMA**2 / (2 * OU_THETA - OU_THETA**2 * OU_DT)
         now = time.perf_counter()
-        metrics = _rows(b["r"], b["g"], b["l"], np.full(n, ent), self.seed, self.episodes_done, now - cb.t0)
+        metrics = EpisodeMetrics.without_bonus(b["r"], b["g"], b["l"], np.full(n, ent), self.seed,
+                                               self.episodes_done, now - cb.t0)
         if not self._finite():
             raise self._stopped(n - 1)
         self.episodes_done += 1
@@ -170,69 +158,3 @@ class SB3Agent:
         extra = {"oracle_queries": 0, "out_of_domain_steps": 0, "sigma_sq": var,
                  "x1": tuple(float(v) for v in b["x1"])}
         return callback is None or callback(metrics, extra) is not False
-
-
-class RandomAgent:
-    """Uniform random actions on [-1, 1]^m from its own generator; steps the bare env up to H steps."""
-
-    def __init__(self, env, config: QuantFPFlowConfig | None = None, seed: int = 0):
-        self.config = config if config is not None else QuantFPFlowConfig()
-        self.seed, self.env, self._base = int(seed), env, env.unwrapped
-        ss_action, ss_env, ss_predict = np.random.SeedSequence(self.seed).spawn(3)
-        self._rng = np.random.default_rng(ss_action)
-        self._predict_rng = np.random.default_rng(ss_predict)
-        self._env_seed = int(ss_env.generate_state(1)[0])
-        self._env_seeded = False
-        self.episodes_done = 0
-        self.hyperparameters: dict[str, Any] = {}
-
-    def predict(self, obs, deterministic: bool = False):
-        """A uniform action from a generator apart from training's (``deterministic`` is ignored: the policy
-        has no mode)."""
-        n = np.shape(obs)[:-1]
-        return self._predict_rng.uniform(-1.0, 1.0, (*n, self.config.action_dim)).astype(np.float32), None
-
-    def learn(self, total_episodes: int, callback: EpisodeCallback | None = None) -> RandomAgent:
-        m, H = self.config.action_dim, self.config.horizon
-        ent = uniform_box_entropy(-np.ones(m), np.ones(m))
-        for _ in range(int(total_episodes)):
-            t0 = time.perf_counter()
-            if self._env_seeded:
-                self._base.reset()
-            else:
-                self._base.reset(seed=self._env_seed)
-                self._env_seeded = True
-            r, g, loc = np.empty(H), np.empty(H, dtype=bool), np.empty(H, dtype=bool)
-            x1 = np.empty(H)
-            n = H
-            for t in range(H):
-                _, r[t], terminated, _, info = self._base.step(self._rng.uniform(-1.0, 1.0, m))
-                g[t], loc[t], x1[t] = info["in_global"], info["in_local"], info["x1"]
-                if terminated:
-                    n = t + 1
-                    break
-            metrics = _rows(r[:n], g[:n], loc[:n], np.full(n, ent), self.seed, self.episodes_done,
-                            time.perf_counter() - t0)
-            self.episodes_done += 1
-            extra = {"oracle_queries": 0, "out_of_domain_steps": 0, "sigma_sq": 1.0 / 3.0,
-                     "x1": tuple(x1[:n].tolist())}
-            if callback is not None and callback(metrics, extra) is False:
-                break
-        return self
-
-    def state_dict(self) -> dict[str, Any]:
-        return {"format": "random-v1", "seed": self.seed, "episodes_done": self.episodes_done,
-                "rng": self._rng.bit_generator.state, "env_seeded": self._env_seeded,
-                "env_rng": self._base.np_random.bit_generator.state if self._env_seeded else None}
-
-    def load_state_dict(self, state: dict[str, Any]) -> None:
-        if state.get("format") != "random-v1" or state["seed"] != self.seed:
-            raise ValueError("not a RandomAgent state for this seed")
-        self.episodes_done = int(state["episodes_done"])
-        self._rng.bit_generator.state = state["rng"]
-        self._env_seeded = bool(state["env_seeded"])
-        if self._env_seeded:
-            gen = np.random.Generator(np.random.PCG64())
-            gen.bit_generator.state = state["env_rng"]
-            self._base.np_random = gen
-

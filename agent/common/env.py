@@ -190,4 +190,4 @@ def _region_info(x: np.ndarray) -> dict[str, Any]:
 def register_env() -> None:
     """Register ``qfpflow/MultimodalReward-v0`` with ``max_episode_steps=200``; safe to call twice."""
     if ENV_ID not in gym.registry:
-        gym.register(id=ENV_ID, entry_point="agent.env:MultimodalRewardEnv", max_episode_steps=HORIZON)
+        gym.register(id=ENV_ID, entry_point="agent.common.env:MultimodalRewardEnv", max_episode_steps=HORIZON)

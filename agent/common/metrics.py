@@ -62,6 +62,14 @@ class EpisodeMetrics:
         return {k: row[k] for k in ROW_KEYS}
 
     @classmethod
+    def without_bonus(cls, env_rewards, in_global, in_local, entropies, seed: int, episode: int,
+                      wall_time: float) -> EpisodeMetrics:
+        """``from_steps`` for an agent without an exploration bonus (the baselines)."""
+        n = len(env_rewards)
+        return cls.from_steps(seed, episode, np.asarray(env_rewards), np.zeros(n), np.asarray(in_global),
+                              np.asarray(in_local), np.asarray(entropies), wall_time)
+
+    @classmethod
     def from_steps(
         cls,
         seed: int,

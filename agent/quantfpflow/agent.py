@@ -69,32 +69,20 @@ from typing import Any
 
 import numpy as np
 
-from agent import env as env_mod
-from agent.config import QuantFPFlowConfig
-from agent.metrics import EpisodeMetrics
+from agent.common import env as env_mod
+from agent.common.metrics import EpisodeMetrics
+from agent.common.protocol import EpisodeCallback, TrainingStopped
+from agent.common.seeding import SeedStreams
+from agent.quantfpflow.config import QuantFPFlowConfig
 from qfp_circuits import paper
 from qfp_circuits.backends import DensityBackend, make_backend
 from qfp_circuits.physics.problem import PAPER_POTENTIAL, FPProblem
 
-__all__ = ["QuantFPFlow", "TrainingStopped", "actor_gradient", "fp_consistency_step", "fp_potential",
-           "EXTRA_KEYS"]
+__all__ = ["QuantFPFlow", "actor_gradient", "fp_consistency_step", "fp_potential"]
 
-EXTRA_KEYS = ("oracle_queries", "out_of_domain_steps", "sigma_sq")
-"""Columns every agent reports per episode besides EpisodeMetrics' (sigma_sq: mean sigma^2 at the end).
-Every agent's ``extra`` also carries ``"x1"``: a tuple of floats, x_1 of the state each step's reward
-was evaluated at (the env's ``info["x1"]``), from which agent.training bins the state visitation."""
 
 _HALF_LOG_2PI_E = 0.5 * math.log(2 * math.pi * math.e)
 _ONE = np.ones(1)
-EpisodeCallback = Callable[[EpisodeMetrics, dict], "bool | None"]
-
-
-class TrainingStopped(RuntimeError):
-    """Training cannot go on (non-finite parameters, sigma overflow, a zero density); carries where."""
-
-    def __init__(self, message: str, seed: int, episode: int, step: int):
-        super().__init__(message)
-        self.seed, self.episode, self.step = seed, episode, step
 
 
 # ---------------------------------------------------------------------------------------------- pure math
@@ -203,11 +191,7 @@ class QuantFPFlow:
         self.bias_momentum = np.zeros(m)
         self.log_sigma = np.full(m, cfg.init_log_sigma)
         self.phi = np.zeros(d)
-        ss_action, ss_env, ss_predict = np.random.SeedSequence(self.seed).spawn(3)
-        self._rng = np.random.default_rng(ss_action)
-        self._predict_rng = np.random.default_rng(ss_predict)
-        self._env_seed = int(ss_env.generate_state(1)[0])
-        self._env_seeded = False
+        self._streams = SeedStreams(self.seed, base)
         self.episodes_done = 0
         self.total_steps = 0
         self.n_refresh = 0
@@ -283,7 +267,7 @@ class QuantFPFlow:
         s_hat = np.divide(s, norm, out=np.zeros_like(s), where=norm > 0)
         a = s_hat @ self.mu + self.bias
         if not deterministic:
-            a = a + self.sigma * self._predict_rng.standard_normal(a.shape)
+            a = a + self.sigma * self._streams.predict.standard_normal(a.shape)
         a = np.clip(a, -1.0, 1.0).astype(np.float32)
         return (a[0] if single else a), None
 
@@ -310,7 +294,7 @@ class QuantFPFlow:
     def _run_episode(self) -> tuple[EpisodeMetrics, dict]:
         cfg = self.config
         t0 = time.perf_counter()
-        base, rng = self._base, self._rng
+        base, rng = self._base, self._streams.action
         H, m, refresh = cfg.horizon, cfg.action_dim, cfg.refresh_every
         gamma, lr_a, lr_c, bm, D = cfg.gamma, cfg.actor_lr, cfg.critic_lr, cfg.momentum, cfg.D
         paper = cfg.variant == "paper"
@@ -326,11 +310,7 @@ class QuantFPFlow:
 
         if not np.all(np.isfinite(np.concatenate([mu.ravel(), mom.ravel(), log_sigma, phi, bias, bias_mom]))):
             raise self._stop(0, "a parameter is not finite before the episode")
-        if self._env_seeded:
-            obs, _ = base.reset()
-        else:
-            obs, _ = base.reset(seed=self._env_seed)
-            self._env_seeded = True
+        obs, _ = self._streams.reset_env()
         s = obs.astype(np.float64)
         env_r = np.empty(H)
         bonus = np.empty(H)
@@ -420,10 +400,7 @@ class QuantFPFlow:
             "out_of_domain_steps": self.out_of_domain_steps,
             "bonus_grid": None if self._bonus_grid is None else _json_array(self._bonus_grid),
             "drift_phi1": self._drift_phi1,
-            "rng": self._rng.bit_generator.state,
-            "predict_rng": self._predict_rng.bit_generator.state,
-            "env_seeded": self._env_seeded,
-            "env_rng": self._base.np_random.bit_generator.state if self._env_seeded else None,
+            **self._streams.state_dict(),
         }
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
@@ -447,13 +424,7 @@ class QuantFPFlow:
         grid = state["bonus_grid"]
         self._bonus_grid = None if grid is None else np.array(grid, dtype=np.float64)
         self._drift_phi1 = float(state["drift_phi1"])
-        self._rng.bit_generator.state = state["rng"]
-        self._predict_rng.bit_generator.state = state["predict_rng"]
-        self._env_seeded = bool(state["env_seeded"])
-        if self._env_seeded:
-            gen = np.random.Generator(np.random.PCG64())
-            gen.bit_generator.state = state["env_rng"]
-            self._base.np_random = gen
+        self._streams.load_state_dict(state)
 
     def save(self, path) -> None:
         """Write ``state_dict()`` as JSON, or as .npz (arrays + a JSON string) if path ends in .npz."""

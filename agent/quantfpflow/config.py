@@ -17,7 +17,7 @@ import math
 import numbers
 from typing import Any
 
-from agent.env import START_NAMES
+from agent.common.env import START_NAMES
 from qfp_circuits import paper
 
 VARIANTS = ("paper", "corrected")

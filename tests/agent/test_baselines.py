@@ -4,11 +4,12 @@ import gymnasium as gym
 import numpy as np
 import pytest
 
-from agent.baselines import RandomAgent, SB3Agent
-from agent.config import QuantFPFlowConfig
-from agent.env import ENV_ID
-from agent.metrics import ou_stationary_entropy
-from agent.quantfpflow import TrainingStopped
+from agent.baselines.random import RandomAgent
+from agent.baselines.sb3 import SB3Agent
+from agent.common.env import ENV_ID
+from agent.common.metrics import ou_stationary_entropy
+from agent.common.protocol import TrainingStopped
+from agent.quantfpflow.config import QuantFPFlowConfig
 
 FAST = {"learning_starts": 150, "batch_size": 32}  # 50 gradient steps in a 200-step episode
 

@@ -9,7 +9,7 @@ from gymnasium.utils.env_checker import check_env as gym_check_env
 from stable_baselines3.common.env_checker import check_env as sb3_check_env
 
 import agent
-from agent.env import ENV_ID, MultimodalRewardEnv, action_matrix, register_env, reward
+from agent.common.env import ENV_ID, MultimodalRewardEnv, action_matrix, register_env, reward
 
 # The paper's observation space is unbounded; gymnasium's checker warns about that and about
 # render modes (the env has none). Anything else it says is a failure.

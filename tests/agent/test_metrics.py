@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from scipy import integrate, stats
 
-from agent.metrics import (
+from agent.common.metrics import (
     ROW_KEYS,
     EpisodeMetrics,
     aggregate_seeds,

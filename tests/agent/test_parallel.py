@@ -7,8 +7,8 @@ from concurrent.futures import ThreadPoolExecutor
 import pytest
 
 from agent import parallel
-from agent.baselines import RandomAgent
-from agent.config import QuantFPFlowConfig
+from agent.baselines.random import RandomAgent
+from agent.quantfpflow.config import QuantFPFlowConfig
 from agent.training import read_episodes, train
 
 EXACT = QuantFPFlowConfig(backend="exact")

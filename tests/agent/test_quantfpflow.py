@@ -4,16 +4,16 @@ import math
 import numpy as np
 import pytest
 
-from agent.config import QuantFPFlowConfig
-from agent.env import MultimodalRewardEnv
-from agent.metrics import gaussian_entropy
+from agent.common.env import MultimodalRewardEnv
+from agent.common.metrics import gaussian_entropy
+from agent.common.protocol import TrainingStopped
 from agent.quantfpflow import (
     QuantFPFlow,
-    TrainingStopped,
     actor_gradient,
     fp_consistency_step,
     fp_potential,
 )
+from agent.quantfpflow.config import QuantFPFlowConfig
 from qfp_circuits.backends import DensityEstimate
 from qfp_circuits.estimators.results import Cost
 

@@ -6,18 +6,18 @@ import numpy as np
 import pytest
 
 from agent.cli import add_train_parser, config_from_args, run_train
-from agent.config import QuantFPFlowConfig
-from agent.quantfpflow import QuantFPFlow
-from agent.training import (
+from agent.common.rundir import (
     CSV_COLUMNS,
     VISITATION_COLUMNS,
-    make_env,
     read_episodes,
     read_visitation,
-    train,
     visitation_counts,
     visitation_edges,
 )
+from agent.quantfpflow import QuantFPFlow
+from agent.quantfpflow.config import QuantFPFlowConfig
+from agent.runner import make_env
+from agent.training import train
 from qfp_circuits.cli import main
 
 CFG = QuantFPFlowConfig(backend="circuit", eval_qubits=5, shots=4, variant="corrected")
@@ -135,7 +135,7 @@ def test_kill_and_resume_equals_uninterrupted(tmp_path, monkeypatch, agent_name)
 
         monkeypatch.setattr(QuantFPFlow, "_run_episode", dying)
     else:
-        from agent.baselines import RandomAgent
+        from agent.baselines.random import RandomAgent
 
         original = RandomAgent.learn
 
