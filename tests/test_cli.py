@@ -114,3 +114,18 @@ def test_annealed_knob_study(capsys, tmp_path):
     assert rows[1]["tv"] > 0.5 > rows[0]["tv"]  # the paper's 5 inversions move Algorithm 1 away from rho*
     assert out.read_text().startswith("n_anneal,n_grover,tv")
     assert main(["annealed", "--anneal", "0"]) == 2
+
+
+def test_qae_engines_agree_and_options_mean_one_thing(capsys):
+    base = ["qae", "--index-qubits", "3", "--eval-qubits", "4", "--json"]
+    circuit = run_json(capsys, base + ["--engine", "circuit"])
+    analytic = run_json(capsys, base + ["--engine", "analytic"])
+    np.testing.assert_allclose(circuit["distribution"], analytic["distribution"], atol=1e-10)
+    assert circuit["oracle_queries"] == analytic["oracle_queries"] == 1 + 2 * 15
+    # --eval-qubits is canonical QAE's m only; MLAE's schedule has its own option
+    mlae = ["qae", "--index-qubits", "3", "--method", "mlae", "--engine", "analytic", "--json"]
+    assert run_json(capsys, mlae + ["--eval-qubits", "2"]) == run_json(capsys, mlae)
+    short = run_json(capsys, mlae + ["--schedule-length", "2"])
+    assert short["oracle_queries"] == 100 * (1 + 3)  # powers k = 0, 1: 2k + 1 queries per shot
+    assert main(["qae", "--method", "iqae", "--ci-alpha", "1.5"]) == 2
+    assert "alpha must be in (0, 1)" in capsys.readouterr().err

@@ -43,7 +43,7 @@ def _build(parser: argparse.ArgumentParser) -> argparse.ArgumentParser:
 
 def add_parser(subparsers) -> argparse.ArgumentParser:
     parser = subparsers.add_parser("complexity", help="query count vs precision study (thm:complexity)",
-                                   description=__doc__.splitlines()[0])
+                                   description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     _build(parser)
     parser.set_defaults(func=run)
     return parser
