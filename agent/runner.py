@@ -19,9 +19,11 @@ from agent.common.rundir import EpisodeWriter
 from agent.quantfpflow import QuantFPFlow, QuantFPFlowConfig
 from qfp_circuits.files import atomic_write_text
 
-__all__ = ["AGENTS", "SeedTask", "make_agent", "make_env", "train_seed"]
+__all__ = ["AGENTS", "SB3_AGENTS", "SeedTask", "make_agent", "make_env", "train_seed"]
 
-AGENTS = ("quantfpflow", "sac", "ddpg", "random")
+AGENTS = ("quantfpflow", "sac", "ddpg", "random", "sac-fp")
+SB3_AGENTS = ("sac", "ddpg", "sac-fp")
+"""Agents built on stable-baselines3 (not resumed mid-seed; ``agent_kwargs`` go to SB3)."""
 
 
 def make_env(config: QuantFPFlowConfig) -> gym.Env:
@@ -36,8 +38,8 @@ def make_agent(agent_name: str, env, config: QuantFPFlowConfig, seed: int, backe
     the config); ``agent_kwargs`` go to the SB3 constructor (sac/ddpg only)."""
     if agent_name not in AGENTS:
         raise ValueError(f"unknown agent {agent_name!r}; choose one of {AGENTS}")
-    if agent_kwargs and agent_name not in ("sac", "ddpg"):
-        raise ValueError(f"agent_kwargs are for sac/ddpg only, but got {sorted(agent_kwargs)} "
+    if agent_kwargs and agent_name not in SB3_AGENTS:
+        raise ValueError(f"agent_kwargs are for {'/'.join(SB3_AGENTS)} only, but got {sorted(agent_kwargs)} "
                          f"for {agent_name!r}")
     if agent_name == "quantfpflow":
         return QuantFPFlow(env, config, seed=seed, backend=backend)
@@ -45,7 +47,7 @@ def make_agent(agent_name: str, env, config: QuantFPFlowConfig, seed: int, backe
         return RandomAgent(env, config, seed=seed)
     from agent.baselines.sb3 import SB3Agent  # needs the baselines extra (torch, stable-baselines3)
 
-    return SB3Agent(agent_name, env, config, seed=seed, **agent_kwargs)
+    return SB3Agent(agent_name, env, config, seed=seed, backend=backend, **agent_kwargs)
 
 
 @dataclasses.dataclass(frozen=True)

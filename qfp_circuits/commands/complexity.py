@@ -90,7 +90,7 @@ def run(args) -> int:
     rows = run_study(config, out, progress=True)
     summary = summarize(rows)
     summary["config"] = {"eps": list(config.eps), "trials": config.trials, "seed": config.seed,
-                         "engine": config.engine, "max_circuit_m": config.max_circuit_m,
+                         "source": config.engine, "max_circuit_m": config.max_circuit_m,
                          "num_index_qubits": config.num_index_qubits}
     write_json(out / "complexity_summary.json", summary)
     if not args.no_plot:
