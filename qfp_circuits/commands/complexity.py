@@ -1,4 +1,4 @@
-"""``qfpflow complexity``: query count versus precision (thm:complexity); see :mod:`qfp_circuits.complexity`.
+"""``qfpflow complexity``: query count versus precision (thm:complexity), see qfp_circuits.studies.complexity.
 
 Writes under ``--out`` (default ``results/complexity``): ``complexity_trials.csv`` and
 ``complexity_trials.json`` (one row per trial, appended as the study runs; a rerun resumes and skips
@@ -11,19 +11,16 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 from pathlib import Path
 
-import numpy as np
+from qfp_circuits.files import write_json
+from qfp_circuits.studies.complexity import QUICK_EPS, QUICK_TRIALS
 
-__all__ = ["add_parser", "run", "config_from_args", "main"]
-
-QUICK_EPS = tuple(float(e) for e in np.logspace(-1, -3, 4))
-QUICK_TRIALS = 8
+__all__ = ["add_parser", "run", "config_from_args"]
 
 
 def _build(parser: argparse.ArgumentParser) -> argparse.ArgumentParser:
-    from ..complexity import METHODS, PROBLEMS
+    from qfp_circuits.studies.complexity import METHODS, PROBLEMS
 
     parser.add_argument("--quick", action="store_true",
                         help=f"4 precisions 1e-1..1e-3 and {QUICK_TRIALS} trials (under 2 minutes)")
@@ -34,8 +31,9 @@ def _build(parser: argparse.ArgumentParser) -> argparse.ArgumentParser:
                         help="target precisions in a (default: 12 log-spaced from 1e-1 to 1e-4)")
     parser.add_argument("--methods", nargs="+", choices=METHODS, default=list(METHODS))
     parser.add_argument("--problems", nargs="+", choices=list(PROBLEMS), default=list(PROBLEMS))
-    parser.add_argument("--source", choices=("circuit", "analytic"), default="circuit",
-                        help="quantum statistics from simulated circuits or the closed forms")
+    parser.add_argument("--engine", choices=("circuit", "analytic"), default="circuit",
+                        help="execution engine of the quantum methods: 'circuit' simulates the circuits "
+                             "(default), 'analytic' draws from their closed-form statistics")
     parser.add_argument("--max-circuit-m", type=int, default=13,
                         help="canonical QAE above this m uses the closed-form distribution")
     parser.add_argument("--json", action="store_true", help="print the summary as JSON")
@@ -45,19 +43,19 @@ def _build(parser: argparse.ArgumentParser) -> argparse.ArgumentParser:
 
 def add_parser(subparsers) -> argparse.ArgumentParser:
     parser = subparsers.add_parser("complexity", help="query count vs precision study (thm:complexity)",
-                                   description=__doc__.splitlines()[0])
+                                   description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     _build(parser)
     parser.set_defaults(func=run)
     return parser
 
 
 def config_from_args(args):
-    from ..complexity import StudyConfig
+    from qfp_circuits.studies.complexity import StudyConfig
 
     eps = args.eps if args.eps is not None else (QUICK_EPS if args.quick else None)
     trials = args.trials if args.trials is not None else (QUICK_TRIALS if args.quick else 50)
     kwargs = dict(trials=trials, seed=args.seed, methods=tuple(args.methods), problems=tuple(args.problems),
-                  source=args.source, max_circuit_m=args.max_circuit_m)
+                  engine=args.engine, max_circuit_m=args.max_circuit_m)
     if eps is not None:
         kwargs["eps"] = tuple(eps)
     return StudyConfig(**kwargs)
@@ -85,20 +83,16 @@ def _table(summary: dict) -> str:
 
 
 def run(args) -> int:
-    from ..complexity import plot_study, run_study, summarize
+    from qfp_circuits.studies.complexity import plot_study, run_study, summarize
 
-    try:
-        config = config_from_args(args)
-    except ValueError as exc:
-        print(f"qfpflow complexity: error: {exc}", file=sys.stderr)
-        return 2
+    config = config_from_args(args)
     out = Path(args.out)
     rows = run_study(config, out, progress=True)
     summary = summarize(rows)
     summary["config"] = {"eps": list(config.eps), "trials": config.trials, "seed": config.seed,
-                         "source": config.source, "max_circuit_m": config.max_circuit_m,
+                         "source": config.engine, "max_circuit_m": config.max_circuit_m,
                          "num_index_qubits": config.num_index_qubits}
-    (out / "complexity_summary.json").write_text(json.dumps(summary, indent=1) + "\n")
+    write_json(out / "complexity_summary.json", summary)
     if not args.no_plot:
         plot_study(rows, summary, out / "complexity.png", config.num_index_qubits)
     if args.json:
@@ -109,11 +103,3 @@ def run(args) -> int:
               + ("" if args.no_plot else ", complexity.png"))
     return 0
 
-
-def main(argv=None) -> int:
-    parser = _build(argparse.ArgumentParser(prog="qfpflow complexity", description=__doc__.splitlines()[0]))
-    return run(parser.parse_args(argv))
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

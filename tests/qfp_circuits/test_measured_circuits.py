@@ -5,8 +5,9 @@ import numpy as np
 import pytest
 
 from qfp_circuits import FPProblem
+from qfp_circuits.circuits.execution import AmplitudeCircuits
 from qfp_circuits.estimators.canonical import CanonicalQAE
-from qfp_circuits.execution import AmplitudeCircuits
+from qfp_circuits.estimators.engines import CircuitEngine
 from qfp_circuits.theory import mle_canonical
 from statevector import Sampler, Statevector, qasm2
 from statevector.trajectory import plan
@@ -36,8 +37,7 @@ def test_canonical_estimator_draws_exactly_the_samplers_counts(circuits, seed):
     """Both draw ``Generator.multinomial(shots, P)`` from ``default_rng(seed)`` over the same P (equal to
     rounding), so the counts, hence the estimates, are the same draw for draw."""
     m, shots = 3, 500
-    est = CanonicalQAE(m, shots=shots, refine="mle")
-    est.share_circuits(circuits)
+    est = CanonicalQAE(m, shots=shots, refine="mle", engine=CircuitEngine(circuits))
     result = est.estimate(circuits.problem, seed=seed)
     counts = Sampler(seed=seed).run([est.construct_circuit(circuits.problem, measurement=True)],
                                     shots=shots).result()[0].data.c.get_int_counts()

@@ -25,14 +25,14 @@ method gets the same oracle knowledge, so the comparison is of scaling, not of t
 * ``quadrature``: the smallest number of nodes in ``2..N1`` whose error is ``<= eps``
   (deterministic, so one trial per ``eps``). Sized with knowledge of its true error: a lower bound on
   what quadrature costs, not a method a user could run.
-* ``quadrature_adaptive``: :class:`~qfp_circuits.classical.AdaptiveQuadrature`, which doubles its
+* ``quadrature_adaptive``: :class:`~qfp_circuits.estimators.classical.AdaptiveQuadrature`, which doubles its
   nodes until two successive estimates agree to ``eps`` (no knowledge of ``a``); one trial per eps.
 
-Quantum methods run their circuits on our simulator (``source="circuit"``), sharing one
-:class:`~qfp_circuits.execution.AmplitudeCircuits` per problem, so every distinct circuit is
+Quantum methods run their circuits on our simulator (``engine="circuit"``), sharing one
+:class:`~qfp_circuits.estimators.engines.CircuitEngine` per problem, so every distinct circuit is
 simulated once and its exact outcome distribution re-sampled per trial.  Canonical QAE with
-``m > max_circuit_m`` falls back to the closed-form distribution (``source="analytic"``), and the row
-says so in its ``source`` column.
+``m > max_circuit_m`` falls back to the closed-form distribution (the ``analytic`` engine), and the row
+names the engine in its ``source`` column (the column keeps its name, so earlier trial files resume).
 
 Slopes: per (problem, method), ordinary least squares of ``log(median |error|)`` on
 ``log(mean N_A)`` over the eps points, with a 95 % Student-t interval on the slope; points whose
@@ -53,15 +53,17 @@ from pathlib import Path
 import numpy as np
 from scipy import stats
 
-from .classical import AdaptiveQuadrature, MonteCarlo, Quadrature, QuasiMonteCarlo
-from .estimators import CanonicalQAE, IterativeQAE, MaximumLikelihoodQAE
-from .execution import AmplitudeCircuits
-from .problem import FPProblem
-from .theory import bhmt_error_bound, median_repetitions
+from qfp_circuits import paper
+from qfp_circuits.estimators import CanonicalQAE, IterativeQAE, MaximumLikelihoodQAE
+from qfp_circuits.estimators.classical import AdaptiveQuadrature, MonteCarlo, Quadrature, QuasiMonteCarlo
+from qfp_circuits.estimators.engines import ENGINES, AnalyticEngine, make_engine
+from qfp_circuits.files import atomic_write_text, write_json
+from qfp_circuits.physics.problem import FPProblem
+from qfp_circuits.theory import bhmt_error_bound, median_repetitions
 
 __all__ = [
     "COLUMNS", "CONFIDENCE", "DETERMINISTIC_METHODS", "EQUAL_GUARANTEE", "METHODS", "PROBLEMS",
-    "QUANTUM_METHODS", "ROW_SETTINGS", "StudyConfig", "canonical_eval_qubits",
+    "QUICK_EPS", "QUICK_TRIALS", "QUANTUM_METHODS", "ROW_SETTINGS", "StudyConfig", "canonical_eval_qubits",
     "fit_slope", "make_problem", "mc_samples", "mlae_eval_qubits", "plot_study", "quadrature_points",
     "read_rows", "run_study", "summarize",
 ]
@@ -76,7 +78,7 @@ CONFIDENCE = 0.95
 EQUAL_GUARANTEE = ("canonical_median", "iqae", "mlae")
 """Quantum methods sized to CONFIDENCE, like Monte Carlo: the ratios that compare like with like."""
 PROBLEMS = {
-    "paper": ("0.5*(x**2-2)**2 + 0.3*sin(3*x)", 0.3, (-3.0, 3.0)),
+    "paper": (paper.POTENTIAL, paper.D, paper.DOMAIN),
     "harmonic": ("0.5*x**2", 0.5, (-4.0, 4.0)),
     "narrow": ("8*x**2", 0.1, (-4.0, 4.0)),
 }
@@ -92,6 +94,12 @@ QMC_MAX_SAMPLES = 2**22
 ZERO_ERROR = 1e-14
 _FLOOR = 1e-9  # errors below are drawn at this height
 _Z95 = float(stats.norm.ppf(0.975))
+
+
+QUICK_EPS = tuple(float(e) for e in np.logspace(-1, -3, 4))
+"""The precisions of ``qfpflow complexity --quick`` (and of the quick reproduction)."""
+QUICK_TRIALS = 8
+"""Trials per point of ``qfpflow complexity --quick``."""
 
 
 def _default_eps() -> tuple[float, ...]:
@@ -112,10 +120,11 @@ class StudyConfig:
     """Subset of METHODS."""
     problems: tuple[str, ...] = tuple(PROBLEMS)
     """Subset of PROBLEMS."""
-    num_index_qubits: int = 7
+    num_index_qubits: int = paper.NUM_INDEX_QUBITS
     """n: index qubits (the paper's value)."""
-    source: str = "circuit"
-    """Where quantum methods get their outcome statistics: 'circuit' (simulated) or 'analytic'."""
+    engine: str = "circuit"
+    """The execution engine of the quantum methods (qfp_circuits.estimators.engines.ENGINES):
+    'circuit' (simulated) or 'analytic' (closed forms)."""
     max_circuit_m: int = 13
     """Canonical QAE with more evaluation qubits uses the closed-form distribution."""
 
@@ -136,8 +145,8 @@ class StudyConfig:
             if bad or not getattr(self, name):
                 raise ValueError(
                     f"{name} must be a non-empty subset of {allowed}, got {getattr(self, name)!r}")
-        if self.source not in ("circuit", "analytic"):
-            raise ValueError(f"source must be 'circuit' or 'analytic', got {self.source!r}")
+        if self.engine not in ENGINES:
+            raise ValueError(f"engine must be one of {sorted(ENGINES)}, got {self.engine!r}")
 
 
 def make_problem(name: str, num_index_qubits: int = 7) -> FPProblem:
@@ -179,26 +188,20 @@ def quadrature_points(problem: FPProblem, eps: float) -> int:
 
 
 class _Plan:
-    """Estimators for one problem, built once per (method, eps) and sharing one AmplitudeCircuits."""
+    """Estimators for one problem, built once per (method, eps) and sharing one engine: each distinct
+    circuit (Q^k A, or QPE with m qubits) is simulated once per problem, not once per (method, eps)."""
 
     def __init__(self, problem: FPProblem, config: StudyConfig):
         self.problem, self.config = problem, config
-        self.circuits = AmplitudeCircuits(problem) if config.source == "circuit" else None
+        self.engine = make_engine(config.engine)
         self._cache: dict = {}
 
     def get(self, method: str, eps: float):
-        """(estimator, size parameter, source, deterministic)."""
+        """(estimator, size parameter, engine name, deterministic)."""
         key = (method, eps)
         if key not in self._cache:
             self._cache[key] = self._build(method, eps)
         return self._cache[key]
-
-    def _share(self, est):
-        # One shared AmplitudeCircuits: each distinct circuit (Q^k A, or QPE with m qubits) is
-        # simulated once per problem instead of once per (method, eps).
-        if self.circuits is not None and est.source == "circuit":
-            est.share_circuits(self.circuits)
-        return est
 
     def _build(self, method: str, eps: float):
         p, cfg, a = self.problem, self.config, self.problem.amplitude
@@ -206,14 +209,14 @@ class _Plan:
             shots, refine = {"canonical": (1, "grid"), "canonical_mle": (CANONICAL_MLE_SHOTS, "mle"),
                              "canonical_median": (median_repetitions(CONFIDENCE), "median")}[method]
             m = canonical_eval_qubits(a, eps, 1 if method == "canonical_median" else shots)
-            source = cfg.source if m <= cfg.max_circuit_m else "analytic"
-            return self._share(CanonicalQAE(m, shots=shots, refine=refine, source=source)), m, source, False
+            engine = self.engine if m <= cfg.max_circuit_m else AnalyticEngine()
+            return CanonicalQAE(m, shots=shots, refine=refine, engine=engine), m, engine.name, False
         if method == "iqae":
-            return self._share(IterativeQAE(eps, alpha=0.05, source=cfg.source)), 0, cfg.source, False
+            return IterativeQAE(eps, alpha=0.05, engine=self.engine), 0, self.engine.name, False
         if method == "mlae":
             m = mlae_eval_qubits(a, eps)
-            est = MaximumLikelihoodQAE(m, shots=MLAE_SHOTS, source=cfg.source)
-            return self._share(est), m, cfg.source, False
+            est = MaximumLikelihoodQAE(m, shots=MLAE_SHOTS, engine=self.engine)
+            return est, m, self.engine.name, False
         if method == "monte_carlo":
             k = mc_samples(p, eps)
             return MonteCarlo(k), k, "classical", False
@@ -290,9 +293,7 @@ class _RowWriter:
         out.mkdir(parents=True, exist_ok=True)
         self.csv_path, self.json_path = out / "complexity_trials.csv", out / "complexity_trials.json"
         for path, text in ((self.csv_path, self._csv_text(rows)), (self.json_path, self._json_text(rows))):
-            tmp = path.with_suffix(path.suffix + ".tmp")
-            tmp.write_text(text)
-            os.replace(tmp, path)
+            atomic_write_text(path, text)
         self.n = len(rows)
 
     @staticmethod
@@ -323,7 +324,13 @@ class _RowWriter:
 
 
 ROW_SETTINGS = ("source", "max_circuit_m", "num_index_qubits")
-"""StudyConfig fields that change a row without changing its key (problem, method, eps, seed)."""
+"""Settings that change a row without changing its key (problem, method, eps, seed), by their names on
+disk: ``source`` is ``StudyConfig.engine`` (the files keep the earlier name, so older outputs resume)."""
+
+
+def _row_settings(config: StudyConfig) -> dict:
+    return {"source": config.engine, "max_circuit_m": config.max_circuit_m,
+            "num_index_qubits": config.num_index_qubits}
 
 
 def _check_settings(out: Path, config: StudyConfig) -> None:
@@ -332,7 +339,7 @@ def _check_settings(out: Path, config: StudyConfig) -> None:
     They are kept in ``complexity_study.json``; an output written before that file existed is
     checked against its ``complexity_summary.json``'s ``config``.
     """
-    wanted = {k: getattr(config, k) for k in ROW_SETTINGS}
+    wanted = _row_settings(config)
     path, summary = out / "complexity_study.json", out / "complexity_summary.json"
     old = None
     for source in (path, summary):
@@ -351,10 +358,7 @@ def _check_settings(out: Path, config: StudyConfig) -> None:
         if diff:
             raise ValueError(f"cannot resume {out}: its trials were run with other settings: "
                              f"{', '.join(diff)}; use another --out")
-    out.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_suffix(".json.tmp")
-    tmp.write_text(json.dumps(wanted, indent=1) + "\n")
-    os.replace(tmp, path)
+    write_json(path, wanted)
 
 
 def run_study(config: StudyConfig, out: str | Path, progress: bool = True) -> list[dict]:

@@ -33,8 +33,10 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
+from qfp_circuits import paper
+
 ENV_ID = "qfpflow/MultimodalReward-v0"
-HORIZON = 200
+HORIZON = paper.HORIZON
 """Episode horizon H (appendix hyperparameters), applied by registration's TimeLimit."""
 
 LOCAL_CENTER, LOCAL_HEIGHT = -1.5, 8.0
@@ -188,4 +190,4 @@ def _region_info(x: np.ndarray) -> dict[str, Any]:
 def register_env() -> None:
     """Register ``qfpflow/MultimodalReward-v0`` with ``max_episode_steps=200``; safe to call twice."""
     if ENV_ID not in gym.registry:
-        gym.register(id=ENV_ID, entry_point="agent.env:MultimodalRewardEnv", max_episode_steps=HORIZON)
+        gym.register(id=ENV_ID, entry_point="agent.common.env:MultimodalRewardEnv", max_episode_steps=HORIZON)

@@ -10,13 +10,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from statevector import ClassicalRegister, QuantumCircuit, QuantumRegister, Statevector
-
-from .counting import grover_applications, oracle_queries
-from .grover import grover_operator
-from .oracle import oracle_circuit
-from .problem import FPProblem
-from .qpe import check_eval_qubits, qft
+from qfp_circuits.circuits.counting import grover_applications, oracle_queries
+from qfp_circuits.circuits.grover import grover_operator
+from qfp_circuits.circuits.oracle import oracle_circuit
+from qfp_circuits.circuits.powers import power_circuit
+from qfp_circuits.circuits.qpe import qpe_circuit
+from qfp_circuits.physics.problem import FPProblem
+from statevector import QuantumCircuit, Statevector
 
 __all__ = ["CircuitRun", "AmplitudeCircuits"]
 
@@ -46,38 +46,14 @@ class AmplitudeCircuits:
         self._qpe: dict[int, CircuitRun] = {}
 
     def power_circuit(self, k: int, measurement: bool = False) -> QuantumCircuit:
-        """Q^k A |0> on the work register; the ancilla (last work qubit) is the one read. With
-        ``measurement=True`` it is measured into a 1-bit register ``c`` (qiskit-algorithms' IQAE
-        ``construct_circuit(..., measurement=True)``), so the circuit gives counts on any simulator."""
-        if isinstance(k, bool) or not isinstance(k, (int, np.integer)) or k < 0:
-            raise ValueError(f"the Grover power k must be an integer >= 0, got {k!r}")
-        work = QuantumRegister(self.num_work_qubits, "work")
-        qc = QuantumCircuit(work, name=f"QkA_{k}")
-        qc.append(self.a_gate, work)
-        if k:
-            qc.append(self.q_gate.power(int(k)), work)
-        if measurement:
-            qc.add_register(ClassicalRegister(1, "c"))
-            qc.measure(work[self.num_work_qubits - 1], 0)
-        return qc
+        """Q^k A |0> on the work register (:func:`~qfp_circuits.circuits.powers.power_circuit`); with
+        ``measurement`` the ancilla is measured into a 1-bit register ``c``."""
+        return power_circuit(self.a_gate, self.q_gate, k, measurement=measurement)
 
     def qpe_circuit(self, m: int, measurement: bool = False) -> QuantumCircuit:
-        """Canonical QAE (Brassard et al. 2000), as :func:`qfp_circuits.qpe.canonical_qae_circuit`;
-        ``measurement=True`` measures the evaluation register into an m-bit register ``c`` (clbit j =
-        evaluation qubit j, so a count's bit string read as an integer is the outcome y)."""
-        m = check_eval_qubits(m)
-        nw = self.num_work_qubits
-        work, ev = QuantumRegister(nw, "work"), QuantumRegister(m, "eval")
-        qc = QuantumCircuit(work, ev, name=f"QAE_m{m}")
-        qc.append(self.a_gate, work)
-        qc.h(ev)
-        for j in range(m):
-            qc.append(self.q_gate.power(2 ** j).control(1), [ev[j], *work])
-        qc.append(qft(m, inverse=True).to_gate("IQFT"), ev)
-        if measurement:
-            qc.add_register(ClassicalRegister(m, "c"))
-            qc.measure(ev, range(m))
-        return qc
+        """Canonical QAE (Brassard et al. 2000; :func:`~qfp_circuits.circuits.qpe.qpe_circuit`); with
+        ``measurement`` the evaluation register is measured into an m-bit register ``c``."""
+        return qpe_circuit(self.a_gate, self.q_gate, m, measurement=measurement)
 
     def good_state_run(self, k: int) -> CircuitRun:
         """Exact P(ancilla = 1) after Q^k A|0> (and its complement), simulated once per k."""
