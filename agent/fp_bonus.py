@@ -24,8 +24,9 @@ import dataclasses
 import gymnasium as gym
 import numpy as np
 
-from agent.config import QuantFPFlowConfig
-from agent.quantfpflow import TrainingStopped, fp_problem
+from agent.common.protocol import TrainingStopped
+from agent.quantfpflow import fp_problem
+from agent.quantfpflow.config import QuantFPFlowConfig
 from qfp_circuits.backends import DensityBackend, make_backend
 
 __all__ = ["FPBonus", "FPBonusReward", "bonus_by_backend"]

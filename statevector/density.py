@@ -240,9 +240,7 @@ class DensityMatrix:
     def from_instruction(cls, instruction, noise_model=None) -> DensityMatrix:
         """The state ``instruction`` (circuit or gate) prepares from |0...0>, with the errors of
         ``noise_model`` (a :class:`~statevector.noise.NoiseModel`) after each instruction."""
-        from .operator import _as_circuit
-
-        circ = _as_circuit(instruction)
+        circ = _circuit_of(instruction)
         n = circ.num_qubits
         require_density_memory(n)
         rho = np.zeros((1 << n, 1 << n), dtype=complex)
@@ -293,7 +291,7 @@ class DensityMatrix:
         """A new state: ``other`` applied to this one (a circuit or gate, optionally with the errors
         of ``noise_model``; an Operator or matrix; or a QuantumError as a channel); self is unchanged."""
         from .noise.errors import QuantumError
-        from .operator import Operator, _as_circuit
+        from .operator import Operator
 
         n = self.num_qubits
         if isinstance(other, QuantumError):
@@ -310,7 +308,7 @@ class DensityMatrix:
             apply_dense(flat, 2 * n, mat, tuple(n + q for q in qubits))
             apply_dense(flat, 2 * n, mat.conj(), tuple(qubits))
             return DensityMatrix._from_owned(flat.reshape(self._data.shape))
-        circ = _as_circuit(other)
+        circ = _circuit_of(other)
         qubits = self._check_qargs(qargs, circ.num_qubits)
         require_density_memory(n)
         return DensityMatrix._from_owned(_evolve(self._data.copy(), circ, qubits, noise_model))
@@ -359,6 +357,20 @@ class DensityMatrix:
         psi = v[:, -1]
         j = int(np.argmax(np.abs(psi)))
         return Statevector(psi * (abs(psi[j]) / psi[j]))
+
+
+def _circuit_of(obj):
+    """``obj`` as a circuit: a QuantumCircuit itself, a gate on its own qubits."""
+    from .circuit import QuantumCircuit
+    from .gates import Gate
+
+    if isinstance(obj, QuantumCircuit):
+        return obj
+    if isinstance(obj, Gate):
+        qc = QuantumCircuit(obj.num_qubits)
+        qc.append(obj, range(obj.num_qubits))
+        return qc
+    raise TypeError(f"expected a QuantumCircuit, a gate, an Operator or a QuantumError, got {obj!r}")
 
 
 def _evolve(rho: np.ndarray, circ, qubits, noise_model) -> np.ndarray:

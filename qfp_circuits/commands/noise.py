@@ -14,11 +14,10 @@ import argparse
 import json
 from dataclasses import asdict
 
+from qfp_circuits.circuits.grover import grover_operator
+from qfp_circuits.commands.problem_args import add_problem_args, problem_from_args
+from qfp_circuits.studies.noise_study import speedup_survival, write_outputs
 from statevector.decompose import count_ops_transpiled
-
-from ..grover import grover_operator
-from ..noise_study import speedup_survival, write_outputs
-from .problem_args import add_problem_args, problem_from_args
 
 __all__ = ["add_parser", "run"]
 

@@ -6,11 +6,11 @@ import gymnasium as gym
 import numpy as np
 import pytest
 
-from agent.baselines import SB3Agent
-from agent.config import QuantFPFlowConfig
-from agent.env import ENV_ID
+from agent.baselines.sb3 import SB3Agent
+from agent.common.env import ENV_ID
 from agent.fp_bonus import FPBonus, FPBonusReward
 from agent.quantfpflow import fp_problem
+from agent.quantfpflow.config import QuantFPFlowConfig
 from agent.training import read_episodes, train
 from qfp_circuits.backends import make_backend
 

@@ -5,11 +5,12 @@ import math
 import numpy as np
 import pytest
 
-from qfp_circuits import noise_study as ns
+from qfp_circuits.circuits.grover import grover_operator
+from qfp_circuits.circuits.oracle import oracle_circuit
 from qfp_circuits.estimators import MaximumLikelihoodQAE
-from qfp_circuits.grover import grover_operator
-from qfp_circuits.oracle import oracle_circuit
-from qfp_circuits.problem import FPProblem
+from qfp_circuits.estimators.engines import AnalyticEngine
+from qfp_circuits.physics.problem import FPProblem
+from qfp_circuits.studies import noise_study as ns
 from qfp_circuits.theory import depolarized_good_probability
 from statevector import DensityMatrix
 from statevector.decompose import count_ops_transpiled
@@ -43,7 +44,7 @@ def test_depolarizing_rate_from_gate_counts():
 
 
 def test_noise_aware_mle_at_zero_noise_is_the_noiseless_mle():
-    est = MaximumLikelihoodQAE(5, shots=100, source="analytic")
+    est = MaximumLikelihoodQAE(5, shots=100, engine=AnalyticEngine())
     ones = [30, 10, 90, 55, 2]
     theta = ns.noise_aware_theta_mle(est.powers, ones, 100, 0.0)
     assert theta == pytest.approx(est.theta_mle(ones), abs=1e-9)

@@ -49,9 +49,11 @@ def test_evolve_has_value_semantics_and_matches_from_instruction():
     np.testing.assert_array_equal(rho.data, before)
     np.testing.assert_allclose(out.data, DensityMatrix.from_instruction(qc).data, atol=1e-15)
     # an Operator on qargs, and a channel on qargs
-    u = Operator(QuantumCircuit(1).ry(0.7, 0)).data
+    ry = QuantumCircuit(1)
+    ry.ry(0.7, 0)
+    u = Operator(ry).data
     a = DensityMatrix.from_label("01").evolve(u, qargs=[1])
-    b = DensityMatrix.from_label("01").evolve(QuantumCircuit(1).ry(0.7, 0), qargs=[1])
+    b = DensityMatrix.from_label("01").evolve(ry, qargs=[1])
     np.testing.assert_allclose(a.data, b.data, atol=1e-15)
     flip = noise.pauli_error([("X", 1.0)])
     np.testing.assert_allclose(DensityMatrix.from_label("01").evolve(flip, qargs=[1]).data,
@@ -80,7 +82,9 @@ def test_bad_input_is_refused():
 
 
 def test_sample_counts_are_seeded():
-    rho = DensityMatrix.from_instruction(QuantumCircuit(2).h(0))
+    qc = QuantumCircuit(2)
+    qc.h(0)
+    rho = DensityMatrix.from_instruction(qc)
     assert rho.sample_counts(500, seed=3) == rho.sample_counts(500, seed=3)
     assert set(rho.sample_counts(500, seed=3)) == {"00", "01"}
 

@@ -88,7 +88,7 @@ def test_a_circuit_already_in_the_basis_is_left_alone():
     qc.cx(0, 1)
     assert to_basis(qc, ["cx", "sx", "rz"]) is qc
     with pytest.raises(ValueError, match="cannot transpile"):
-        to_basis(QuantumCircuit(1).h(0), ["h2", "cx"])
+        to_basis(qc, ["h2", "cx"])
 
 
 def test_noise_follows_the_transpiled_gates():

@@ -1,0 +1,173 @@
+"""The paper's SB3 baselines (Section "Baselines"): SAC and DDPG (the random agent is agent.baselines.random).
+
+Both share QuantFPFlow's episode API (agent.common.protocol): ``learn(total_episodes, callback)`` with
+``callback(EpisodeMetrics, extra) -> bool | None`` after each episode (False stops), returning self.
+
+* SAC: ``stable_baselines3.SAC("MlpPolicy", ent_coef=0.2, learning_rate=5e-3)`` (the paper's
+  alpha_SAC and eta; Adam is SB3's default optimiser). Everything else is SB3 2.x's default:
+  buffer_size 1e6, learning_starts 100, batch_size 256, tau 0.005, gamma 0.99, train_freq 1,
+  gradient_steps 1, net_arch [256, 256]. Entropy: ``squashed_gaussian_entropy`` of the actor's mean and
+  log_std at the visited state every ``ENTROPY_EVERY`` = 10 steps (the state the action is taken in),
+  1024 Monte Carlo samples, averaged over the episode's sampled steps.
+* DDPG: ``stable_baselines3.DDPG("MlpPolicy", action_noise=OrnsteinUhlenbeckActionNoise(mean=0,
+  sigma=0.2))`` (the paper's sigma_OU; SB3's theta 0.15, dt 1e-2), otherwise SB3 defaults
+  (learning_rate 1e-3, buffer 1e6, learning_starts 100, batch 256, train_freq 1, gradient_steps 1,
+  net_arch [400, 300]). Entropy: ``ou_stationary_entropy(0.2, theta=0.15, dt=1e-2)`` (constant).
+``extra["sigma_sq"]`` is the per-dim variance of the exploration distribution: SAC's pre-tanh
+exp(2 log_std) averaged over the sampled states, DDPG's OU stationary variance.
+``extra["x1"]`` is a tuple of floats, x_1 of the state each step's reward was evaluated at
+(``info["x1"]``), as QuantFPFlow's is.
+All run on ``device="cpu"``; ``SB3Agent`` sets ``torch.set_num_threads(torch_threads)`` (default 1, a
+process-wide setting): for these tiny MLPs one thread is ~40x faster than two on a loaded 2-core
+box. A non-finite network parameter at an episode's end raises
+``TrainingStopped``, and so does the env's refusal of the NaN actions such a network produces.
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Any
+
+import numpy as np
+
+from agent.common.metrics import EpisodeMetrics, ou_stationary_entropy, squashed_gaussian_entropy
+from agent.common.protocol import EpisodeCallback, TrainingStopped
+from agent.quantfpflow.config import QuantFPFlowConfig
+
+__all__ = ["DDPG_KWARGS", "ENTROPY_EVERY", "SAC_KWARGS", "SB3Agent", "OU_SIGMA"]
+
+SAC_KWARGS: dict[str, Any] = {"ent_coef": 0.2, "learning_rate": 5e-3}
+"""The paper's SAC settings; the rest are SB3's defaults."""
+OU_SIGMA = 0.2
+"""sigma_OU of DDPG's Ornstein-Uhlenbeck exploration noise (paper)."""
+OU_THETA, OU_DT = 0.15, 1e-2
+"""SB3's OrnsteinUhlenbeckActionNoise defaults."""
+DDPG_KWARGS: dict[str, Any] = {}
+"""DDPG keeps SB3's defaults besides the OU noise."""
+ENTROPY_EVERY = 10
+"""SAC's entropy is evaluated at every 10th step's state."""
+ENTROPY_SAMPLES = 1024
+
+
+class SB3Agent:
+    """SAC or DDPG from stable-baselines3 behind the episode API. ``overrides`` go to the SB3 constructor
+    (e.g. ``learning_starts`` for tiny test budgets) and are recorded in ``hyperparameters``.
+
+    ``"sac-fp"`` is SAC trained on ``agent.fp_bonus.FPBonusReward``: the reward plus the paper's FP
+    bonus alpha log(1/rho*(x_1)) from the config's density backend (``backend`` overrides it);
+    env returns, rates and visitation are the environment's, the bonus goes to the ``bonus`` column."""
+
+    def __init__(self, name: str, env, config: QuantFPFlowConfig | None = None, seed: int = 0,
+                 torch_threads: int | None = 1, backend=None, **overrides):
+        import torch
+        from stable_baselines3 import DDPG, SAC
+        from stable_baselines3.common.noise import OrnsteinUhlenbeckActionNoise
+
+        if torch_threads is not None:
+            torch.set_num_threads(int(torch_threads))
+        self.config = config if config is not None else QuantFPFlowConfig()
+        self.name, self.seed, self.env = name, int(seed), env
+        m = self.config.action_dim
+        self.fp_bonus = None
+        if name == "sac-fp":
+            from agent.fp_bonus import FPBonus, FPBonusReward
+
+            self.fp_bonus = FPBonus(self.config, self.seed, backend=backend)
+            env = FPBonusReward(env, self.fp_bonus)
+        if name in ("sac", "sac-fp"):
+            self.hyperparameters = {**SAC_KWARGS, **overrides}
+            self.model = SAC("MlpPolicy", env, seed=self.seed, device="cpu", **self.hyperparameters)
+        elif name == "ddpg":
+            self.hyperparameters = {**DDPG_KWARGS, "ou_sigma": OU_SIGMA, "ou_theta": OU_THETA, "ou_dt": OU_DT,
+                                    **overrides}
+            noise = OrnsteinUhlenbeckActionNoise(mean=np.zeros(m), sigma=OU_SIGMA * np.ones(m),
+                                                 theta=OU_THETA, dt=OU_DT)
+            kwargs = {k: v for k, v in self.hyperparameters.items() if not k.startswith("ou_")}
+            self.model = DDPG("MlpPolicy", env, action_noise=noise, seed=self.seed, device="cpu", **kwargs)
+        else:
+            raise ValueError(f"SB3 agent name must be 'sac', 'sac-fp' or 'ddpg', but is {name!r}")
+        self.episodes_done = 0
+        self._entropy_rng = np.random.default_rng(np.random.SeedSequence([self.seed, 11]))
+
+    def predict(self, obs, deterministic: bool = False):
+        return self.model.predict(obs, deterministic=deterministic)
+
+    def learn(self, total_episodes: int, callback: EpisodeCallback | None = None) -> SB3Agent:
+        from stable_baselines3.common.callbacks import BaseCallback
+
+        outer = self
+        target = self.episodes_done + int(total_episodes)
+
+        class _Episodes(BaseCallback):
+            def _on_training_start(self) -> None:
+                self.buf: dict[str, list] = {k: [] for k in ("r", "bonus", "g", "l", "x1", "ent", "var")}
+                self.t0 = time.perf_counter()
+
+            def _on_step(self) -> bool:
+                info = self.locals["infos"][0]
+                b = self.buf
+                b["r"].append(info["env_reward"])
+                b["bonus"].append(info.get("fp_bonus", 0.0))
+                b["g"].append(info["in_global"])
+                b["l"].append(info["in_local"])
+                b["x1"].append(info["x1"])
+                if outer.name != "ddpg" and (len(b["r"]) - 1) % ENTROPY_EVERY == 0:
+                    h, var = outer._sac_entropy(self.model._last_obs)
+                    b["ent"].append(h)
+                    b["var"].append(var)
+                if not self.locals["dones"][0]:
+                    return True
+                return outer._end_episode(self, callback) and outer.episodes_done < target
+
+        if total_episodes > 0:
+            collector = _Episodes()
+            try:
+                steps = int(total_episodes) * self.config.horizon
+                self.model.learn(total_timesteps=steps, callback=collector,
+                                 reset_num_timesteps=self.episodes_done == 0, progress_bar=False)
+            except ValueError as exc:  # the env refuses the NaN actions a non-finite network produces
+                if self._finite():
+                    raise
+                step = len(collector.buf["r"]) if hasattr(collector, "buf") else 0
+                raise self._stopped(step) from exc
+        return self
+
+    def _finite(self) -> bool:
+        return all(bool(p.detach().isfinite().all()) for p in self.model.policy.parameters())
+
+    def _stopped(self, step: int) -> TrainingStopped:
+        return TrainingStopped(
+            f"{self.name.upper()} stopped: a policy parameter is not finite at seed {self.seed}, "
+            f"episode {self.episodes_done}, step {step}. Finished episodes are kept.",
+            self.seed, self.episodes_done, step)
+
+    def _sac_entropy(self, obs) -> tuple[float, float]:
+        import torch as th
+
+        with th.no_grad():
+            mean, log_std, _ = self.model.actor.get_action_dist_params(th.as_tensor(obs, dtype=th.float32))
+        mean, log_std = mean.numpy()[0].astype(np.float64), log_std.numpy()[0].astype(np.float64)
+        h = squashed_gaussian_entropy(mean, log_std, self._entropy_rng, ENTROPY_SAMPLES)
+        return float(h), float(np.mean(np.exp(2 * log_std)))
+
+    def _end_episode(self, cb, callback) -> bool:
+        b = cb.buf
+        n = len(b["r"])
+        if self.name != "ddpg":
+            ent, var = float(np.mean(b["ent"])), float(np.mean(b["var"]))
+        else:
+            ent = ou_stationary_entropy(np.full(self.config.action_dim, OU_SIGMA), OU_THETA, OU_DT)
+            var = OU_SIGMA**2 / (2 * OU_THETA - OU_THETA**2 * OU_DT)
+        now = time.perf_counter()
+        metrics = EpisodeMetrics.from_steps(self.seed, self.episodes_done, np.asarray(b["r"]),
+                                            np.asarray(b["bonus"]), np.asarray(b["g"]), np.asarray(b["l"]),
+                                            np.full(n, ent), now - cb.t0)
+        if not self._finite():
+            raise self._stopped(n - 1)
+        self.episodes_done += 1
+        cb.buf = {k: [] for k in b}
+        cb.t0 = now
+        queries, ood = self.fp_bonus.take_counts() if self.fp_bonus is not None else (0, 0)
+        extra = {"oracle_queries": queries, "out_of_domain_steps": ood, "sigma_sq": var,
+                 "x1": tuple(float(v) for v in b["x1"])}
+        return callback is None or callback(metrics, extra) is not False
