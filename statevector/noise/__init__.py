@@ -27,7 +27,7 @@ from .errors import (
     reset_error,
     thermal_relaxation_error,
 )
-from .model import NoiseModel, noisy_steps, to_basis
+from .model import NoiseModel, kraus_channels, noisy_steps, to_basis
 from .trajectories import apply_readout, trajectory_counts, trajectory_samples
 
 __all__ = [
@@ -46,6 +46,7 @@ __all__ = [
     "thermal_relaxation_error",
     "noisy_steps",
     "to_basis",
+    "kraus_channels",
     "trajectory_samples",
     "trajectory_counts",
     "apply_readout",

@@ -232,6 +232,18 @@ class QuantumError:
             self._superop = total
         return self._superop
 
+    def to_kraus(self) -> list[np.ndarray]:
+        """The error as one list of 2^k x 2^k Kraus matrices: for each term, sqrt(p) times every product
+        of one Kraus matrix per operation (what a simulator that takes plain Kraus channels needs)."""
+        k = self._num_qubits
+        out = []
+        for p, ops in self._terms:
+            mats = [np.sqrt(p) * np.eye(1 << k, dtype=complex)]
+            for o in ops:
+                mats = [_embed(km, o.qubits, k) @ m for m in mats for km in o.kraus]
+            out.extend(mats)
+        return out
+
     # ---- algebra --------------------------------------------------------------------------------
     def compose(self, other, qargs=None, front: bool = False) -> QuantumError:
         """``self`` then ``other`` (``other`` first if ``front``); ``qargs``: the qubits of self that

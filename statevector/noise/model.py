@@ -24,7 +24,7 @@ from ..circuit import Instruction, QuantumCircuit
 from ..gates import Barrier, ControlledGate, StandardGate
 from .errors import QuantumError, ReadoutError
 
-__all__ = ["NoiseModel", "NoisyStep", "noisy_steps", "to_basis"]
+__all__ = ["NoiseModel", "NoisyStep", "noisy_steps", "to_basis", "kraus_channels"]
 
 _ONE_QUBIT = {"id", "x", "y", "z", "h", "s", "sdg", "t", "tdg", "sx", "sxdg", "rx", "ry", "rz", "p", "u",
               "u1", "u2", "u3"}
@@ -260,3 +260,23 @@ def noisy_steps(circuit: QuantumCircuit, noise_model: NoiseModel | None) -> list
     run = to_basis(circuit, noise_model.basis_gates)
     return [NoisyStep(i.operation, i.qubits, None if isinstance(i.operation, Barrier)
                       else noise_model.quantum_error(i.name, i.qubits)) for i in run.data]
+
+
+def kraus_channels(noise_model: NoiseModel):
+    """A hook ``inst -> [(kraus_matrices, qubits), ...]`` with each instruction's error as one Kraus
+    channel, for a simulator that takes such a hook (``statevector.Sampler(channels=...)``). The
+    caller transpiles to ``noise_model.basis_gates`` first (:func:`to_basis`); readout errors are not
+    in the hook (:func:`statevector.noise.apply_readout` acts on sampled bits)."""
+    if not isinstance(noise_model, NoiseModel):
+        raise ValueError(f"noise_model must be a NoiseModel, got {noise_model!r}")
+    cache: dict = {}
+
+    def channels(inst):
+        err = noise_model.quantum_error(inst.name, inst.qubits)
+        if err is None:
+            return []
+        if id(err) not in cache:
+            cache[id(err)] = (err, err.to_kraus())
+        return [(cache[id(err)][1], tuple(inst.qubits))]
+
+    return channels

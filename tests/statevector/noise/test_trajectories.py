@@ -98,3 +98,24 @@ def test_weak_noise_shares_work_across_shots():
     assert trajectories < 1000
     probs = DensityMatrix.from_instruction(qc, model).probabilities()
     _within(np.bincount(samples, minlength=16) / 100_000, probs, 100_000)
+
+
+def test_kraus_channels_plug_the_model_into_the_sampler():
+    """The model as a Kraus hook of statevector.Sampler: its counts agree with the density matrix."""
+    from statevector import Sampler
+    from statevector.noise import kraus_channels
+
+    qc = build_ours(3, random_specs(np.random.default_rng(11), 3, 10))
+    model = random_model(noise, 11, 3)
+    probs = DensityMatrix.from_instruction(qc, model).probabilities()
+    for err in (model.quantum_error("cx", (0, 1)), model.quantum_error("h", (0,))):
+        if err is not None:  # the Kraus form is the same channel
+            s = sum(np.kron(k, k.conj()) for k in err.to_kraus())
+            np.testing.assert_allclose(s, err.to_superop(), atol=1e-12)
+    measured = qc.copy()
+    measured.measure_all()
+    shots = 4000
+    counts = Sampler(seed=3, channels=kraus_channels(model)).run([measured], shots=shots).result()[0]
+    got = counts.data.meas.get_counts()
+    freq = np.array([got.get(format(i, "03b"), 0) for i in range(8)]) / shots
+    _within(freq, probs, shots)
