@@ -1,10 +1,22 @@
 """``qfpflow reproduce``: every figure and every quantitative claim of the paper, measured end to end.
 
-The pipeline (:mod:`agent.reproduce.pipeline`) runs stages that each write their CSV/JSON under the
-output directory as they go and skip what is already there on a re-run; :mod:`agent.reproduce.figures`
-draws one PNG per paper figure from those files; :mod:`agent.reproduce.claims` builds the claims table
-(the paper's number, ours, the command and file behind ours, a verdict) and :mod:`agent.reproduce.report`
-writes ``report.md``. :mod:`agent.reproduce.cli` is the ``qfpflow reproduce`` subcommand.
+Layers, each reading only what the one before it wrote:
+
+* studies that measure: :mod:`agent.reproduce.pipeline` runs stages (the runs of
+  :mod:`agent.reproduce.registry` at a scale of :mod:`agent.reproduce.scales`, and the quantum and
+  classical studies) that write CSV/JSON under the output directory and are skipped on a re-run;
+* a pure analysis layer, :mod:`agent.reproduce.analysis` and :mod:`agent.reproduce.analysis_studies`,
+  that turns those files into the numbers of each figure (``data/fig_<figure>.json``);
+* figures that only draw those numbers, :mod:`agent.reproduce.figures` (the one module that imports
+  matplotlib);
+* claims declared as data (:mod:`agent.reproduce.claims`; declared and measured in
+  :mod:`agent.reproduce.claims_table1`, :mod:`agent.reproduce.claims_agents` and
+  :mod:`agent.reproduce.claims_studies`), judged by the named rules of :mod:`agent.reproduce.rules`;
+* the report, :mod:`agent.reproduce.report`, rendered from the claim rows, the rules and
+  :mod:`agent.reproduce.readings`.
+
+The paper's numbers are in :mod:`agent.reproduce.paper`; :mod:`agent.reproduce.cli` is the
+``qfpflow reproduce`` subcommand.
 """
 
 from agent.reproduce.pipeline import SCALES, Scale, run_pipeline

@@ -3,21 +3,20 @@ rho* on the visitation bins, and the small statistics the figures and the claims
 
 Visitation (``DIR/visitation.csv``, written by ``agent.training``): columns ``seed, episode, below, b0..b59,
 above``, the per-episode histogram of x_1 over 60 equal bins on [-3, 3] plus the counts below and above.
-``agent.training.read_visitation`` is used when it exists (it returns ``(edges, {seed: counts})``);
-otherwise the CSV is parsed here. A run without
-the file has ``visitation = None`` and the figures say so in the panel.
+read back with ``agent.training.read_visitation``. A run without the file has ``visitation = None`` and
+the figures say so in the panel.
 """
 
 from __future__ import annotations
 
-import csv
-import json
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
+from agent.reproduce.io import read_json
+from agent.training import read_episodes, read_visitation
 from qfp_circuits.problem import PAPER_DOMAIN, PAPER_POTENTIAL, FPProblem
 
 __all__ = [
@@ -87,29 +86,15 @@ class RunData:
 
 
 def read_visitation_csv(path) -> dict[int, tuple[np.ndarray, np.ndarray]]:
-    """Parse visitation.csv: seed -> (episodes, counts[:, below, b0..b59, above])."""
-    try:
-        from agent.training import read_visitation  # the writer's own reader, when it exists
-    except ImportError:
-        read_visitation = None
-    if read_visitation is not None:
-        edges, per_seed = read_visitation(path)
-        if not np.allclose(edges, VIS_EDGES):
-            raise ValueError(
-                f"{path}: visitation bins {edges[0]}..{edges[-1]} ({edges.size - 1} bins) differ from "
-                f"the figures' {VIS_BINS} bins on [-3, 3]"
-            )
-        return {int(s): (np.arange(c.shape[0]), np.asarray(c, dtype=float)) for s, c in per_seed.items()}
-    out: dict[int, list] = {}
-    with open(path, newline="") as f:
-        for row in csv.DictReader(f):
-            cols = ["below", *[f"b{i}" for i in range(VIS_BINS)], "above"]
-            out.setdefault(int(row["seed"]), []).append((int(row["episode"]), [float(row[c]) for c in cols]))
-    result = {}
-    for seed, items in out.items():
-        items.sort()
-        result[seed] = (np.array([e for e, _ in items]), np.array([c for _, c in items], dtype=float))
-    return result
+    """visitation.csv (``agent.training.read_visitation``) as seed -> (episodes, counts[:, below, b0..b59,
+    above]); ValueError if its bins are not the 60 equal bins on [-3, 3] the figures use."""
+    edges, per_seed = read_visitation(path)
+    if not np.allclose(edges, VIS_EDGES):
+        raise ValueError(
+            f"{path}: visitation bins {edges[0]}..{edges[-1]} ({edges.size - 1} bins) differ from "
+            f"the figures' {VIS_BINS} bins on [-3, 3]"
+        )
+    return {int(s): (np.arange(c.shape[0]), np.asarray(c, dtype=float)) for s, c in per_seed.items()}
 
 
 def load_run(path, key: str | None = None, label: str | None = None) -> RunData | None:
@@ -117,21 +102,20 @@ def load_run(path, key: str | None = None, label: str | None = None) -> RunData 
     path = Path(path)
     if not (path / "config.json").exists():
         return None
-    cfg = json.loads((path / "config.json").read_text())
+    cfg = read_json(path / "config.json")
     agent = cfg["agent"]
     conf = cfg.get("config", {})
     episodes: dict[int, dict[str, list]] = {}
     csv_path = path / "episodes.csv"
     if csv_path.exists():
-        with open(csv_path, newline="") as f:
-            for row in csv.DictReader(f):
-                d = episodes.setdefault(int(row["seed"]), {k: [] for k in (*NUMERIC, "episode")})
-                d["episode"].append(int(row["episode"]))
-                for k in NUMERIC:
-                    if k in row:
-                        d[k].append(float(row[k]))
+        for row in read_episodes(csv_path):
+            d = episodes.setdefault(int(row["seed"]), {k: [] for k in (*NUMERIC, "episode")})
+            d["episode"].append(int(row["episode"]))
+            for k in NUMERIC:
+                if k in row:
+                    d[k].append(float(row[k]))
     arrays = {s: {k: np.asarray(v, dtype=float) for k, v in d.items()} for s, d in episodes.items()}
-    summary = json.loads((path / "summary.json").read_text()) if (path / "summary.json").exists() else {}
+    summary = read_json(path / "summary.json") or {}
     vis_path = path / "visitation.csv"
     visitation = read_visitation_csv(vis_path) if vis_path.exists() else None
     qfp = agent == "quantfpflow"

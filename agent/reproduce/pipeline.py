@@ -17,11 +17,7 @@ Layout of ``out``::
 from __future__ import annotations
 
 import dataclasses
-import inspect
-import json
 import os
-import platform
-import subprocess
 import sys
 import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
@@ -32,94 +28,14 @@ from typing import Any
 import numpy as np
 from tqdm.auto import tqdm
 
-__all__ = ["SCALES", "Scale", "TrainRun", "machine_info", "run_pipeline", "train_runs"]
+from agent.reproduce.io import read_json, write_json
+from agent.reproduce.outputs import write_outputs
+from agent.reproduce.provenance import git_commit, machine_info
+from agent.reproduce.registry import RUNS, expand
+from agent.reproduce.report import write_report
+from agent.reproduce.scales import SCALES, Scale
 
-
-@dataclass(frozen=True)
-class Scale:
-    """How much of everything to run."""
-
-    name: str
-    episodes: int
-    """Episodes per seed for QuantFPFlow and Random (the paper: 400 of 200 steps)."""
-    qfp_seeds: int
-    random_seeds: int
-    sb3_seeds: int
-    sb3_episodes: int
-    starts: tuple[str, ...] = ("origin", "deceptive")
-    backends: tuple[str, ...] = ("circuit", "annealed", "exact")
-    """Density backends of the corrected QuantFPFlow (the paper variant runs on ``circuit``)."""
-    sb3_kwargs: tuple[tuple[str, Any], ...] = ()
-    complexity: str = "quick"
-    """"tiny", "quick" (qfpflow complexity --quick) or "full" (its defaults)."""
-    tvd_kwargs: tuple[tuple[str, Any], ...] = ()
-    ablation_n: tuple[int, ...] = tuple(range(3, 9))
-    ablation_seeds: tuple[int, ...] = (0, 1)
-    fp_qubits: tuple[int, ...] = (7, 9)
-    """The paper's 1-D problem at n = 7 (its table) and n = 9 (its text: "2^9 = 512 grid")."""
-    agents: tuple[str, ...] = ("quantfpflow", "random", "sac", "ddpg")
-    """Agents whose training runs this invocation performs (the report marks the others not run)."""
-
-    def with_seeds(self, k: int | None) -> Scale:
-        if k is None:
-            return self
-        if k < 1:
-            raise ValueError(f"--seeds must be >= 1, but is {k}")
-        return dataclasses.replace(
-            self,
-            qfp_seeds=k,
-            random_seeds=k,
-            sb3_seeds=min(self.sb3_seeds, k),
-        )
-
-
-SCALES: dict[str, Scale] = {
-    "tiny": Scale(
-        "tiny",
-        episodes=2,
-        qfp_seeds=1,
-        random_seeds=1,
-        sb3_seeds=1,
-        sb3_episodes=1,
-        backends=("circuit", "exact"),
-        sb3_kwargs=(("learning_starts", 190), ("batch_size", 16)),
-        complexity="tiny",
-        tvd_kwargs=(
-            ("dims", (1, 2)),
-            ("repeats", 1),
-            ("n_per_dim", 2),
-            ("m", 3),
-            ("n_classical", 3),
-            ("projection_eval_qubits", 4),
-        ),
-        ablation_n=(3, 4, 5),
-        ablation_seeds=(0,),
-        fp_qubits=(5, 6),
-    ),
-    "quick": Scale(
-        "quick",
-        episodes=100,
-        qfp_seeds=3,
-        random_seeds=3,
-        sb3_seeds=1,
-        sb3_episodes=12,
-        tvd_kwargs=(("dims", (1, 2, 3, 4)), ("repeats", 2)),
-    ),
-    "full": Scale(
-        "full",
-        episodes=400,
-        qfp_seeds=10,
-        random_seeds=10,
-        sb3_seeds=10,  # rliable: 3-5 runs give unreliable intervals (Agarwal et al., 2021)
-        sb3_episodes=400,
-        complexity="full",
-        tvd_kwargs=(("dims", (1, 2, 3, 4)), ("repeats", 5)),
-        ablation_n=tuple(range(3, 11)),
-        ablation_seeds=(0, 1, 2, 3, 4),
-    ),
-}
-
-LABELS = {"sac": "SAC", "ddpg": "DDPG", "random": "Random"}
+__all__ = ["SCALES", "Scale", "TrainRun", "run_pipeline", "train_runs"]
 
 
 @dataclass(frozen=True)
@@ -144,119 +60,33 @@ class TrainRun:
 
 
 def train_runs(scale: Scale) -> list[TrainRun]:
-    """Every training run of a scale, QuantFPFlow first (only the agents in ``scale.agents``)."""
-    return [r for r in _all_train_runs(scale) if r.agent in scale.agents]
-
-
-def _all_train_runs(scale: Scale) -> list[TrainRun]:
+    """Every training run of a scale (only the agents in ``scale.agents``), from ``registry.RUNS``."""
     runs = []
     for start in scale.starts:
-        q = tuple(range(scale.qfp_seeds))
-        for backend in scale.backends:
-            runs.append(
-                TrainRun(
-                    f"quantfpflow-corrected-{backend}-{start}",
-                    "quantfpflow",
-                    f"QuantFPFlow ({backend})",
-                    start,
-                    q,
-                    scale.episodes,
-                    (("backend", backend), ("variant", "corrected")),
-                    cost=0.2 if backend == "circuit" else 0.07,
+        for spec in RUNS:
+            if spec.agent not in scale.agents:
+                continue
+            for key, label, _, backend, cost in expand(spec, scale.backends):
+                over = ((("backend", backend),) if backend else ()) + spec.overrides
+                runs.append(
+                    TrainRun(
+                        f"{key}-{start}",
+                        spec.agent,
+                        label,
+                        start,
+                        tuple(range(getattr(scale, spec.seeds))),
+                        getattr(scale, spec.episodes),
+                        over,
+                        tuple(scale.sb3.kwargs().items()) if spec.sb3 else (),
+                        cost,
+                    )
                 )
-            )
-        runs.append(
-            TrainRun(
-                f"quantfpflow-paper-circuit-{start}",
-                "quantfpflow",
-                "QuantFPFlow (paper eqs.)",
-                start,
-                q,
-                scale.episodes,
-                (("backend", "circuit"), ("variant", "paper")),
-                cost=0.01,
-            )
-        )
-        runs.append(
-            TrainRun(
-                f"random-{start}",
-                "random",
-                "Random",
-                start,
-                tuple(range(scale.random_seeds)),
-                scale.episodes,
-                cost=0.06,
-            )
-        )
-        for agent, cost in (("sac", 7.0), ("ddpg", 4.7)):
-            runs.append(
-                TrainRun(
-                    f"{agent}-{start}",
-                    agent,
-                    LABELS[agent],
-                    start,
-                    tuple(range(scale.sb3_seeds)),
-                    scale.sb3_episodes,
-                    agent_kwargs=scale.sb3_kwargs,
-                    cost=cost,
-                )
-            )
     return runs
 
 
 def run_labels(scale: Scale) -> dict[str, str]:
-    return {r.key: r.label for r in train_runs(scale)}
-
-
-# ---------------------------------------------------------------------------------------------- helpers
-
-
-def _write_json(path: Path, obj) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(json.dumps(obj, indent=1, default=_jsonable) + "\n")
-    os.replace(tmp, path)
-
-
-def _jsonable(o):
-    if isinstance(o, np.ndarray):
-        return o.tolist()
-    if isinstance(o, (np.floating, np.integer)):
-        return o.item()
-    if isinstance(o, Path):
-        return str(o)
-    raise TypeError(f"not JSON-able: {type(o).__name__}")
-
-
-def _git_commit() -> str:
-    try:
-        here = Path(__file__).resolve().parent
-        sha = subprocess.run(
-            ["git", "rev-parse", "HEAD"], cwd=here, capture_output=True, text=True, timeout=10
-        ).stdout.strip()
-        dirty = subprocess.run(
-            ["git", "status", "--porcelain"], cwd=here, capture_output=True, text=True, timeout=10
-        ).stdout.strip()
-        return sha + (" (working tree has uncommitted changes)" if dirty else "") if sha else "unknown"
-    except (OSError, subprocess.SubprocessError):
-        return "unknown"
-
-
-def machine_info() -> dict[str, Any]:
-    cpu = platform.processor() or "unknown"
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                cpu = line.split(":", 1)[1].strip()
-                break
-    except OSError:
-        pass
-    return {
-        "cpu": cpu,
-        "cores": os.cpu_count(),
-        "python": platform.python_version(),
-        "platform": platform.platform(),
-    }
+    """Run key -> label of every run of the scale (every agent, whatever ``scale.agents``)."""
+    return {r.key: r.label for r in train_runs(dataclasses.replace(scale, agents=SCALES["full"].agents))}
 
 
 class _Stages:
@@ -264,14 +94,14 @@ class _Stages:
 
     def __init__(self, out: Path):
         self.path = out / "stages.json"
-        self.data = json.loads(self.path.read_text()) if self.path.exists() else {}
+        self.data = read_json(self.path) or {}
 
     def done(self, name: str, *files: Path) -> bool:
         return self.data.get(name, {}).get("status") == "done" and all(Path(f).exists() for f in files)
 
     def mark(self, name: str, seconds: float, status: str = "done", **extra) -> None:
         self.data[name] = {"status": status, "seconds": round(seconds, 2), **extra}
-        _write_json(self.path, self.data)
+        write_json(self.path, self.data)
 
 
 # ---------------------------------------------------------------------------------------------- stages
@@ -334,14 +164,14 @@ def stage_fp(out: Path, scale: Scale, progress: bool = True) -> None:
         "relaxation_time": float(-1.0 / lam[1]),
         "tv_to_stationary": [total_variation(r * p.h / (r * p.h).sum(), p.masses_exact) for r in rho_t],
     }
-    _write_json(out / "data" / "fp_distributions.json", result)
+    write_json(out / "data" / "fp_distributions.json", result)
 
 
 def stage_phase(out: Path, scale: Scale, progress: bool = True) -> None:
     from qfp_circuits.scaling import PHASE_POTENTIAL, phase_portrait
 
     pp = phase_portrait(num_index_qubits=5 if scale.name != "tiny" else 4)
-    _write_json(
+    write_json(
         out / "data" / "phase.json",
         {
             "potential_text": PHASE_POTENTIAL,
@@ -367,22 +197,14 @@ def complexity_config(scale: Scale):
 
 def stage_complexity(out: Path, scale: Scale, progress: bool = True) -> None:
     """qfp_circuits.complexity (``qfpflow complexity --quick --out DIR/complexity`` at quick scale)."""
-    from qfp_circuits.complexity import plot_study, run_study, summarize
+    from qfp_circuits.complexity import run_study, summarize
 
     config = complexity_config(scale)
     cdir = out / "complexity"
     rows = run_study(config, cdir, progress=progress)
     summary = summarize(rows)
-    summary["config"] = {
-        "eps": list(config.eps),
-        "trials": config.trials,
-        "seed": config.seed,
-        "source": config.source,
-        "max_circuit_m": config.max_circuit_m,
-        "num_index_qubits": config.num_index_qubits,
-    }
-    _write_json(cdir / "complexity_summary.json", summary)
-    plot_study(rows, summary, cdir / "complexity.png", config.num_index_qubits)
+    summary["config"] = dataclasses.asdict(config)
+    write_json(cdir / "complexity_summary.json", summary)
 
 
 def stage_ablation(out: Path, scale: Scale, progress: bool = True) -> None:
@@ -400,8 +222,8 @@ def stage_ablation(out: Path, scale: Scale, progress: bool = True) -> None:
 def stage_scaling(out: Path, scale: Scale, progress: bool = True) -> None:
     from qfp_circuits.scaling import scaling_exponents, time_vs_dimension, write_rows_csv
 
-    kwargs = dict(scale.tvd_kwargs)
-    dims = kwargs.pop("dims", (1, 2, 3, 4))
+    kwargs = scale.scaling.kwargs()
+    dims = scale.scaling.dims
     path = out / "data" / "scaling_time.csv"
     path.parent.mkdir(parents=True, exist_ok=True)
     path.unlink(missing_ok=True)
@@ -410,7 +232,7 @@ def stage_scaling(out: Path, scale: Scale, progress: bool = True) -> None:
         new = time_vs_dimension(dims=(d,), **kwargs)
         write_rows_csv(new, path)
         rows += new
-    _write_json(
+    write_json(
         out / "data" / "scaling_exponents.json",
         {
             "median": scaling_exponents(rows, "median"),
@@ -425,7 +247,7 @@ def _run_complete(path: Path, run: TrainRun) -> bool:
         return False
     for s in run.seeds:
         ck = path / "checkpoints" / f"seed_{s}.json"
-        if not ck.exists() or json.loads(ck.read_text()).get("status") not in ("finished", "stopped"):
+        if not ck.exists() or read_json(ck).get("status") not in ("finished", "stopped"):
             return False
     return True
 
@@ -437,12 +259,6 @@ def _train_one(
 
     path = Path(out) / "runs" / run.key
     t0 = time.perf_counter()
-    kwargs: dict[str, Any] = {}
-    params = inspect.signature(train).parameters
-    if ray_address is not None:
-        kwargs["ray_address"] = ray_address
-        if "jobs" in params:
-            kwargs["jobs"] = jobs
     train(
         run.agent,
         run.config(),
@@ -452,7 +268,8 @@ def _train_one(
         resume=(path / "config.json").exists(),
         progress=progress,
         agent_kwargs=dict(run.agent_kwargs) or None,
-        **kwargs,
+        jobs=jobs if ray_address is not None else 1,
+        ray_address=ray_address,
     )
     return run.key, time.perf_counter() - t0
 
@@ -461,14 +278,6 @@ def stage_train(
     out: Path, scale: Scale, jobs: int, ray_address: str | None, progress: bool, stages: _Stages
 ) -> None:
     """Every TrainRun; finished runs are skipped, unfinished ones resumed."""
-    if ray_address is not None:
-        from agent.training import train
-
-        if "ray_address" not in inspect.signature(train).parameters:
-            raise ValueError(
-                "--ray needs agent.training.train(..., ray_address=...), which this checkout "
-                "does not have yet; run without --ray (use --jobs N for local processes)"
-            )
     runs = sorted(train_runs(scale), key=lambda r: -r.cost * r.episodes * len(r.seeds))
     todo = [r for r in runs if not _run_complete(out / "runs" / r.key, r)]
     bar = tqdm(total=len(runs), initial=len(runs) - len(todo), desc="train", unit="run", disable=not progress)
@@ -493,21 +302,6 @@ def stage_train(
         stages.data.setdefault("train", {})["runs"] = times
 
 
-def stage_outputs(out: Path, scale: Scale, meta: dict, progress: bool) -> list[dict]:
-    """Figures (PNG + data/<name>.json), claims (claims.json/csv) and report.md, from the files."""
-    from agent.reproduce import claims as claims_mod
-    from agent.reproduce import figures
-    from agent.reproduce import report as report_mod
-    from agent.reproduce.data import load_runs
-
-    runs = load_runs(out / "runs", run_labels(scale))
-    drawn = figures.draw_all(out, runs, progress=progress)
-    rows = claims_mod.measure_claims(out, runs, scale, meta, drawn)
-    claims_mod.write_claims(out, rows)
-    report_mod.write_report(out, rows, scale, meta)
-    return rows
-
-
 # ---------------------------------------------------------------------------------------------- driver
 
 
@@ -527,12 +321,7 @@ def run_pipeline(
     if isinstance(scale, str) and scale not in SCALES:
         raise ValueError(f"scale must be one of {sorted(SCALES)}, but is {scale!r}")
     sc = sc.with_seeds(seeds)
-    if agents is not None:
-        known = Scale.__dataclass_fields__["agents"].default
-        bad = [a for a in agents if a not in known]
-        if bad or not agents:
-            raise ValueError(f"--agents must be a non-empty subset of {known}, but is {list(agents)}")
-        sc = dataclasses.replace(sc, agents=tuple(a for a in known if a in agents))
+    sc = sc.with_agents(agents)
     jobs = min(2, os.cpu_count() or 1) if jobs is None else int(jobs)
     if jobs < 1:
         raise ValueError(f"--jobs must be >= 1, but is {jobs}")
@@ -540,7 +329,7 @@ def run_pipeline(
     out.mkdir(parents=True, exist_ok=True)
     stages = _Stages(out)
     meta_path = out / "run_meta.json"
-    old_meta = json.loads(meta_path.read_text()) if meta_path.exists() else {}
+    old_meta = read_json(meta_path) or {}
     if old_meta and old_meta.get("scale") != sc.name:
         raise ValueError(f"{out} holds a {old_meta.get('scale')!r} run; use another --out for {sc.name!r}")
     meta = {
@@ -550,11 +339,11 @@ def run_pipeline(
         "ray_address": ray_address,
         "command": command or " ".join(["qfpflow", "reproduce", *sys.argv[1:]]),
         "machine": machine_info(),
-        "git_commit": _git_commit(),
+        "git_commit": git_commit(),
         "started": time.strftime("%Y-%m-%d %H:%M:%S %Z"),
         "first_started": old_meta.get("first_started") or time.strftime("%Y-%m-%d %H:%M:%S %Z"),
     }
-    _write_json(meta_path, meta)
+    write_json(meta_path, meta)
     compute = [
         ("fp", stage_fp, [out / "data" / "fp_distributions.json"]),
         ("phase", stage_phase, [out / "data" / "phase.json"]),
@@ -575,9 +364,9 @@ def run_pipeline(
     total = time.perf_counter() - t_start
     meta["seconds_this_invocation_before_outputs"] = round(total, 1)
     meta["stages"] = stages.data
-    _write_json(meta_path, meta)
+    write_json(meta_path, meta)
     t0 = time.perf_counter()
-    rows = stage_outputs(out, sc, meta, progress)
+    rows = write_outputs(out, sc, run_labels(sc), meta, progress)
     stages.mark("outputs", time.perf_counter() - t0)
     seconds = time.perf_counter() - t_start
     meta["seconds_this_invocation"] = round(seconds, 1)
@@ -590,8 +379,6 @@ def run_pipeline(
             "git_commit": meta["git_commit"],
         },
     ]
-    _write_json(meta_path, meta)
-    from agent.reproduce import report as report_mod
-
-    report_mod.write_report(out, rows, sc, meta)
+    write_json(meta_path, meta)
+    write_report(out, rows, sc, meta)
     return {"claims": rows, "seconds": seconds}

@@ -1,18 +1,21 @@
 """report.md: header (scale, machine, date, commit, command), the claims table, the verdict rules, the
-readings taken where the paper is ambiguous (pulled from the docstrings of the code that runs), the
-figures and the stage timings."""
+readings taken where the paper is ambiguous, the figures and the stage timings, every section rendered
+from data (:mod:`agent.reproduce.rules`, :mod:`agent.reproduce.readings`, the claims rows, run_meta.json).
+"""
 
 from __future__ import annotations
 
-import ast
-import inspect
 import time
 from collections import Counter
 from pathlib import Path
 
-__all__ = ["ambiguity_readings", "write_report"]
+from agent.reproduce.io import write_text
+from agent.reproduce.readings import READINGS
+from agent.reproduce.rules import PAPER_SCALE_RULE, RULES
 
-FIGURES = {
+__all__ = ["FIGURE_CAPTIONS", "write_report"]
+
+FIGURE_CAPTIONS = {
     "landscape": "Fig. landscape: eq. (reward) along x1 (formula plot, as the paper's).",
     "learning": "Fig. learning: smoothed env return (window 25, +-1 s.d. over seeds), global-optimum rate, "
     "final-80 mean +- s.d.; one row per env start.",
@@ -31,60 +34,12 @@ FIGURES = {
 }
 
 
-def _section(doc: str, start: str, stop: str | None = None) -> str:
-    i = doc.find(start)
-    if i < 0:
-        return ""
-    j = doc.find(stop, i) if stop else -1
-    return doc[i + len(start) : j if j >= 0 else None].strip()
-
-
-def _config_field_docs() -> list[str]:
-    """The docstrings of QuantFPFlowConfig's own fields (after action_dim): our readings."""
-    from agent import config
-
-    tree = ast.parse(inspect.getsource(config))
-    cls = next(n for n in tree.body if isinstance(n, ast.ClassDef) and n.name == "QuantFPFlowConfig")
-    out, ours, body = [], False, cls.body
-    for a, b in zip(body, body[1:]):
-        if isinstance(a, ast.AnnAssign) and isinstance(a.target, ast.Name):
-            name = a.target.id
-            if ours and isinstance(b, ast.Expr) and isinstance(b.value, ast.Constant):
-                out.append(f"`{name}`: " + " ".join(str(b.value.value).split()))
-            if name == "action_dim":
-                ours = True
-    return out
-
-
-def ambiguity_readings() -> dict[str, str]:
-    """Where the paper is ambiguous, the reading the code takes (from the modules' own docstrings)."""
-    from agent import config, env, quantfpflow
-    from qfp_circuits import problem
-
-    fields = "\n".join(f"- {line}" for line in _config_field_docs())
-    return {
-        "agent/config.py (temperatures)": " ".join(_section(config.__doc__, "Temperatures:").split()),
-        "agent/config.py (fields the paper leaves open)": fields,
-        "agent/env.py": _section(
-            env.__doc__,
-            "Readings of what the paper leaves open (each is a constructor option; defaults are ours):",
-        ),
-        "agent/quantfpflow.py": _section(
-            quantfpflow.__doc__, "Readings of what the paper leaves open:", "The step loop"
-        ),
-        "qfp_circuits/problem.py": " ".join(problem.__doc__.split("\n\n")[1].split())
-        + f" Domain: {problem.PAPER_DOMAIN} (our choice: the paper does not state the range [a, b] "
-        "of Algorithm 1).",
-    }
-
-
 def _cell(s: str) -> str:
     return str(s).replace("|", "\\|").replace("\n", " ")
 
 
 def write_report(out, rows, scale, meta: dict) -> Path:
-    from agent.reproduce.claims import __doc__ as rules_doc
-
+    """Write ``out/report.md`` from the claim rows, the scale and run_meta; returns its path."""
     out = Path(out)
     m = meta.get("machine", {})
     counts = Counter(r.verdict for r in rows)
@@ -131,17 +86,16 @@ def write_report(out, rows, scale, meta: dict) -> Path:
         "",
         "## Verdict rules",
         "",
-        _section(rules_doc, "Verdicts are one of ``VERDICTS``. Rules (stated again in report.md):").replace(
-            "``", "`"
-        ),
+        f"* Scale: {PAPER_SCALE_RULE}.",
+        *(f"* `{r.name}`: {r.text}." for r in RULES.values()),
         "",
         "## Readings taken where the paper is ambiguous",
         "",
     ]
-    for where, text in ambiguity_readings().items():
-        lines += [f"### {where}", "", text, ""]
+    for where, items in READINGS:
+        lines += [f"### {where}", "", *(f"- {text}" for text in items), ""]
     lines += ["## Figures", ""]
-    for name, text in FIGURES.items():
+    for name, text in FIGURE_CAPTIONS.items():
         mark = "" if (out / f"{name}.png").exists() else " (missing)"
         lines.append(f"- `{name}.png`{mark}: {text} Data: `data/fig_{name}.json`.")
     lines += ["", "## Stages (seconds)", ""]
@@ -150,6 +104,4 @@ def write_report(out, rows, scale, meta: dict) -> Path:
         if name == "train" and st.get("runs"):
             extra = "; " + ", ".join(f"{k} {v}" for k, v in st["runs"].items())
         lines.append(f"- {name}: {st.get('seconds')}{extra}")
-    path = out / "report.md"
-    path.write_text("\n".join(lines) + "\n")
-    return path
+    return write_text(out / "report.md", "\n".join(lines) + "\n")

@@ -13,30 +13,30 @@ with a stratified-bootstrap 95 % interval (Agarwal et al. 2021).
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 import numpy as np
 
 from agent.config import QuantFPFlowConfig
 from agent.metrics import aggregate_seeds, table1_metrics
+from agent.reproduce.io import write_json, write_text
+from agent.reproduce.paper import FINAL_EPISODES, TABLE1
 from agent.training import read_episodes, train
 
-__all__ = ["PAPER_TABLE1", "AGENTS", "run_table1", "table1_rows", "table1_markdown"]
+__all__ = ["AGENTS", "run_table1", "table1_rows", "table1_markdown"]
 
-#: The paper's Table 1: mean, std, peak, global rate, sample efficiency.
-PAPER_TABLE1 = {
-    "quantfpflow": (1295.7, 423.2, 2235.5, 0.339, 5.877),
-    "sac": (1284.0, 474.0, 2378.5, 0.307, 6.576),
-    "ddpg": (628.4, 1005.5, 2274.5, 0.223, 5.969),
-    "random": (-670.4, 73.6, -355.2, 0.001, -3.319),
-}
 AGENTS = {"quantfpflow": "QuantFPFlow", "sac": "SAC", "ddpg": "DDPG", "random": "Random"}
-FINAL = 80
 
 
-def run_table1(out, seeds: int = 3, episodes: int = 400, start: str = "origin", backend: str = "circuit",
-               jobs: int = 1, progress: bool = True) -> Path:
+def run_table1(
+    out,
+    seeds: int = 3,
+    episodes: int = 400,
+    start: str = "origin",
+    backend: str = "circuit",
+    jobs: int = 1,
+    progress: bool = True,
+) -> Path:
     """Train (or resume) the four agents into ``out/<agent>`` and write ``out/table1.md`` and
     ``out/table1.json``; returns the Markdown path."""
     if isinstance(seeds, bool) or not isinstance(seeds, int) or seeds < 1:
@@ -47,13 +47,19 @@ def run_table1(out, seeds: int = 3, episodes: int = 400, start: str = "origin", 
     config = QuantFPFlowConfig(backend=backend, start=start)
     for agent in AGENTS:
         path = out / agent
-        train(agent, config, list(range(seeds)), episodes, path, resume=(path / "config.json").exists(),
-              progress=progress, jobs=jobs)
+        train(
+            agent,
+            config,
+            list(range(seeds)),
+            episodes,
+            path,
+            resume=(path / "config.json").exists(),
+            progress=progress,
+            jobs=jobs,
+        )
     rows = table1_rows(out, episodes)
-    (out / "table1.json").write_text(json.dumps(rows, indent=1))
-    md = out / "table1.md"
-    md.write_text(table1_markdown(rows, seeds, episodes, start, backend))
-    return md
+    write_json(out / "table1.json", rows)
+    return write_text(out / "table1.md", table1_markdown(rows, seeds, episodes, start, backend))
 
 
 def table1_rows(out, episodes: int) -> dict[str, dict]:
@@ -69,7 +75,7 @@ def table1_rows(out, episodes: int) -> dict[str, dict]:
             ret = np.array([float(r["env_return"]) for r in rs])
             glob = np.array([float(r["global_rate"]) for r in rs])
             steps = np.array([float(r["steps"]) for r in rs])
-            final = min(FINAL, ret.size)
+            final = min(FINAL_EPISODES, ret.size)
             per_seed.append(table1_metrics(ret, glob, final=final, steps=steps))
             tails.append(ret[-final:])
         if not per_seed:
@@ -91,22 +97,27 @@ def table1_rows(out, episodes: int) -> dict[str, dict]:
 
 
 def table1_markdown(rows: dict, seeds: int, episodes: int, start: str, backend: str) -> str:
-    head = (f"# Table 1, measured\n\n{seeds} seed(s) x {episodes} episodes of 200 steps, start `{start}`, "
-            f"QuantFPFlow on the `{backend}` backend (corrected variant). Paper's value / ours.\n\n"
-            "| Method | Mean reward | Peak | Glob. rate | Samp. eff. | IQM of final means [95% CI] |\n"
-            "|---|---|---|---|---|---|\n")
+    head = (
+        f"# Table 1, measured\n\n{seeds} seed(s) x {episodes} episodes of 200 steps, start `{start}`, "
+        f"QuantFPFlow on the `{backend}` backend (corrected variant). Paper's value / ours.\n\n"
+        "| Method | Mean reward | Peak | Glob. rate | Samp. eff. | IQM of final means [95% CI] |\n"
+        "|---|---|---|---|---|---|\n"
+    )
     lines = []
     for agent, label in AGENTS.items():
-        p = PAPER_TABLE1[agent]
+        p = tuple(TABLE1[agent].values())
         r = rows.get(agent, {})
         if not r.get("episodes_per_seed"):
-            lines.append(f"| {label} | {p[0]:.1f} +- {p[1]:.1f} / n/a | {p[2]:.1f} / n/a | "
-                         f"{p[3]:.3f} / n/a | {p[4]:.3f} / n/a | n/a |")
+            lines.append(
+                f"| {label} | {p[0]:.1f} +- {p[1]:.1f} / n/a | {p[2]:.1f} / n/a | "
+                f"{p[3]:.3f} / n/a | {p[4]:.3f} / n/a | n/a |"
+            )
             continue
         q = r["iqm_final_mean"]
         lines.append(
             f"| {label} | {p[0]:.1f} +- {p[1]:.1f} / {r['mean_return']:.1f} +- {r['std_return']:.1f} | "
             f"{p[2]:.1f} / {r['peak']:.1f} | {p[3]:.3f} / {r['global_rate']:.3f} | "
             f"{p[4]:.3f} / {r['sample_efficiency']:.3f} | "
-            f"{q['iqm']:.1f} [{q['ci_low']:.1f}, {q['ci_high']:.1f}] |")
+            f"{q['iqm']:.1f} [{q['ci_low']:.1f}, {q['ci_high']:.1f}] |"
+        )
     return head + "\n".join(lines) + "\n"

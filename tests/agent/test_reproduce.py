@@ -1,5 +1,6 @@
-"""Tests of agent.reproduce: each figure on tiny synthetic inputs, the claims/report on a fake run
-directory, and a micro end-to-end pipeline (scale "tiny") that re-runs without redoing its stages."""
+"""Tests of agent.reproduce: the analysis numbers and each figure on tiny synthetic inputs, the claims and
+report on a fake run directory, and a micro end-to-end pipeline (scale "tiny") that re-runs without
+redoing its stages."""
 
 from __future__ import annotations
 
@@ -12,11 +13,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from agent.reproduce import figures
-from agent.reproduce.claims import VERDICTS, measure_claims, write_claims
+from agent.reproduce import analysis, analysis_studies, figures
+from agent.reproduce.claims import measure_claims, write_claims
 from agent.reproduce.data import VIS_BINS, RunData, kl_smoothed, load_run, rho_star_bins, smooth
+from agent.reproduce.outputs import draw_figures, figure_numbers
 from agent.reproduce.pipeline import SCALES, run_pipeline, stage_fp, stage_phase
 from agent.reproduce.report import write_report
+from agent.reproduce.rules import VERDICTS
 
 REQUIRED_CLAIMS = (
     "quadratic_query_speedup",
@@ -117,9 +120,10 @@ def test_smooth_and_kl_are_sane():
 
 
 def test_learning_exploration_complexity_mode_collapse_write_pngs(tmp_path, fake_runs):
-    data = figures.fig_learning(fake_runs, tmp_path / "learning.png")
+    data = analysis.learning_data(fake_runs)
     assert set(data) == {"origin", "deceptive"} and "SAC" in data["origin"]
-    figures.fig_exploration(fake_runs, tmp_path / "exploration.png")
+    figures.fig_learning(data, tmp_path / "learning.png")
+    figures.fig_exploration(analysis.exploration_data(fake_runs), tmp_path / "exploration.png")
     summary = {
         "methods": {
             "paper/canonical": {
@@ -141,27 +145,36 @@ def test_learning_exploration_complexity_mode_collapse_write_pngs(tmp_path, fake
         },
         "ratios": {},
     }
-    figures.fig_complexity(summary, fake_runs, tmp_path / "complexity.png")
-    mc = figures.fig_mode_collapse(fake_runs, tmp_path / "mode_collapse.png")
+    cx = {**analysis_studies.complexity_study_data(summary), **analysis.complexity_run_data(fake_runs)}
+    assert cx["slopes"]["canonical"]["slope"] == -1.0 and "gap" in cx
+    figures.fig_complexity(cx, tmp_path / "complexity.png")
+    mc = analysis.mode_collapse_data(fake_runs)
     assert set(mc["final_kl"]) >= {"QuantFPFlow (circuit)", "SAC"}
+    assert "QuantFPFlow (paper eqs.)" not in mc["final_kl"]
+    figures.fig_mode_collapse(mc, tmp_path / "mode_collapse.png")
     for name in ("learning", "exploration", "complexity", "mode_collapse"):
         _png_ok(tmp_path / f"{name}.png")
 
 
 def test_figures_without_visitation_say_so(tmp_path, fake_runs):
     bare = [RunData(**{**r.__dict__, "visitation": None}) for r in fake_runs]
-    assert figures.fig_mode_collapse(bare, tmp_path / "mc.png")["final_kl"] == {}
-    figures.fig_exploration(bare, tmp_path / "ex.png")
+    mc = analysis.mode_collapse_data(bare)
+    assert mc["final_kl"] == {}
+    figures.fig_mode_collapse(mc, tmp_path / "mc.png")
+    figures.fig_exploration(analysis.exploration_data(bare), tmp_path / "ex.png")
     _png_ok(tmp_path / "mc.png")
 
 
 def test_landscape_fp_phase_scaling_write_pngs(tmp_path, tiny_data):
-    lm = figures.fig_landscape(tmp_path / "landscape.png")
+    lm = analysis_studies.landscape_data()
     assert lm["global_max"][0] == pytest.approx(1.5, abs=0.05) and lm["global_max"][1] > lm["local_max"][1]
+    figures.fig_landscape(lm, tmp_path / "landscape.png")
     fp = json.loads((tiny_data / "data" / "fp_distributions.json").read_text())
-    out = figures.fig_fp_distributions(fp, tmp_path / "fp_distributions.png")
-    assert out["5"]["tv_pde"] < 1e-9
-    figures.fig_phase(json.loads((tiny_data / "data" / "phase.json").read_text()), tmp_path / "phase.png")
+    out = analysis_studies.fp_data(fp)
+    assert out["5"]["tv_pde"] < 1e-9 and out["5"]["modes"]["exact"] == 2
+    figures.fig_fp_distributions(fp, out, tmp_path / "fp_distributions.png")
+    phase = json.loads((tiny_data / "data" / "phase.json").read_text())
+    figures.fig_phase(phase, analysis_studies.phase_data(phase), tmp_path / "phase.png")
     rows = [
         {"series": s, "d": d, "seconds": 0.01 * d**k * (1 + 0.1 * r)}
         for s, k in (("projection_1d", 0.3), ("exact_sum", 2.0))
@@ -171,12 +184,11 @@ def test_landscape_fp_phase_scaling_write_pngs(tmp_path, tiny_data):
     abl = [
         {"backend": b, "n": n, "mse_continuum": 10.0**-n} for b in ("circuit", "annealed") for n in (3, 4, 5)
     ]
-    figures.fig_scaling(
-        rows,
-        {"all": [{"series": "exact_sum", "k": 2.0, "ci_low": 1.9, "ci_high": 2.1}]},
-        abl,
-        tmp_path / "scaling.png",
-    )
+    fits = {"all": [{"series": "exact_sum", "k": 2.0, "ci_low": 1.9, "ci_high": 2.1}]}
+    sc = analysis_studies.scaling_data(rows, fits, abl)
+    assert sc["series"]["exact_sum"]["median"] == pytest.approx([0.0105 * d**2 for d in (1, 2, 3)])
+    assert sc["ablation"]["circuit"] == {"3": 1e-3, "4": 1e-4, "5": 1e-5}
+    figures.fig_scaling(sc, tmp_path / "scaling.png")
     for name in ("landscape", "fp_distributions", "phase", "scaling"):
         _png_ok(tmp_path / f"{name}.png")
 
@@ -221,7 +233,7 @@ def _write_fake_dir(root: Path, key: str, start: str, n: int, stopped: bool = Fa
         "global_rate": 0.2,
         "sample_efficiency": -0.4,
     }
-    msg = "QuantFPFlow stopped (global step 230)" if stopped else None
+    msg = "QuantFPFlow stopped" if stopped else None
     (d / "summary.json").write_text(
         json.dumps(
             {
@@ -251,7 +263,8 @@ def test_claims_and_report_on_a_fake_run_directory(tmp_path):
         tmp_path / "runs", {f"{k}-{s}": v for k, v in LABELS.items() for s in ("origin", "deceptive")}
     )
     assert load_run(tmp_path / "runs" / "sac-origin").visitation[0][1].shape == (5, VIS_BINS + 2)
-    drawn = figures.draw_all(tmp_path, runs)
+    drawn = figure_numbers(tmp_path, runs)
+    draw_figures(tmp_path, drawn)
     meta = {
         "command": "qfpflow reproduce --tiny --out X",
         "machine": {"cpu": "test", "cores": 2},
@@ -270,6 +283,7 @@ def test_claims_and_report_on_a_fake_run_directory(tmp_path):
         assert f"**{r.verdict}**" in line
     by_id = {r.id: r for r in rows}
     assert by_id["paper_variant_trains"].verdict == "does not hold"
+    assert "stopped after 200-200 finished steps" in by_id["paper_variant_trains"].ours  # from episodes.csv
     assert by_id["sigma2_to_D_corrected"].verdict == "holds"
     assert by_id["negative_reward_episodes_0_50"].verdict == "holds"
     assert by_id["table1_sac_mean_return"].verdict == "cannot be measured"
@@ -281,9 +295,9 @@ def test_micro_end_to_end_pipeline_and_rerun_skips(tmp_path):
     out = tmp_path / "tiny"
     res = run_pipeline(out, "tiny", jobs=1, progress=False, command="test")
     assert (out / "report.md").exists() and res["claims"]
-    for name in figures.__all__:
-        if name.startswith("fig_"):
-            _png_ok(out / f"{name[4:]}.png")
+    for name in figures.FIGURES:
+        _png_ok(out / f"{name}.png")
+        assert (out / "data" / f"fig_{name}.json").exists()
     assert (out / "runs" / "sac-origin" / "episodes.csv").exists()
     stamp = (out / "complexity" / "complexity_summary.json").stat().st_mtime_ns
     episodes = (out / "runs" / "quantfpflow-corrected-circuit-origin" / "episodes.csv").read_text()

@@ -1,0 +1,272 @@
+"""The numbers behind the figures and the claims, from the training runs (pure numpy; no plotting).
+
+Each ``*_data`` function turns the runs read back by :mod:`agent.reproduce.data` into a JSON-able dict
+that the pipeline stores as ``data/fig_<figure>.json``; the figure draws it and the claims read it, so a
+verdict never depends on plotting code. :func:`table1_stats` and :func:`stop_steps` read one run.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from agent.reproduce.data import KL_EPS, VIS_BINS, VIS_EDGES, RunData, kl_smoothed, rho_star_bins, smooth
+from agent.reproduce.paper import FINAL_EPISODES, SMOOTHING_WINDOW
+from agent.reproduce.registry import RUNS, run_order
+
+__all__ = [
+    "COVERAGE_TAUS",
+    "KL_WINDOW",
+    "agent_runs",
+    "complexity_run_data",
+    "exploration_data",
+    "final_stats",
+    "final_visitation",
+    "learning_data",
+    "mode_collapse_data",
+    "starts",
+    "stop_steps",
+    "table1_stats",
+]
+
+KL_WINDOW = 10
+"""KL over training: visitation pooled over 10-episode windows and over seeds."""
+COVERAGE_TAUS = np.geomspace(1e-3, 2.0, 40)
+"""Density thresholds tau of the coverage curve P(rho > tau)."""
+BIN_CENTRES = 0.5 * (VIS_EDGES[1:] + VIS_EDGES[:-1])
+BIN_WIDTH = float(VIS_EDGES[1] - VIS_EDGES[0])
+NO_VISITATION = {spec.label for spec in RUNS if not spec.visitation}
+
+
+def starts(runs: list[RunData]) -> list[str]:
+    """The starts present, origin and deceptive first."""
+    order = ["origin", "deceptive"]
+    found = {r.start for r in runs}
+    return [s for s in order if s in found] + sorted(found - set(order))
+
+
+def agent_runs(runs: list[RunData], start: str) -> list[RunData]:
+    """The runs from ``start`` that have episodes, in the registry's drawing order."""
+    order = run_order()
+    mine = [r for r in runs if r.start == start and r.n_episodes > 0]
+    return sorted(mine, key=lambda r: order.index(r.label) if r.label in order else len(order))
+
+
+def final_stats(run: RunData, column: str = "env_return", final: int = FINAL_EPISODES) -> dict:
+    """Mean and std over the final min(final, n) episodes, pooled over seeds; the per-seed means and
+    stds (within-run spread); and the episode count of the shortest tail."""
+    tails = [c[-min(final, c.size) :] for c in run.column(column) if c.size]
+    if not tails:
+        return {"mean": math.nan, "std": math.nan, "per_seed": [], "per_seed_std": [], "episodes": 0}
+    pooled = np.concatenate(tails)
+    return {
+        "mean": float(pooled.mean()),
+        "std": float(pooled.std()),
+        "per_seed": [float(t.mean()) for t in tails],
+        "per_seed_std": [float(t.std()) for t in tails],
+        "episodes": int(min(t.size for t in tails)),
+    }
+
+
+def _per_seed(run: RunData, name: str) -> list[float]:
+    return [
+        float(v["table1_metrics"][name])
+        for v in run.summary.get("per_seed", {}).values()
+        if "table1_metrics" in v
+    ]
+
+
+def table1_stats(run: RunData) -> dict[str, Any]:
+    """Table 1's columns for one run: means over seeds of the per-seed final-80 metrics (with their
+    standard errors and the per-seed values), the mean of per-seed peaks (a maximum over pooled seeds
+    would grow with the number of seeds), and both readings of the spread: ``std_return`` pooled over
+    seeds' final episodes and ``std_return_within`` the mean of the per-seed (within-run) stds."""
+    out: dict[str, Any] = {"seeds": len(_per_seed(run, "mean_return")), "episodes": run.n_episodes}
+    for name in ("mean_return", "global_rate", "sample_efficiency"):
+        v = np.array(_per_seed(run, name))
+        out[name] = float(v.mean()) if v.size else math.nan
+        out[name + "_se"] = float(v.std(ddof=1) / math.sqrt(v.size)) if v.size > 1 else 0.0
+        out[name + "_per_seed"] = v.tolist()
+    peaks = _per_seed(run, "peak")
+    out["peak"] = float(np.mean(peaks)) if peaks else math.nan
+    out["peak_per_seed"] = peaks
+    fs = final_stats(run)
+    out["std_return"] = fs["std"]
+    out["std_return_within"] = float(np.mean(fs["per_seed_std"])) if fs["per_seed_std"] else math.nan
+    out["std_return_within_per_seed"] = fs["per_seed_std"]
+    return out
+
+
+def stop_steps(run: RunData) -> dict[int, int]:
+    """For each stopped seed, the environment steps it finished before the episode it stopped in
+    (the sum of its ``steps`` column in episodes.csv: the stop comes within the next episode)."""
+    stopped = [int(s) for s in run.summary.get("stopped", {})]
+    return {s: int(run.episodes[s]["steps"].sum()) if s in run.episodes else 0 for s in stopped}
+
+
+# ---------------------------------------------------------------------------------------------- learning
+
+
+def learning_data(runs: list[RunData]) -> dict:
+    """Per start and run: smoothed env return (window 25) mean and s.d. over seeds, smoothed global
+    rate, and the final-80 statistics."""
+    data: dict[str, Any] = {}
+    for start in starts(runs) or ["origin"]:
+        data[start] = {}
+        for r in agent_runs(runs, start):
+            ret, glob = r.stacked("env_return"), r.stacked("global_rate")
+            n_seeds, n = ret.shape
+            if n == 0:
+                continue
+            sm = np.vstack([smooth(x, SMOOTHING_WINDOW) for x in ret])
+            data[start][r.label] = {
+                "seeds": n_seeds,
+                "episodes": n,
+                "final": final_stats(r),
+                "final_global_rate": final_stats(r, "global_rate")["mean"],
+                "smoothed_mean": sm.mean(axis=0),
+                "smoothed_std": sm.std(axis=0),
+                "smoothed_global_rate": np.vstack([smooth(x, SMOOTHING_WINDOW) for x in glob]).mean(axis=0),
+                "stopped": bool(r.summary.get("stopped")),
+            }
+    return data
+
+
+# ---------------------------------------------------------------------------------------------- exploration
+
+
+def final_visitation(run: RunData, final: int = FINAL_EPISODES) -> np.ndarray | None:
+    """In-range counts (60 bins) over each seed's final min(final, n) episodes, summed over seeds."""
+    if not run.visitation:
+        return None
+    tot = np.zeros(VIS_BINS)
+    for _, counts in run.visitation.values():
+        if counts.size:
+            tot += counts[-min(final, counts.shape[0]) :, 1:-1].sum(axis=0)
+    return tot if tot.sum() > 0 else None
+
+
+def _vis_runs(runs: list[RunData], start: str) -> list[RunData]:
+    return [r for r in agent_runs(runs, start) if r.label not in NO_VISITATION]
+
+
+def exploration_data(runs: list[RunData]) -> dict:
+    """Per start: the corrected QuantFPFlow's env return and bonus per episode; every run's policy
+    entropy (curve, first, last, final-80 mean); final-80 visitation densities on the 60 bins."""
+    data: dict[str, Any] = {"bin_centres": BIN_CENTRES}
+    for start in starts(runs) or ["origin"]:
+        mine = agent_runs(runs, start)
+        d: dict[str, Any] = {"entropy": {}, "visitation": {}}
+        qfp = next((r for r in mine if r.label == "QuantFPFlow (circuit)"), None) or next(
+            (r for r in mine if r.agent == "quantfpflow" and r.variant == "corrected"), None
+        )
+        if qfp is not None:
+            env, bon, steps = qfp.stacked("env_return"), qfp.stacked("bonus"), qfp.stacked("steps")
+            d["bonus"] = {
+                "label": qfp.label,
+                "seeds": env.shape[0],
+                "per_step_mean": (bon / steps).mean(0),
+                "per_episode_mean": bon.mean(0),
+                "env_return_mean": env.mean(0),
+            }
+        for r in mine:
+            ent = r.stacked("entropy")
+            if ent.size == 0:
+                continue
+            m = ent.mean(0)
+            d["entropy"][r.label] = {
+                "curve": m,
+                "first": float(m[0]),
+                "last": float(m[-1]),
+                "final_mean": final_stats(r, "entropy")["mean"],
+            }
+        for r in _vis_runs(runs, start):
+            tot = final_visitation(r)
+            if tot is not None:
+                d["visitation"][r.label] = tot / (tot.sum() * BIN_WIDTH)
+        data[start] = d
+    return data
+
+
+def complexity_run_data(runs: list[RunData]) -> dict:
+    """From the origin start (else the first start): per-step env reward over the first 100 episodes
+    (mean, and the curve smoothed over 10 episodes) and policy entropy against environment steps."""
+    origin = agent_runs(runs, "origin") or agent_runs(runs, (starts(runs) or ["origin"])[0])
+    eff: dict[str, Any] = {}
+    ent: dict[str, Any] = {}
+    for r in origin:
+        ret, steps = r.stacked("env_return"), r.stacked("steps")
+        if ret.size:
+            per = (ret / steps)[:, :100]
+            eff[r.label] = {
+                "mean_first_100": float(per.mean()),
+                "episodes": int(per.shape[1]),
+                "curve": np.vstack([smooth(x, 10) for x in per]).mean(0),
+            }
+        e = r.stacked("entropy")
+        if e.size:
+            ent[r.label] = {"steps": np.cumsum(steps.mean(0)), "entropy": e.mean(0)}
+    return {"sample_efficiency": eff, "entropy_vs_steps": ent}
+
+
+# ---------------------------------------------------------------------------------------------- visitation
+
+
+def _kl_curve(run: RunData, q: np.ndarray, window: int = KL_WINDOW) -> tuple[np.ndarray, np.ndarray]:
+    counts = [c[:, 1:-1] for _, c in run.visitation.values() if c.size]
+    n = min(c.shape[0] for c in counts)
+    xs, ys = [], []
+    for lo in range(0, n - window + 1 if n >= window else 1, max(1, window // 2)):
+        hi = min(n, lo + window)
+        pooled = sum(c[lo:hi].sum(axis=0) for c in counts)
+        xs.append(0.5 * (lo + hi - 1))
+        ys.append(kl_smoothed(pooled, q))
+    return np.array(xs), np.array(ys)
+
+
+def mode_collapse_data(runs: list[RunData], start: str = "origin", betas=(1.5,)) -> dict:
+    """Final-80 visitation vs rho* on the 60 bins for each beta in ``betas`` (the first is the one the
+    figure draws): KL(visitation || rho*) at the end and over training (10-episode windows pooled over
+    seeds, +1e-6 smoothing), coverage P(rho > tau), the visitation's mode, and the visit masses within
+    0.5 of each optimum."""
+    have = starts(runs)
+    start = start if start in have else (have[0] if have else start)
+    q = rho_star_bins(betas[0])
+    data: dict[str, Any] = {
+        "beta": betas[0],
+        "rho_star_bins": q,
+        "kl_eps": KL_EPS,
+        "start": start,
+        "bin_centres": BIN_CENTRES,
+        "taus": COVERAGE_TAUS,
+        "rho_star_coverage": [float((q / BIN_WIDTH > t).mean()) for t in COVERAGE_TAUS],
+        "final_kl": {},
+        "final_kl_by_beta": {str(b): {} for b in betas},
+        "coverage": {},
+        "coverage_curve": {},
+        "density": {},
+        "kl_curve": {},
+    }
+    qs = {b: rho_star_bins(b) for b in betas}
+    for r in (r for r in _vis_runs(runs, start) if r.visitation):
+        tot = final_visitation(r)
+        dens = tot / (tot.sum() * BIN_WIDTH)
+        x, y = _kl_curve(r, q)
+        cov = [float((dens > t).mean()) for t in COVERAGE_TAUS]
+        data["density"][r.label] = dens
+        data["kl_curve"][r.label] = {"episode": x, "kl": y}
+        data["coverage_curve"][r.label] = cov
+        data["final_kl"][r.label] = kl_smoothed(tot, q)
+        for b in betas:
+            data["final_kl_by_beta"][str(b)][r.label] = kl_smoothed(tot, qs[b])
+        data["coverage"][r.label] = dict(zip([f"{t:.3g}" for t in COVERAGE_TAUS[::8]], cov[::8]))
+        data.setdefault("mode", {})[r.label] = float(BIN_CENTRES[np.argmax(dens)])
+        data.setdefault("mass_global", {})[r.label] = float(
+            tot[np.abs(BIN_CENTRES - 1.5) < 0.5].sum() / tot.sum()
+        )
+        data.setdefault("mass_local", {})[r.label] = float(
+            tot[np.abs(BIN_CENTRES + 1.5) < 0.5].sum() / tot.sum()
+        )
+    return data

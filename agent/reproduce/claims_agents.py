@@ -1,0 +1,449 @@
+"""Claims about trained agents besides Table 1 (:mod:`agent.reproduce.claims_table1`), declared and
+measured here: the paper's equations, learning curves, entropy, the bonus, and state visitation
+against rho*.
+
+Every number comes from a run directory (``runs/<key>-<start>``) or from the numbers of
+:mod:`agent.reproduce.analysis` stored as ``data/fig_<figure>.json``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from agent.reproduce.analysis import stop_steps
+from agent.reproduce.claims import ClaimSpec, Context, fmt
+from agent.reproduce.claims_table1 import QFP, scale_ok
+from agent.reproduce.paper import PAPER_EPISODES
+from agent.reproduce.rules import Measured
+
+__all__ = ["specs"]
+
+QFP_LABEL = "QuantFPFlow (circuit)"
+NO_VISITATION = "no visitation.csv in the run directories"
+
+
+# ---------------------------------------------------------------------------------------------- paper eqs.
+
+
+def _paper_runs(c: Context) -> tuple[list[str], str | None, str]:
+    """Per start "k/n seeds stopped", why the claim cannot be judged (None: every seed stopped), and the
+    steps the seeds finished before stopping (read from episodes.csv)."""
+    parts, steps, cannot = [], [], None
+    for start in ("origin", "deceptive"):
+        r = c.run(f"quantfpflow-paper-circuit-{start}")
+        if r is None:
+            continue
+        stops = stop_steps(r)
+        if len(stops) != len(r.seeds):
+            cannot = f"{start}: {len(r.seeds) - len(stops)} seed(s) did not stop; judge their return instead"
+        steps += list(stops.values())
+        parts.append(f"{start}: {len(stops)}/{len(r.seeds)} seeds stopped (sigma overflow)")
+    st = (
+        f"; stopped after {min(steps)}-{max(steps)} finished steps (within the next episode)" if steps else ""
+    )
+    return parts, ("paper-variant run missing" if not parts else cannot), st
+
+
+def _paper_trains(c: Context, spec: ClaimSpec) -> Measured:
+    parts, cannot, st = _paper_runs(c)
+    return Measured(
+        "; ".join(parts) + st if parts else "n/a",
+        cannot=cannot,
+        ok=False,
+        why="eq. (fp_consistency) as written moves sigma^2 away from D; sigma overflows after ~225 "
+        "steps from sigma_0 = 1 whatever the data (agent/quantfpflow.py), so no episode 2 exists",
+    )
+
+
+def _paper_sigma(c: Context, spec: ClaimSpec) -> Measured:
+    parts, cannot, st = _paper_runs(c)
+    return Measured(
+        "sigma overflows to inf" + st if parts else "n/a",
+        cannot=cannot,
+        ok=False,
+        why="log sigma += eta (sigma^2 - D)/sigma has a repelling fixed point at sigma^2 = D",
+    )
+
+
+def _corrected_sigma(c: Context, spec: ClaimSpec) -> Measured:
+    vals = [
+        v["final_sigma_sq"]
+        for r in c.runs.values()
+        if r.agent == "quantfpflow" and r.variant == "corrected"
+        for v in r.summary.get("per_seed", {}).values()
+        if "final_sigma_sq" in v
+    ]
+    if not vals:
+        return Measured("n/a", cannot="no runs")
+    return Measured(
+        f"final sigma^2 {min(vals):.4f}..{max(vals):.4f} over {len(vals)} corrected seeds/runs",
+        ok=all(abs(v - 0.3) < 0.01 for v in vals),
+        why="log sigma -= eta (sigma^2 - D)/sigma: stable fixed point sigma^2 = D",
+    )
+
+
+# ---------------------------------------------------------------------------------------------- learning
+
+
+def _negative_start(c: Context, spec: ClaimSpec) -> Measured:
+    r = c.run(f"{QFP}-origin")
+    if r is None or r.n_episodes < 50:
+        return Measured("n/a", cannot="needs >= 50 episodes of the corrected QuantFPFlow")
+    env, aug = r.stacked("env_return")[:, :50], r.stacked("return")[:, :50]
+    rd = c.run(f"{QFP}-deceptive")
+    extra = f"; deceptive start {fmt(float(rd.stacked('env_return')[:, :50].mean()))}" if rd else ""
+    return Measured(
+        f"mean env return over episodes 0-49: {fmt(float(env.mean()))} (origin, {env.shape[0]} "
+        f"seeds){extra}; with bonus {fmt(float(aug.mean()))}",
+        ok=bool(env.mean() < 0),
+        why="env return (eq. reward) summed per episode; corrected variant, circuit backend",
+    )
+
+
+def _ddpg_collapse(c: Context, spec: ClaimSpec) -> Measured:
+    d = c.run("ddpg-origin")
+    if d is None or d.n_episodes < PAPER_EPISODES:
+        return Measured(
+            f"DDPG ran {d.n_episodes if d else 0} episodes",
+            cannot="needs >= 400 DDPG episodes (quick mode runs far fewer)",
+        )
+    e = d.stacked("env_return")
+    before, after = float(e[:, 200:300].mean()), float(e[:, 300:400].mean())
+    return Measured(
+        f"mean env return ep. 200-299 {fmt(before)}, ep. 300-399 {fmt(after)}",
+        ok=before > 0 and after < 0.5 * before,
+        why="collapse: < half",
+    )
+
+
+def _first_100(c: Context, spec: ClaimSpec) -> Measured:
+    cq = c.numbers.get("complexity", {}).get("sample_efficiency", {})
+    q, s = cq.get(QFP_LABEL), cq.get("SAC")
+    ours = (
+        (
+            f"QuantFPFlow {fmt(q['mean_first_100'])} ({q['episodes']} ep.), SAC {fmt(s['mean_first_100'])} "
+            f"({s['episodes']} ep.)"
+        )
+        if q and s
+        else "n/a"
+    )
+    if not (q and s and s["episodes"] >= 100 and q["episodes"] >= 100):
+        return Measured(ours, cannot="needs 100 episodes of both")
+    return Measured(
+        ours,
+        ok=q["mean_first_100"] > s["mean_first_100"],
+        why="mean env reward per step over the first 100 episodes, origin start",
+    )
+
+
+# ---------------------------------------------------------------------------------------------- entropy
+
+
+def _entropies(c: Context) -> tuple[dict, dict]:
+    ent = c.numbers.get("exploration", {}).get("origin", {}).get("entropy", {})
+    return ent, {k: v for k, v in ent.items() if k.startswith("QuantFPFlow (") and "paper" not in k}
+
+
+GAUSS = 2 * 0.5 * math.log(2 * math.pi * math.e * 0.3)
+
+
+def _qfp_entropy(c: Context, spec: ClaimSpec) -> Measured:
+    _, q = _entropies(c)
+    ours = "; ".join(f"{k} {fmt(v['final_mean'])}" for k, v in q.items()) if q else "n/a"
+    ours += f" (final <= 80 episodes, origin); a 2-D Gaussian with sigma^2 = D = 0.3 has {GAUSS:.2f} nats"
+    sig = math.exp(6.5) / (2 * math.pi * math.e)
+    why = (
+        f"6.5 nats for a 2-D Gaussian needs sigma^2 = {sig:.0f}, not D = 0.3: the paper's entropy and its "
+        "sigma^2 -> D are inconsistent; sigma converges within ~1000 steps, so this does not depend on the "
+        "episode count"
+    )
+    if not q:
+        return Measured(
+            ours, cannot="no corrected QuantFPFlow run", extra={"why_by_verdict": {"cannot be measured": why}}
+        )
+    return Measured(ours, ok=all(abs(v["final_mean"] - 6.5) < 0.5 for v in q.values()), why=why)
+
+
+def _qfp_entropy_rise(c: Context, spec: ClaimSpec) -> Measured:
+    _, q = _entropies(c)
+    why = (
+        "initial sigma is not given by the paper (ours: log sigma = 0); with sigma^2 -> D the entropy falls "
+        "towards 1.63"
+    )
+    if not q:
+        return Measured(
+            "n/a",
+            cannot="no corrected QuantFPFlow run",
+            extra={"why_by_verdict": {"cannot be measured": why}},
+        )
+    first, last = next(iter(q.values()))["first"], next(iter(q.values()))["final_mean"]
+    return Measured(
+        f"episode 0: {fmt(first)}, final {fmt(last)} (init log sigma = 0)",
+        ok=abs(first - 3.5) < 0.5 and last > first,
+        why=why,
+    )
+
+
+def _sac_entropy(c: Context, spec: ClaimSpec) -> Measured:
+    s = _entropies(c)[0].get("SAC")
+    sac = c.run("sac-origin")
+    ours = (
+        (
+            f"SAC episode 0 {fmt(s['first'])}, last {fmt(s['last'])} nats "
+            f"({sac.n_episodes if sac else 0} episodes)"
+        )
+        if s
+        else "n/a"
+    )
+    bound = 2 * math.log(2)
+    return Measured(
+        ours,
+        ok=False,
+        why=f"SAC's tanh-squashed actions lie in [-1, 1]^2, whose largest differential entropy is "
+        f"2 log 2 = {bound:.2f} nats (uniform): 7.5 and 1.5 are impossible for the action "
+        "distribution at any scale (they could only be the pre-tanh Gaussian's)",
+    )
+
+
+def _bonus(c: Context, spec: ClaimSpec) -> Measured:
+    cq = c.numbers.get("exploration", {}).get("origin", {}).get("bonus")
+    why = "read as the per-step bonus alpha log(1/rho*) (per episode it is 200x larger); tolerance +-0.5"
+    if not cq:
+        return Measured(
+            "n/a",
+            cannot="no corrected QuantFPFlow run",
+            extra={"why_by_verdict": {"cannot be measured": why}},
+        )
+    ps = np.asarray(cq["per_step_mean"])
+    tail = float(ps[-min(80, ps.size) :].mean())
+    pe = float(np.asarray(cq["per_episode_mean"])[-min(80, ps.size) :].mean())
+    return Measured(
+        f"per step {fmt(tail)}, per episode {fmt(pe)} (final <= 80 ep., corrected, circuit, origin)",
+        ok=4.5 <= tail <= 6.5,
+        why=why,
+    )
+
+
+# ---------------------------------------------------------------------------------------------- visitation
+
+
+def _visitation(c: Context, run_key: str, label: str, need: str):
+    """(mode-collapse numbers, why not measurable or None)."""
+    mc = c.numbers.get("mode_collapse", {})
+    if not mc.get("final_kl"):
+        return mc, NO_VISITATION
+    if label not in mc["final_kl"] or not scale_ok(c.run(run_key))[0]:
+        return mc, need
+    return mc, None
+
+
+def _kl_qfp(c: Context, spec: ClaimSpec) -> Measured:
+    mc, cannot = _visitation(c, f"{QFP}-origin", QFP_LABEL, "needs 400 episodes")
+    q = mc.get("final_kl", {}).get(QFP_LABEL)
+    return Measured(
+        f"final KL {fmt(q)} (eps {mc.get('kl_eps')})" if q is not None else "n/a",
+        value=q,
+        cannot=cannot,
+        ok=q is not None and q < 0.1,
+        why="KL < 0.1 counts as near zero; rho* with beta = 1.5 on 60 bins",
+    )
+
+
+def _kl_sac(c: Context, spec: ClaimSpec) -> Measured:
+    mc, cannot = _visitation(c, "sac-origin", "SAC", "needs 400 SAC episodes")
+    s = mc.get("final_kl", {}).get("SAC")
+    return Measured(fmt(s) if s is not None else "n/a", value=s, cannot=cannot, why="within 25 %")
+
+
+def _sac_mode(c: Context, spec: ClaimSpec) -> Measured:
+    mc, cannot = _visitation(c, "sac-origin", "SAC", "needs 400 SAC episodes")
+    sm = mc.get("mode", {}).get("SAC")
+    return Measured(
+        fmt(sm) if sm is not None else "n/a",
+        cannot=cannot,
+        ok=sm is not None and abs(sm - 1.8) < 0.3,
+        why="mode of the final-80 visitation; a saturated action a = 1 holds x1 at 0.15/(1 - 0.92) = "
+        "1.875, where a greedy policy piles up",
+    )
+
+
+def _both_optima(c: Context, spec: ClaimSpec) -> Measured:
+    mc, cannot = _visitation(c, f"{QFP}-origin", QFP_LABEL, "needs 400 episodes")
+    mg, ml = mc.get("mass_global", {}), mc.get("mass_local", {})
+    qg, ql = mg.get(QFP_LABEL), ml.get(QFP_LABEL)
+    ours = (
+        (
+            f"QuantFPFlow mass |x1-1.5|<0.5: {fmt(qg)}, |x1+1.5|<0.5: {fmt(ql)}; DDPG "
+            f"{fmt(mg.get('DDPG'))} / {fmt(ml.get('DDPG'))}"
+        )
+        if qg is not None
+        else "n/a"
+    )
+    return Measured(
+        ours,
+        cannot=cannot,
+        ok=qg is not None and qg > 0.05 and ql > 0.05,
+        why=">= 5 % of final visits in each optimum's region",
+    )
+
+
+def _coverage(c: Context, spec: ClaimSpec) -> Measured:
+    mc, cannot = _visitation(c, f"{QFP}-origin", QFP_LABEL, "needs 400 episodes")
+    cov = mc.get("coverage", {})
+    better = False
+    if cannot is None and any(k in cov for k in ("SAC", "DDPG")):
+        qc = cov[QFP_LABEL]
+        better = all(qc[t] >= max(v[t] for k, v in cov.items() if k in ("SAC", "DDPG")) for t in qc)
+    return Measured(
+        "see data/fig_mode_collapse.json" if mc.get("final_kl") else "n/a",
+        cannot=cannot,
+        ok=better,
+        why="over 40 log-spaced tau",
+    )
+
+
+def specs(c: Context) -> list[ClaimSpec]:
+    """Every claim about trained agents, in report order."""
+    runs = "runs/quantfpflow-corrected-circuit-origin/"
+    mc = "data/fig_mode_collapse.json"
+    ex = "data/fig_exploration.json"
+    return [
+        ClaimSpec(
+            "paper_variant_trains",
+            "Algorithm 2; eqs. (actor_grad), (fp_consistency); Table 1",
+            "Algorithm 2 as written trains to mean reward 1295.7 over 400 episodes",
+            "1295.7 +- 423.2",
+            "predicate",
+            "runs/quantfpflow-paper-circuit-*/summary.json",
+            _paper_trains,
+        ),
+        ClaimSpec(
+            "sigma2_to_D_paper",
+            "Eq. (fp_consistency); Discussion 6.1",
+            "the FP consistency update drives sigma^2 -> D (as written)",
+            "sigma^2 -> D = 0.3",
+            "predicate",
+            "runs/quantfpflow-paper-circuit-origin/summary.json",
+            _paper_sigma,
+        ),
+        ClaimSpec(
+            "sigma2_to_D_corrected",
+            "Discussion 6.1 (our corrected sign)",
+            "FP diffusion matching drives sigma^2 -> D (corrected variant)",
+            "sigma^2 -> 0.300",
+            "predicate",
+            "runs/quantfpflow-corrected-*/summary.json",
+            _corrected_sigma,
+        ),
+        ClaimSpec(
+            "negative_reward_episodes_0_50",
+            "Sec. 5.2",
+            "QuantFPFlow begins with negative cumulative reward during episodes 0-50",
+            "< 0",
+            "predicate",
+            runs + "episodes.csv",
+            _negative_start,
+        ),
+        ClaimSpec(
+            "ddpg_collapse_after_300",
+            "Fig. learning caption",
+            "DDPG collapses after episode 300",
+            "collapse after ep. 300",
+            "predicate",
+            "runs/ddpg-origin/episodes.csv",
+            _ddpg_collapse,
+        ),
+        ClaimSpec(
+            "sample_efficiency_first_100",
+            "Sec. 5.5, Fig. complexity centre",
+            "QuantFPFlow converges faster in the first 100 episodes (per-step reward)",
+            "QuantFPFlow > SAC",
+            "predicate",
+            "data/fig_complexity.json",
+            _first_100,
+        ),
+        ClaimSpec(
+            "qfp_entropy_6.5",
+            "Abstract; Sec. 5.3; Fig. exploration; Conclusion",
+            "QuantFPFlow policy entropy stays near 6.5 nats",
+            "6.5 nats",
+            "predicate",
+            ex,
+            _qfp_entropy,
+        ),
+        ClaimSpec(
+            "qfp_entropy_rises_3.5",
+            "Sec. 5.3",
+            "QuantFPFlow entropy rises from 3.5 to 6.5 nats",
+            "3.5 -> 6.5",
+            "predicate",
+            ex,
+            _qfp_entropy_rise,
+        ),
+        ClaimSpec(
+            "sac_entropy_7.5_to_1.5",
+            "Abstract; Sec. 5.3; Conclusion",
+            "SAC entropy collapses from 7.5 to 1.5 nats (5x)",
+            "7.5 -> 1.5 nats",
+            "predicate",
+            ex + "; agent/metrics.py squashed_gaussian_entropy",
+            _sac_entropy,
+        ),
+        ClaimSpec(
+            "bonus_magnitude_5_6",
+            "Sec. 5.3 (reward augmentation)",
+            "the exploration bonus stabilises at magnitude 5-6",
+            "5-6",
+            "predicate",
+            ex,
+            _bonus,
+        ),
+        ClaimSpec(
+            "kl_qfp_near_zero",
+            "Appendix A, Fig. mode_collapse centre",
+            "QuantFPFlow KL(visitation || rho*) decreases to near zero",
+            "~0",
+            "predicate",
+            mc,
+            _kl_qfp,
+        ),
+        ClaimSpec(
+            "kl_sac_plateau_0.70",
+            "Appendix A",
+            "SAC's KL plateaus at 0.70",
+            "0.70",
+            "rel25",
+            mc,
+            _kl_sac,
+            paper_value=0.70,
+        ),
+        ClaimSpec(
+            "sac_single_mode_1.8",
+            "Appendix A",
+            "SAC collapses to a single mode at x ~ 1.8",
+            "1.8",
+            "predicate",
+            mc,
+            _sac_mode,
+        ),
+        ClaimSpec(
+            "qfp_mass_both_optima",
+            "Sec. 5.3; Fig. exploration right",
+            "QuantFPFlow maintains mass at both optima; DDPG collapses to the local optimum",
+            "both optima visited",
+            "predicate",
+            mc,
+            _both_optima,
+        ),
+        ClaimSpec(
+            "coverage_all_tau",
+            "Appendix A",
+            "QuantFPFlow has higher coverage P(rho > tau) at all tau",
+            "higher at all tau",
+            "predicate",
+            mc,
+            _coverage,
+        ),
+    ]

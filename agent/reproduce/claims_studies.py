@@ -1,0 +1,395 @@
+"""Claims about the quantum and classical studies, declared and measured here: query complexity
+(``complexity/complexity_summary.json``), FP densities (``data/fp_distributions.json``), scaling with d
+and the qubit ablation (``data/scaling_*``, ``data/qubit_ablation.csv``) and the 2-D phase portrait."""
+
+from __future__ import annotations
+
+import math
+
+from agent.reproduce.analysis_studies import ablation_means, exponent_fit
+from agent.reproduce.claims import ClaimSpec, Context, fmt
+from agent.reproduce.rules import Measured, judge
+
+__all__ = ["complexity_specs", "specs"]
+
+SUMMARY = "complexity/complexity_summary.json"
+FP = "data/fp_distributions.json"
+QUANTUM = ("canonical", "canonical_mle", "iqae", "mlae")
+
+
+# ---------------------------------------------------------------------------------------------- complexity
+
+
+def _methods(c: Context) -> tuple[dict | None, dict]:
+    summ = c.json(SUMMARY)
+    return summ, (
+        {v["method"]: v for v in summ["methods"].values() if v["problem"] == "paper"} if summ else {}
+    )
+
+
+def _slopes_ok(m: dict) -> tuple[list[str], bool]:
+    quantum = {k: v for k, v in m.items() if k in QUANTUM and v["slope"] is not None}
+    good_q = [k for k, v in quantum.items() if abs(v["slope"] + 1) <= 0.25 and v["slope_ci"][1] < -0.5]
+    mc = m.get("monte_carlo")
+    return good_q, bool(mc and mc["slope"] is not None and abs(mc["slope"] + 0.5) <= 0.25)
+
+
+def _quadratic(c: Context, spec: ClaimSpec) -> Measured:
+    summ, m = _methods(c)
+    if not summ:
+        return Measured("n/a", cannot="complexity study missing")
+    quantum = {k: v for k, v in m.items() if k in QUANTUM and v["slope"] is not None}
+    desc = "; ".join(
+        f"{k} {v['slope']:.2f} [{v['slope_ci'][0]:.2f}, {v['slope_ci'][1]:.2f}]" for k, v in quantum.items()
+    )
+    mc = m.get("monte_carlo")
+    mcs = (
+        f"monte_carlo {mc['slope']:.2f} [{mc['slope_ci'][0]:.2f}, {mc['slope_ci'][1]:.2f}]"
+        if mc and mc["slope"]
+        else "n/a"
+    )
+    good_q, good_mc = _slopes_ok(m)
+    trials = summ.get("config", {}).get("trials")
+    return Measured(
+        f"slope of median |error| vs queries, paper problem, {trials} trials/point: {desc}; {mcs}",
+        ok=bool(good_q and good_mc),
+        why=f"holds if a QAE slope is within 0.25 of -1 with CI below -0.5 ({good_q or 'none'}) and MC "
+        "within 0.25 "
+        f"of -0.5. Quasi-Monte Carlo, a classical method, has slope "
+        f"{fmt(m.get('quasi_monte_carlo', {}).get('slope'))} here, and the exact sum costs N = "
+        f"{2 ** summ.get('config', {}).get('num_index_qubits', 7)} evaluations with zero error: "
+        "the separation "
+        "is against i.i.d. sampling only",
+    )
+
+
+def _speedup_1000(c: Context, spec: ClaimSpec) -> Measured:
+    summ = c.json(SUMMARY)
+    if not summ:
+        return Measured("n/a", cannot="complexity study missing")
+    ratios = summ.get("ratios", {}).get("by_problem", {}).get("paper", {})
+    vals = {k: v["at_target_eps"] for k, v in ratios.items() if v.get("at_target_eps")}
+    if not vals:
+        return Measured("n/a", cannot="eps = 1e-3 not in the study")
+    best = max(vals.values())
+    return Measured(
+        "MC/QAE oracle queries at eps = 1e-3: "
+        + ", ".join(f"{k.split('/')[1]} {v:.1f}x" for k, v in vals.items()),
+        ok=500 <= best <= 2000,
+        why="holds if the best ratio is within 2x of 1000; the ratio is ~ (1.96^2 Var(p)/eps^2)/(C/eps), "
+        "i.e. a constant over eps, not 1/eps alone",
+    )
+
+
+def _three_orders(c: Context, spec: ClaimSpec) -> Measured:
+    summ, m = _methods(c)
+    if not summ:
+        return Measured("n/a", cannot="complexity study missing")
+    eps = summ.get("config", {}).get("eps") or []
+    span = math.log10(max(eps) / min(eps)) if eps else 0
+    ours = f"eps from {max(eps):g} to {min(eps):g}: {span:.1f} orders" if eps else "n/a"
+    if span < 2.99:
+        return Measured(ours, cannot="quick mode spans 2 orders (1e-1..1e-3); --full spans 1e-1..1e-4")
+    good_q, good_mc = _slopes_ok(m)
+    return Measured(ours, ok=bool(good_q and good_mc), why="with the slope rule of quadratic_query_speedup")
+
+
+def _algorithm1(c: Context, spec: ClaimSpec) -> Measured:
+    fp = c.numbers.get("fp_distributions")
+    if not fp:
+        return Measured("n/a", cannot=f"its input {FP} is missing")
+    g = fp.get("7") or next(v for k, v in fp.items() if k.isdigit())
+    tvs = ", ".join(f"n={k}: TV {v['tv_annealed']:.3f}" for k, v in fp.items() if k.isdigit())
+    return Measured(
+        f"Algorithm 1 has no precision parameter: {g['annealed_inversions']} inversions about the mean "
+        f"on N values ({g['annealed_potential_evaluations']} evaluations of V at n={g['n']}) for every eps; "
+        f"its distance to rho* does not shrink: {tvs} (D = 0.3); "
+        f"TV {fp['agent_beta_1.5_tv_annealed']:.3f} at the agent's beta = 1.5",
+        ok=False,
+        why="a fixed 6 x 5 loop of classical operations has no eps to scale with, and its error is a fixed "
+        "bias, "
+        "not a precision that improves with queries",
+    )
+
+
+def complexity_specs() -> list[ClaimSpec]:
+    """The query-complexity claims (first in the report)."""
+    return [
+        ClaimSpec(
+            "quadratic_query_speedup",
+            "Abstract; Contribution 2; Theorem 1; Conclusion",
+            "QAE estimates Z in O(1/eps) queries vs classical O(1/eps^2)",
+            "error slope -1 (quantum) vs -1/2 (MC) in log-log",
+            "predicate",
+            SUMMARY,
+            _quadratic,
+        ),
+        ClaimSpec(
+            "speedup_1000x_at_eps_1e-3",
+            "Sec. 5.5",
+            "a 1,000x advantage at precision eps = 1e-3",
+            "1000x",
+            "predicate",
+            SUMMARY,
+            _speedup_1000,
+        ),
+        ClaimSpec(
+            "precision_three_orders",
+            "Contribution 2",
+            "empirical demonstration spanning three orders of magnitude in precision",
+            "3 orders",
+            "predicate",
+            SUMMARY,
+            _three_orders,
+        ),
+        ClaimSpec(
+            "remark_algorithm1_O(1/eps)",
+            "Remark 1; Discussion 6.2",
+            "the temperature-annealed Algorithm 1 retains the O(1/eps) query structure (and achieves it "
+            "classically via amplitude annealing)",
+            "O(1/eps)",
+            "predicate",
+            FP,
+            _algorithm1,
+        ),
+    ]
+
+
+# ---------------------------------------------------------------------------------------------- FP
+
+
+def _grids(c: Context) -> dict:
+    return {k: v for k, v in (c.numbers.get("fp_distributions") or {}).items() if k.isdigit()}
+
+
+def _fp_missing() -> Measured:
+    return Measured("n/a", cannot="fp stage missing")
+
+
+def _solver(c: Context, spec: ClaimSpec) -> Measured:
+    g = _grids(c)
+    if not g:
+        return _fp_missing()
+    errs = {k: v["max_err_pde_over_peak"] for k, v in g.items()}
+    return Measured(
+        ", ".join(
+            f"n={k}: max |PDE - exact| / peak {v:.1e}, TV {g[k]['tv_pde']:.1e}" for k, v in errs.items()
+        ),
+        ok=max(errs.values()) < 1e-6,
+        why="Scharfetter-Gummel stationary state equals exp(-V/D)/Z_N exactly (fp_solver docstring)",
+    )
+
+
+def _reduced_peak(c: Context, spec: ClaimSpec) -> Measured:
+    g = _grids(c)
+    if not g:
+        return _fp_missing()
+    g9 = g.get("9") or list(g.values())[-1]
+    pc, pa = g9["peak_circuit"] / g9["peak_exact"], g9["peak_annealed"] / g9["peak_exact"]
+    disc = g9["continuum_vs_exact"]
+    return Measured(
+        f"n={g9['n']} ({g9['N']} points): exact discrete vs continuum max |diff| / peak = {disc:.1e}; "
+        f"peak ratio circuit/exact {pc:.3f}, Algorithm 1/exact {pa:.3f}",
+        ok=not disc < 1e-3,
+        why="the 512-point grid reproduces the continuum peak; any reduced peak is the estimator's "
+        "(Algorithm 1), not the grid's. The paper's table says 7 qubits (128 points), its text 2^9: "
+        "we ran both",
+    )
+
+
+def _bimodal(c: Context, spec: ClaimSpec) -> Measured:
+    g = _grids(c)
+    if not g:
+        return _fp_missing()
+    md = g.get("7") or next(iter(g.values()))
+    m = md["modes"]
+    return Measured(
+        f"n={md['n']}: local maxima (> 1e-3 of peak): exact {m['exact']}, circuit {m['circuit']}, "
+        f"Algorithm 1 {m['annealed']}",
+        ok=m["circuit"] == 2 and m["annealed"] == 2,
+        why="both backends counted",
+    )
+
+
+def _evolution(c: Context, spec: ClaimSpec) -> Measured:
+    ev = (c.numbers.get("fp_distributions") or {}).get("evolution")
+    if not ev:
+        return _fp_missing()
+    return Measured(
+        f"TV to rho* at t = {ev['t_final']:.0f}: {ev['tv_final']:.1e}; relaxation time 1/|lambda_2| = "
+        f"{ev['relaxation_time']:.0f}",
+        ok=ev["tv_final"] < 1e-2,
+        why="implicit Euler on log-spaced times",
+    )
+
+
+# ---------------------------------------------------------------------------------------------- scaling
+
+
+def _exponent(series: str, paper: float, last: bool):
+    def measure(c: Context, spec: ClaimSpec) -> Measured:
+        ex = c.json("data/scaling_exponents.json")
+        settings = f" (settings {(ex or {}).get('kwargs', {})})" if last else ""
+        e = exponent_fit(ex, series)
+        if e is None:
+            return Measured("n/a", cannot="fit missing" + settings)
+        others = "; ".join(
+            f"{f['series']} {f['k']:.2f} [{f['ci_low']:.2f}, {f['ci_high']:.2f}]"
+            for f in (ex or {}).get("all", [])
+            if f["series"] != series and math.isfinite(f["ci_low"])
+        )
+        m = Measured(
+            f"{series}: k = {e['k']:.2f} [{e['ci_low']:.2f}, {e['ci_high']:.2f}] over d = {e['dims']} "
+            f"({e['points']} timings); others: {others}",
+            value=e["k"],
+            interval=(e["ci_low"], e["ci_high"]),
+        )
+        verdict, _ = judge(spec.rule, m, paper)
+        inside = e["ci_low"] <= paper <= e["ci_high"]
+        why = (
+            "95 % interval too wide to decide"
+            if verdict == "cannot be measured"
+            else "paper's k inside the interval"
+            if inside
+            else "paper's k outside the interval"
+        ) + (
+            "; full-grid costs grow like 2^(n d), not a power of d"
+            if series == "exact_sum"
+            else "; the 1-D projection's cost does not depend on d beyond evaluating V"
+        )
+        return Measured(
+            m.ours, value=m.value, interval=m.interval, extra={"why_by_verdict": {verdict: why + settings}}
+        )
+
+    return measure
+
+
+def _ablation(c: Context, spec: ClaimSpec) -> Measured:
+    rows = c.csv("data/qubit_ablation.csv")
+    if not rows:
+        return Measured("n/a", cannot="its input data/qubit_ablation.csv is missing")
+    ge5 = {b: [v for n, v in d.items() if n >= 5] for b, d in ablation_means(rows).items()}
+    desc = "; ".join(f"{b}: {fmt(min(v))}..{fmt(max(v))}" for b, v in ge5.items() if v)
+    near = [b for b, v in ge5.items() if v and all(0.5 * 8.4e-2 <= x <= 2 * 8.4e-2 for x in v)]
+    seeds = len({r["seed"] for r in rows if r["backend"] == "circuit"})
+    return Measured(
+        f"MSE vs continuum rho* for n >= 5 ({seeds} circuit seeds): {desc}",
+        ok=bool(near),
+        why="holds if some backend stays within 2x of 8.4e-2 for all n >= 5",
+    )
+
+
+def _nonmonotone(c: Context, spec: ClaimSpec) -> Measured:
+    a = ablation_means(c.csv("data/qubit_ablation.csv")).get("annealed", {})
+    if not all(k in a for k in (3, 4, 5)):
+        return Measured(
+            "n/a", cannot="its input data/qubit_ablation.csv has no Algorithm 1 rows for n = 3, 4, 5"
+        )
+    return Measured(
+        f"Algorithm 1 MSE n=3,4,5: {fmt(a[3])}, {fmt(a[4])}, {fmt(a[5])}",
+        ok=a[4] > a[3] and a[4] > a[5],
+        why="Algorithm 1 (annealed) backend, the paper's QAE",
+    )
+
+
+def _attractors(c: Context, spec: ClaimSpec) -> Measured:
+    att = c.numbers.get("phase", {}).get("attractors")
+    if att is None:
+        return Measured("n/a", cannot="phase stage missing")
+    return Measured(
+        f"{len(att)} local minima of V: {[(round(a, 2), round(b, 2)) for a, b in att]}",
+        ok=len(att) == 2,
+        why="our 2-D V (the paper gives none): double well in x1 + 0.5 x2^2",
+    )
+
+
+def specs() -> list[ClaimSpec]:
+    """FP, scaling and phase claims, in report order."""
+    times = "data/scaling_time.csv, data/scaling_exponents.json"
+    where = "Abstract; Contribution 4; Sec. 5.6; Conclusion"
+    abl = "data/qubit_ablation.csv"
+    return [
+        ClaimSpec(
+            "fp_solver_tracks_truth",
+            "Sec. 5.4, Fig. fp_distributions centre",
+            "the classical FP solver closely tracks the ground truth",
+            "close",
+            "predicate",
+            FP,
+            _solver,
+        ),
+        ClaimSpec(
+            "reduced_peak_512_grid",
+            "Sec. 5.4 (and the hyperparameter table's 7 qubits)",
+            "QuantFPFlow's estimate has a reduced peak height due to the finite 2^9 = 512 grid",
+            "reduced peak from the 512-point grid",
+            "predicate",
+            FP,
+            _reduced_peak,
+        ),
+        ClaimSpec(
+            "estimate_bimodal",
+            "Sec. 5.4",
+            "QuantFPFlow captures the bimodal structure",
+            "2 modes",
+            "predicate",
+            FP,
+            _bimodal,
+        ),
+        ClaimSpec(
+            "fp_evolution_converges",
+            "Sec. 5.4, Fig. fp_distributions right",
+            "density propagates from a uniform start to the stationary bimodal distribution",
+            "converges",
+            "predicate",
+            FP,
+            _evolution,
+        ),
+        ClaimSpec(
+            "scaling_qfp_d0.35",
+            where,
+            "QuantFPFlow computation grows as O(d^0.35)",
+            "k = 0.35",
+            "exponent",
+            times,
+            _exponent("projection_1d", 0.35, False),
+            paper_value=0.35,
+        ),
+        ClaimSpec(
+            "scaling_classical_d0.76",
+            where,
+            "classical FP estimation grows as O(d^0.76)",
+            "k = 0.76",
+            "exponent",
+            times,
+            _exponent("exact_sum", 0.76, True),
+            paper_value=0.76,
+        ),
+        ClaimSpec(
+            "qubit_ablation_mse_8.4e-2",
+            "Sec. 5.6, Fig. scaling right",
+            "rho* MSE stabilises at 8.4e-2 for >= 5 qubits",
+            "8.4e-2",
+            "predicate",
+            abl,
+            _ablation,
+        ),
+        ClaimSpec(
+            "ablation_nonmonotone_4_qubits",
+            "Sec. 5.6",
+            "slight non-monotonicity at 4 qubits",
+            "non-monotone at n=4",
+            "predicate",
+            abl,
+            _nonmonotone,
+        ),
+        ClaimSpec(
+            "phase_two_attractors",
+            "Sec. 5.7, Fig. phase",
+            "the drift field has two attractors",
+            "2",
+            "predicate",
+            "data/phase.json",
+            _attractors,
+        ),
+    ]

@@ -1,0 +1,78 @@
+"""The pipeline's last stage, recomputed on every run from the files: the numbers of every figure
+(:mod:`agent.reproduce.analysis`, stored as ``data/fig_<figure>.json``), the figures drawn from them, the
+claims measured from the same numbers and files, and the report."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from tqdm.auto import tqdm
+
+from agent.reproduce import analysis as an
+from agent.reproduce import analysis_studies as st
+from agent.reproduce.claims import measure_claims, write_claims
+from agent.reproduce.data import load_runs
+from agent.reproduce.io import read_csv, read_json, write_json
+from agent.reproduce.report import write_report
+
+__all__ = ["figure_numbers", "write_outputs"]
+
+
+def figure_numbers(out, runs) -> dict[str, dict]:
+    """The numbers of every figure, from the runs and the study files under ``out``."""
+    out = Path(out)
+    d = out / "data"
+    return {
+        "landscape": st.landscape_data(),
+        "learning": an.learning_data(runs),
+        "exploration": an.exploration_data(runs),
+        "fp_distributions": st.fp_data(read_json(d / "fp_distributions.json")),
+        "complexity": {
+            **st.complexity_study_data(read_json(out / "complexity" / "complexity_summary.json")),
+            **an.complexity_run_data(runs),
+        },
+        "scaling": st.scaling_data(
+            read_csv(d / "scaling_time.csv"),
+            read_json(d / "scaling_exponents.json"),
+            read_csv(d / "qubit_ablation.csv"),
+        ),
+        "phase": st.phase_data(read_json(d / "phase.json")),
+        "mode_collapse": an.mode_collapse_data(runs),
+    }
+
+
+def draw_figures(out, numbers: dict[str, dict], progress: bool = False) -> None:
+    """Every figure's PNG under ``out`` from ``numbers`` (matplotlib is imported only here)."""
+    from agent.reproduce import figures as fg
+
+    out = Path(out)
+    d = out / "data"
+    draw = {
+        "landscape": lambda p, n: fg.fig_landscape(n, p),
+        "learning": lambda p, n: fg.fig_learning(n, p),
+        "exploration": lambda p, n: fg.fig_exploration(n, p),
+        "fp_distributions": lambda p, n: fg.fig_fp_distributions(
+            read_json(d / "fp_distributions.json"), n, p
+        ),
+        "complexity": lambda p, n: fg.fig_complexity(n, p),
+        "scaling": lambda p, n: fg.fig_scaling(n, p),
+        "phase": lambda p, n: fg.fig_phase(read_json(d / "phase.json"), n, p),
+        "mode_collapse": lambda p, n: fg.fig_mode_collapse(n, p),
+    }
+    for name in tqdm(fg.FIGURES, desc="figures", unit="fig", disable=not progress):
+        draw[name](out / f"{name}.png", numbers[name])
+
+
+def write_outputs(out, scale, labels: dict[str, str], meta: dict, progress: bool = False) -> list:
+    """Figure numbers (data/fig_*.json), figures, claims (claims.json/csv) and report.md; returns the
+    claim rows."""
+    out = Path(out)
+    runs = load_runs(out / "runs", labels)
+    numbers = figure_numbers(out, runs)
+    for name, data in numbers.items():
+        write_json(out / "data" / f"fig_{name}.json", data)
+    draw_figures(out, numbers, progress)
+    rows = measure_claims(out, runs, scale, meta, numbers)
+    write_claims(out, rows)
+    write_report(out, rows, scale, meta)
+    return rows

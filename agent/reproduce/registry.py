@@ -1,0 +1,138 @@
+"""Which training runs the reproduction makes, declared as data: one ``RunSpec`` per agent setting.
+
+Adding an agent to the reproduction is one entry in ``RUNS``: its training runs (one per start, and per
+density backend where ``per_backend``), its label and colour in every figure, its row in the learning,
+exploration and visitation data, and, with ``versus`` set, the claims that compare it with another run
+(final-80 return and global-optimum rate, IQM intervals over seeds; see ``agent.reproduce.claims_agents``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+__all__ = ["LABEL_COLORS", "RUNS", "TABLE1_RUNS", "RunSpec", "expand", "run_order", "spec_for_key"]
+
+
+@dataclass(frozen=True)
+class RunSpec:
+    """One agent setting, trained from every start of a scale."""
+
+    key: str
+    """Run-directory name without the start (``<key>-<start>``); ``{backend}`` is filled per backend."""
+    agent: str
+    """The agent name ``agent.training.train`` takes."""
+    label: str
+    """Label in figures and claims; ``{backend}`` is filled per backend."""
+    color: str
+    """Matplotlib colour of its curves (per backend where ``per_backend``: a mapping backend -> colour)."""
+    seeds: str
+    """Field of ``Scale`` that gives the number of seeds (``qfp_seeds``, ``random_seeds``, ``sb3_seeds``)."""
+    episodes: str
+    """Field of ``Scale`` that gives the episodes per seed (``episodes`` or ``sb3_episodes``)."""
+    cost: float | dict[str, float]
+    """Rough seconds per episode on a 2-core machine (orders the process pool); per backend if a dict."""
+    overrides: tuple[tuple[str, Any], ...] = ()
+    """QuantFPFlowConfig fields set for this setting (besides ``start`` and ``backend``)."""
+    per_backend: bool = False
+    """One run per density backend of the scale (``Scale.backends``), else one run."""
+    backend: str | None = None
+    """The density backend of a single run (None: the agent's default)."""
+    sb3: bool = False
+    """Takes the scale's SB3 budget (``Scale.sb3``) as agent keyword arguments."""
+    versus: str | None = None
+    """Key of a run to compare it with in the claims (None: no comparison claims)."""
+    visitation: bool = True
+    """Drawn in the visitation and mode-collapse panels."""
+
+
+RUNS: tuple[RunSpec, ...] = (
+    RunSpec(
+        "quantfpflow-corrected-{backend}",
+        "quantfpflow",
+        "QuantFPFlow ({backend})",
+        color="tab:red",
+        seeds="qfp_seeds",
+        episodes="episodes",
+        cost={"circuit": 0.2, "annealed": 0.07, "exact": 0.07, "analytic": 0.07},
+        overrides=(("variant", "corrected"),),
+        per_backend=True,
+    ),
+    RunSpec(
+        "quantfpflow-paper-circuit",
+        "quantfpflow",
+        "QuantFPFlow (paper eqs.)",
+        color="tab:purple",
+        seeds="qfp_seeds",
+        episodes="episodes",
+        cost=0.01,
+        overrides=(("variant", "paper"),),
+        backend="circuit",
+        visitation=False,
+    ),
+    RunSpec(
+        "sac", "sac", "SAC", color="tab:blue", seeds="sb3_seeds", episodes="sb3_episodes", cost=7.0, sb3=True
+    ),
+    RunSpec(
+        "ddpg",
+        "ddpg",
+        "DDPG",
+        color="tab:green",
+        seeds="sb3_seeds",
+        episodes="sb3_episodes",
+        cost=4.7,
+        sb3=True,
+    ),
+    RunSpec("random", "random", "Random", color="grey", seeds="random_seeds", episodes="episodes", cost=0.06),
+)
+
+TABLE1_RUNS = {
+    "quantfpflow": "quantfpflow-corrected-circuit",
+    "sac": "sac",
+    "ddpg": "ddpg",
+    "random": "random",
+}
+"""The run (key without the start) whose origin-start numbers stand for each row of the paper's Table 1."""
+
+BACKEND_COLORS = {
+    "circuit": "tab:red",
+    "annealed": "tab:orange",
+    "exact": "tab:pink",
+    "analytic": "tab:brown",
+}
+"""Colours of the corrected QuantFPFlow per density backend."""
+
+
+def expand(spec: RunSpec, backends) -> list[tuple[str, str, str, str | None, float]]:
+    """(key, label, colour, backend, cost) of each run of ``spec`` (one per backend where per_backend)."""
+    if not spec.per_backend:
+        cost = spec.cost if isinstance(spec.cost, float) else spec.cost[spec.backend]
+        return [(spec.key, spec.label, spec.color, spec.backend, cost)]
+    return [
+        (
+            spec.key.format(backend=b),
+            spec.label.format(backend=b),
+            BACKEND_COLORS.get(b, spec.color),
+            b,
+            spec.cost[b] if isinstance(spec.cost, dict) else spec.cost,
+        )
+        for b in backends
+    ]
+
+
+ALL_BACKENDS = tuple(BACKEND_COLORS)
+LABEL_COLORS = {label: color for s in RUNS for _, label, color, _, _ in expand(s, ALL_BACKENDS)}
+"""Every label a run of RUNS can have -> its colour."""
+
+
+def run_order() -> list[str]:
+    """Labels in drawing order (the order of RUNS, backends in ``BACKEND_COLORS`` order)."""
+    return list(LABEL_COLORS)
+
+
+def spec_for_key(key: str) -> RunSpec | None:
+    """The RunSpec whose run key (without the start) is ``key``."""
+    for s in RUNS:
+        if key in (k for k, *_ in expand(s, ALL_BACKENDS)):
+            return s
+    return None

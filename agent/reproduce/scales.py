@@ -1,0 +1,139 @@
+"""How much of everything ``qfpflow reproduce`` runs: ``Scale`` (training budgets, seeds, starts, backends)
+with the studies' own typed settings nested in it, and ``SCALES`` (tiny, quick, full)."""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+
+from agent.reproduce.registry import RUNS
+
+__all__ = ["SCALES", "SB3Budget", "Scale", "ScalingStudy"]
+
+AGENTS = tuple(dict.fromkeys(s.agent for s in RUNS))
+"""Every agent name the registry trains (the choices of ``--agents``)."""
+
+
+def _set(obj) -> dict:
+    """The fields of a settings dataclass that are set (not None), as keyword arguments."""
+    return {k: v for k, v in dataclasses.asdict(obj).items() if v is not None}
+
+
+@dataclass(frozen=True)
+class SB3Budget:
+    """SB3 keyword arguments that shrink the baselines for small scales (None: SB3's default)."""
+
+    learning_starts: int | None = None
+    """Steps collected before the first gradient step."""
+    batch_size: int | None = None
+    """Minibatch size."""
+
+    def kwargs(self) -> dict:
+        return _set(self)
+
+
+@dataclass(frozen=True)
+class ScalingStudy:
+    """Arguments of ``qfp_circuits.scaling.time_vs_dimension`` (None: its default)."""
+
+    dims: tuple[int, ...] = (1, 2, 3, 4)
+    """State dimensions d timed."""
+    repeats: int | None = None
+    """Timed repeats per d."""
+    n_per_dim: int | None = None
+    """Index qubits per dimension of the full QAE."""
+    m: int | None = None
+    """Evaluation qubits of the full QAE."""
+    n_classical: int | None = None
+    """Qubits per dimension of the classical series."""
+    projection_eval_qubits: int | None = None
+    """Evaluation qubits of the 1-D projection."""
+
+    def kwargs(self) -> dict:
+        """Everything but ``dims``, as keyword arguments."""
+        return {k: v for k, v in _set(self).items() if k != "dims"}
+
+
+@dataclass(frozen=True)
+class Scale:
+    """How much of everything to run."""
+
+    name: str
+    episodes: int
+    """Episodes per seed for QuantFPFlow and Random (the paper: 400 of 200 steps)."""
+    qfp_seeds: int
+    random_seeds: int
+    sb3_seeds: int
+    sb3_episodes: int
+    starts: tuple[str, ...] = ("origin", "deceptive")
+    backends: tuple[str, ...] = ("circuit", "annealed", "exact")
+    """Density backends of the corrected QuantFPFlow (the paper variant runs on ``circuit``)."""
+    sb3: SB3Budget = field(default_factory=SB3Budget)
+    complexity: str = "quick"
+    """"tiny", "quick" (qfpflow complexity --quick) or "full" (its defaults)."""
+    scaling: ScalingStudy = field(default_factory=ScalingStudy)
+    ablation_n: tuple[int, ...] = tuple(range(3, 9))
+    ablation_seeds: tuple[int, ...] = (0, 1)
+    fp_qubits: tuple[int, ...] = (7, 9)
+    """The paper's 1-D problem at n = 7 (its table) and n = 9 (its text: "2^9 = 512 grid")."""
+    agents: tuple[str, ...] = AGENTS
+    """Agents whose training runs this invocation performs (the report marks the others not run)."""
+
+    def with_seeds(self, k: int | None) -> Scale:
+        """The scale with ``k`` seeds for QuantFPFlow and Random and at most ``k`` for SB3 (None: as is)."""
+        if k is None:
+            return self
+        if k < 1:
+            raise ValueError(f"--seeds must be >= 1, but is {k}")
+        return dataclasses.replace(self, qfp_seeds=k, random_seeds=k, sb3_seeds=min(self.sb3_seeds, k))
+
+    def with_agents(self, agents) -> Scale:
+        """The scale training only ``agents`` (None: all)."""
+        if agents is None:
+            return self
+        bad = [a for a in agents if a not in AGENTS]
+        if bad or not agents:
+            raise ValueError(f"--agents must be a non-empty subset of {AGENTS}, but is {list(agents)}")
+        return dataclasses.replace(self, agents=tuple(a for a in AGENTS if a in agents))
+
+
+SCALES: dict[str, Scale] = {
+    "tiny": Scale(
+        "tiny",
+        episodes=2,
+        qfp_seeds=1,
+        random_seeds=1,
+        sb3_seeds=1,
+        sb3_episodes=1,
+        backends=("circuit", "exact"),
+        sb3=SB3Budget(learning_starts=190, batch_size=16),
+        complexity="tiny",
+        scaling=ScalingStudy(
+            dims=(1, 2), repeats=1, n_per_dim=2, m=3, n_classical=3, projection_eval_qubits=4
+        ),
+        ablation_n=(3, 4, 5),
+        ablation_seeds=(0,),
+        fp_qubits=(5, 6),
+    ),
+    "quick": Scale(
+        "quick",
+        episodes=100,
+        qfp_seeds=3,
+        random_seeds=3,
+        sb3_seeds=1,
+        sb3_episodes=12,
+        scaling=ScalingStudy(dims=(1, 2, 3, 4), repeats=2),
+    ),
+    "full": Scale(
+        "full",
+        episodes=400,
+        qfp_seeds=10,
+        random_seeds=10,
+        sb3_seeds=10,  # rliable: 3-5 runs give unreliable intervals (Agarwal et al., 2021)
+        sb3_episodes=400,
+        complexity="full",
+        scaling=ScalingStudy(dims=(1, 2, 3, 4), repeats=5),
+        ablation_n=tuple(range(3, 11)),
+        ablation_seeds=(0, 1, 2, 3, 4),
+    ),
+}

@@ -1,0 +1,92 @@
+"""The layering of agent.reproduce: claims and the report need no plotting library and no docstrings
+(``python -OO``), every claim is declared as data with a known rule, and the runs come from the registry."""
+
+from __future__ import annotations
+
+import ast
+import dataclasses
+import subprocess
+import sys
+from pathlib import Path
+
+from agent.reproduce import registry
+from agent.reproduce.claims import Context, all_specs
+from agent.reproduce.pipeline import SCALES, train_runs
+from agent.reproduce.rules import RULES
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def _python(code: str, *flags: str) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, *flags, "-c", code], cwd=ROOT, capture_output=True, text=True,
+                          timeout=300)
+
+
+def test_claims_and_report_need_no_matplotlib_and_run_under_OO(tmp_path):
+    code = f"""
+import sys
+sys.modules["matplotlib"] = None  # any import of it fails
+from agent.reproduce.claims import measure_claims, write_claims
+from agent.reproduce.data import load_runs
+from agent.reproduce.outputs import figure_numbers
+from agent.reproduce.pipeline import SCALES
+from agent.reproduce.report import write_report
+out = {str(tmp_path)!r}
+runs = load_runs(out + "/runs")
+rows = measure_claims(out, runs, SCALES["tiny"], {{"command": "test"}}, figure_numbers(out, runs))
+write_claims(out, rows)
+text = write_report(out, rows, SCALES["tiny"], {{"command": "test"}}).read_text()
+assert "fp_domain" in text and "Verdict rules" in text, text[:2000]
+print(len(rows), sorted({{r.verdict for r in rows}}))
+"""
+    res = _python(code, "-OO")
+    assert res.returncode == 0, res.stderr[-3000:]
+    n, verdicts = res.stdout.split(" ", 1)
+    assert int(n) == len(all_specs(Context(tmp_path, [], SCALES["tiny"], {}, {})))
+    assert "cannot be measured" in verdicts  # nothing was measured in an empty directory
+
+
+def test_every_claim_is_declared_with_a_known_rule_and_a_unique_id():
+    specs = all_specs(Context(".", [], SCALES["full"], {}, {}))
+    ids = [s.id for s in specs]
+    assert len(ids) == len(set(ids)) and len(ids) >= 51
+    for s in specs:
+        assert s.rule in RULES and s.text and s.where and s.inputs
+        if s.rule not in ("predicate",):
+            assert s.paper_value is not None, s.id
+
+
+def test_runs_come_from_the_registry_so_adding_an_agent_is_one_entry(monkeypatch):
+    base = {r.key for r in train_runs(SCALES["quick"])}
+    assert "quantfpflow-corrected-annealed-deceptive" in base and "sac-origin" in base and len(base) == 14
+    extra = registry.RunSpec("sac-fp", "sac-fp", "SAC + FP bonus", color="tab:cyan", seeds="sb3_seeds",
+                             episodes="sb3_episodes", cost=7.5, sb3=True, versus="sac")
+    monkeypatch.setattr(registry, "RUNS", (*registry.RUNS, extra))
+    import agent.reproduce.pipeline as pipeline
+    import agent.reproduce.scales as scales
+
+    monkeypatch.setattr(pipeline, "RUNS", registry.RUNS)
+    sc = dataclasses.replace(SCALES["tiny"], agents=(*scales.AGENTS, "sac-fp"))
+    runs = {r.key: r for r in train_runs(sc)}
+    assert {"sac-fp-origin", "sac-fp-deceptive"} <= set(runs)
+    r = runs["sac-fp-origin"]
+    assert r.agent == "sac-fp" and r.episodes == sc.sb3_episodes and dict(r.agent_kwargs) == sc.sb3.kwargs()
+
+
+def _imported(path: Path) -> set[str]:
+    names = set()
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.Import):
+            names |= {a.name for a in node.names}
+        elif isinstance(node, ast.ImportFrom) and node.module:
+            names |= {node.module} | {f"{node.module}.{a.name}" for a in node.names}
+    return names
+
+
+def test_only_the_output_stage_imports_the_figures_module():
+    for path in sorted((ROOT / "agent" / "reproduce").glob("*.py")):
+        names = _imported(path)
+        if path.name == "figures.py":
+            assert "matplotlib" in names
+        elif path.name != "outputs.py":
+            assert "agent.reproduce.figures" not in names and "matplotlib" not in names, path.name
