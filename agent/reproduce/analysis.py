@@ -12,12 +12,19 @@ from typing import Any
 
 import numpy as np
 
+from agent.config import QuantFPFlowConfig
+from agent.metrics import aggregate_seeds
 from agent.reproduce.data import KL_EPS, VIS_BINS, VIS_EDGES, RunData, kl_smoothed, rho_star_bins, smooth
 from agent.reproduce.paper import FINAL_EPISODES, SMOOTHING_WINDOW
 from agent.reproduce.registry import RUNS, run_order
 
 __all__ = [
+    "BOOTSTRAP_REPS",
     "COVERAGE_TAUS",
+    "bootstrap_interval",
+    "diff_interval",
+    "mean_interval",
+    "KL_BETAS",
     "KL_WINDOW",
     "agent_runs",
     "complexity_run_data",
@@ -35,9 +42,50 @@ KL_WINDOW = 10
 """KL over training: visitation pooled over 10-episode windows and over seeds."""
 COVERAGE_TAUS = np.geomspace(1e-3, 2.0, 40)
 """Density thresholds tau of the coverage curve P(rho > tau)."""
+KL_BETAS = (QuantFPFlowConfig.beta, 1.0 / QuantFPFlowConfig.D)
+"""The two readings of rho* for KL(visitation || rho*): the bonus's beta = 1.5 (Algorithm 2's
+QAE(V_FP, beta), the one the claims are judged on) and beta = 1/D, the FP stationary density."""
+BOOTSTRAP_REPS = 2000
+"""Bootstrap replicates of every interval over seeds (percentile intervals, generator seeded 0)."""
 BIN_CENTRES = 0.5 * (VIS_EDGES[1:] + VIS_EDGES[:-1])
 BIN_WIDTH = float(VIS_EDGES[1] - VIS_EDGES[0])
 NO_VISITATION = {spec.label for spec in RUNS if not spec.visitation}
+
+
+def bootstrap_interval(groups, statistic, rng=0, reps: int = BOOTSTRAP_REPS, confidence: float = 0.95):
+    """Percentile-bootstrap interval of ``statistic`` over independent ``groups`` (1-D arrays of per-seed
+    values), each resampled with replacement within itself. ``statistic`` maps one (reps, n_g) array per
+    group to ``reps`` values. Draws as ``agent.metrics.stratified_bootstrap_ci`` (one
+    ``integers(0, n_g, (reps, n_g))`` per group, in order), so one group with the mean gives its interval.
+    Returns (low, high)."""
+    groups = [np.asarray(g, dtype=np.float64).ravel() for g in groups]
+    if not groups or any(g.size == 0 for g in groups):
+        raise ValueError(
+            f"every group needs at least one value, but the sizes are {[g.size for g in groups]}"
+        )
+    if int(reps) != reps or reps < 1 or not 0 < confidence < 1:
+        raise ValueError(
+            f"need reps >= 1 and 0 < confidence < 1, but reps={reps!r}, confidence={confidence!r}"
+        )
+    gen = np.random.default_rng(rng)
+    draws = [g[gen.integers(0, g.size, size=(int(reps), g.size))] for g in groups]
+    boot = np.asarray(statistic(*draws), dtype=np.float64)
+    tail = 100 * (1 - confidence) / 2
+    low, high = np.percentile(boot, [tail, 100 - tail])
+    return float(low), float(high)
+
+
+def mean_interval(values, rng=0) -> tuple[float, float]:
+    """95 % bootstrap interval of the mean of per-seed ``values``."""
+    return bootstrap_interval([values], lambda a: a.mean(axis=1), rng)
+
+
+def diff_interval(a, b, rng=0, ratio: bool = False) -> tuple[float, float]:
+    """95 % bootstrap interval of mean(a) - mean(b) (``ratio``: mean(a) / mean(b) - 1), the seeds of the
+    two independent runs resampled separately."""
+    if ratio:
+        return bootstrap_interval([a, b], lambda x, y: x.mean(axis=1) / y.mean(axis=1) - 1, rng)
+    return bootstrap_interval([a, b], lambda x, y: x.mean(axis=1) - y.mean(axis=1), rng)
 
 
 def starts(runs: list[RunData]) -> list[str]:
@@ -96,6 +144,10 @@ def table1_stats(run: RunData) -> dict[str, Any]:
     out["std_return"] = fs["std"]
     out["std_return_within"] = float(np.mean(fs["per_seed_std"])) if fs["per_seed_std"] else math.nan
     out["std_return_within_per_seed"] = fs["per_seed_std"]
+    for name in ("mean_return", "global_rate", "sample_efficiency", "peak", "std_return_within"):
+        v = out[name + "_per_seed"]
+        out[name + "_ci"] = mean_interval(v) if len(v) else (math.nan, math.nan)
+    out["mean_return_iqm"] = aggregate_seeds(out["mean_return_per_seed"], rng=0) if out["seeds"] else None
     return out
 
 
@@ -202,6 +254,7 @@ def complexity_run_data(runs: list[RunData]) -> dict:
             per = (ret / steps)[:, :100]
             eff[r.label] = {
                 "mean_first_100": float(per.mean()),
+                "per_seed": per.mean(axis=1),
                 "episodes": int(per.shape[1]),
                 "curve": np.vstack([smooth(x, 10) for x in per]).mean(0),
             }
@@ -226,11 +279,16 @@ def _kl_curve(run: RunData, q: np.ndarray, window: int = KL_WINDOW) -> tuple[np.
     return np.array(xs), np.array(ys)
 
 
-def mode_collapse_data(runs: list[RunData], start: str = "origin", betas=(1.5,)) -> dict:
+def _seed_visitation(counts: np.ndarray, final: int = FINAL_EPISODES) -> np.ndarray:
+    return counts[-min(final, counts.shape[0]) :, 1:-1].sum(axis=0)
+
+
+def mode_collapse_data(runs: list[RunData], start: str = "origin", betas=KL_BETAS) -> dict:
     """Final-80 visitation vs rho* on the 60 bins for each beta in ``betas`` (the first is the one the
     figure draws): KL(visitation || rho*) at the end and over training (10-episode windows pooled over
     seeds, +1e-6 smoothing), coverage P(rho > tau), the visitation's mode, and the visit masses within
-    0.5 of each optimum."""
+    0.5 of each optimum; and per beta the KL of each seed's own final-80 visitation (the independent
+    units the claims' intervals resample)."""
     have = starts(runs)
     start = start if start in have else (have[0] if have else start)
     q = rho_star_bins(betas[0])
@@ -244,6 +302,7 @@ def mode_collapse_data(runs: list[RunData], start: str = "origin", betas=(1.5,))
         "rho_star_coverage": [float((q / BIN_WIDTH > t).mean()) for t in COVERAGE_TAUS],
         "final_kl": {},
         "final_kl_by_beta": {str(b): {} for b in betas},
+        "final_kl_per_seed_by_beta": {str(b): {} for b in betas},
         "coverage": {},
         "coverage_curve": {},
         "density": {},
@@ -259,8 +318,12 @@ def mode_collapse_data(runs: list[RunData], start: str = "origin", betas=(1.5,))
         data["kl_curve"][r.label] = {"episode": x, "kl": y}
         data["coverage_curve"][r.label] = cov
         data["final_kl"][r.label] = kl_smoothed(tot, q)
+        per_seed = [_seed_visitation(c) for _, c in r.visitation.values() if c.size]
         for b in betas:
             data["final_kl_by_beta"][str(b)][r.label] = kl_smoothed(tot, qs[b])
+            data["final_kl_per_seed_by_beta"][str(b)][r.label] = [
+                kl_smoothed(v, qs[b]) for v in per_seed if v.sum() > 0
+            ]
         data["coverage"][r.label] = dict(zip([f"{t:.3g}" for t in COVERAGE_TAUS[::8]], cov[::8]))
         data.setdefault("mode", {})[r.label] = float(BIN_CENTRES[np.argmax(dens)])
         data.setdefault("mass_global", {})[r.label] = float(

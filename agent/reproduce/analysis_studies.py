@@ -69,6 +69,10 @@ def fp_data(fp: dict | None) -> dict:
             peak_circuit=float(np.max(g["rho_circuit"])),
             peak_annealed=float(np.max(g["rho_annealed"])),
             max_err_pde_over_peak=float(np.max(np.abs(np.asarray(g["rho_pde"]) - ex))) / max(g["rho_exact"]),
+            max_err_pde_vs_continuum=float(
+                np.max(np.abs(np.asarray(g["rho_pde"]) - np.asarray(g["rho_continuum"])))
+                / np.asarray(g["rho_continuum"]).max()
+            ),
             continuum_vs_exact=float(
                 np.max(np.abs(ex - np.asarray(g["rho_continuum"]))) / np.asarray(g["rho_continuum"]).max()
             ),

@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from agent.reproduce.io import read_csv, read_json, write_json, write_text
-from agent.reproduce.rules import RULES, VERDICTS, Measured, judge
+from agent.reproduce.rules import CANNOT, RULES, VERDICTS, Measured, judge
 
 __all__ = ["Claim", "ClaimSpec", "Context", "fmt", "measure_claims", "render", "write_claims"]
 
@@ -39,6 +39,8 @@ class Claim:
     why: str
     file: str
     command: str = ""
+    rule: str = ""
+    """Name of the rule that gave the verdict (``agent.reproduce.rules.RULES``)."""
 
     def __post_init__(self):
         if self.verdict not in VERDICTS:
@@ -70,6 +72,11 @@ class ClaimSpec:
     def __post_init__(self):
         if self.rule not in RULES:
             raise ValueError(f"rule must be one of {sorted(RULES)}, but is {self.rule!r}")
+        if RULES[self.rule].compares_paper and self.paper_value is None:
+            raise ValueError(
+                f"claim {self.id!r}: rule {self.rule!r} compares with the paper's value, but "
+                "paper_value is None"
+            )
 
 
 class Context:
@@ -105,9 +112,24 @@ def fmt(x, p: int = 3) -> str:
 def render(spec: ClaimSpec, m: Measured, command: str) -> Claim:
     """The table row of ``spec`` given its measurement: the verdict of its rule, and why."""
     verdict, reason = judge(spec.rule, m, spec.paper_value)
-    why = m.extra.get("why_by_verdict", {}).get(verdict) or (reason if m.cannot else m.why or reason)
+    by_verdict = m.extra.get("why_by_verdict", {})
+    if verdict in by_verdict:
+        why = by_verdict[verdict]
+    elif verdict == CANNOT:
+        why = reason
+    else:
+        why = "; ".join(x for x in (reason, m.why) if x)
     return Claim(
-        spec.id, spec.where, spec.text, spec.paper, m.ours, verdict, why + spec.note, spec.inputs, command
+        spec.id,
+        spec.where,
+        spec.text,
+        spec.paper,
+        m.ours,
+        verdict,
+        why + spec.note,
+        spec.inputs,
+        command,
+        spec.rule,
     )
 
 

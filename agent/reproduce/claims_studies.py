@@ -8,7 +8,7 @@ import math
 
 from agent.reproduce.analysis_studies import ablation_means, exponent_fit
 from agent.reproduce.claims import ClaimSpec, Context, fmt
-from agent.reproduce.rules import Measured, judge
+from agent.reproduce.rules import Measured
 
 __all__ = ["complexity_specs", "specs"]
 
@@ -170,13 +170,19 @@ def _solver(c: Context, spec: ClaimSpec) -> Measured:
     g = _grids(c)
     if not g:
         return _fp_missing()
-    errs = {k: v["max_err_pde_over_peak"] for k, v in g.items()}
+    errs = {k: v["max_err_pde_vs_continuum"] for k, v in g.items()}
     return Measured(
         ", ".join(
-            f"n={k}: max |PDE - exact| / peak {v:.1e}, TV {g[k]['tv_pde']:.1e}" for k, v in errs.items()
+            f"n={k}: max |PDE - continuum| / peak {v:.1e} (vs the discrete exp(-V/D)/Z_N "
+            f"{g[k]['max_err_pde_over_peak']:.1e}, TV {g[k]['tv_pde']:.1e})"
+            for k, v in errs.items()
         ),
         ok=max(errs.values()) < 1e-6,
-        why="Scharfetter-Gummel stationary state equals exp(-V/D)/Z_N exactly (fp_solver docstring)",
+        why="against the continuum exp(-V/D)/Z on the stated box [-3, 3] (Z by quadrature), at the grid "
+        "points; the discrete comparison holds by construction (Scharfetter-Gummel's stationary state is "
+        "exp(-V/D)/Z_N). On this potential rho* is negligible near the walls, so both errors sit at "
+        "round-off "
+        "and no order of convergence can be observed from n = 7 and 9",
     )
 
 
@@ -226,39 +232,38 @@ def _evolution(c: Context, spec: ClaimSpec) -> Measured:
 # ---------------------------------------------------------------------------------------------- scaling
 
 
-def _exponent(series: str, paper: float, last: bool):
+def _exponent(series: str, last: bool):
     def measure(c: Context, spec: ClaimSpec) -> Measured:
         ex = c.json("data/scaling_exponents.json")
         settings = f" (settings {(ex or {}).get('kwargs', {})})" if last else ""
-        e = exponent_fit(ex, series)
+        e = exponent_fit(ex, series, "median")
         if e is None:
             return Measured("n/a", cannot="fit missing" + settings)
+        pooled = exponent_fit(ex, series, "all")
         others = "; ".join(
             f"{f['series']} {f['k']:.2f} [{f['ci_low']:.2f}, {f['ci_high']:.2f}]"
-            for f in (ex or {}).get("all", [])
+            for f in (ex or {}).get("median", [])
             if f["series"] != series and math.isfinite(f["ci_low"])
         )
-        m = Measured(
-            f"{series}: k = {e['k']:.2f} [{e['ci_low']:.2f}, {e['ci_high']:.2f}] over d = {e['dims']} "
-            f"({e['points']} timings); others: {others}",
+        return Measured(
+            f"{series}: k = {e['k']:.2f} [{e['ci_low']:.2f}, {e['ci_high']:.2f}] over the medians at d = "
+            f"{e['dims']} ({e['points']} independent units)"
+            + (
+                f"; every repeat as a point (pseudo-replication, not judged): {pooled['k']:.2f} "
+                f"[{pooled['ci_low']:.2f}, {pooled['ci_high']:.2f}] ({pooled['points']} timings)"
+                if pooled
+                else ""
+            )
+            + f"; others: {others}",
             value=e["k"],
             interval=(e["ci_low"], e["ci_high"]),
-        )
-        verdict, _ = judge(spec.rule, m, paper)
-        inside = e["ci_low"] <= paper <= e["ci_high"]
-        why = (
-            "95 % interval too wide to decide"
-            if verdict == "cannot be measured"
-            else "paper's k inside the interval"
-            if inside
-            else "paper's k outside the interval"
-        ) + (
-            "; full-grid costs grow like 2^(n d), not a power of d"
-            if series == "exact_sum"
-            else "; the 1-D projection's cost does not depend on d beyond evaluating V"
-        )
-        return Measured(
-            m.ours, value=m.value, interval=m.interval, extra={"why_by_verdict": {verdict: why + settings}}
+            units=e["points"],
+            why=(
+                "full-grid costs grow like 2^(n d), not a power of d"
+                if series == "exact_sum"
+                else "the 1-D projection's cost does not depend on d beyond evaluating V"
+            )
+            + settings,
         )
 
     return measure
@@ -352,7 +357,7 @@ def specs() -> list[ClaimSpec]:
             "k = 0.35",
             "exponent",
             times,
-            _exponent("projection_1d", 0.35, False),
+            _exponent("projection_1d", False),
             paper_value=0.35,
         ),
         ClaimSpec(
@@ -362,7 +367,7 @@ def specs() -> list[ClaimSpec]:
             "k = 0.76",
             "exponent",
             times,
-            _exponent("exact_sum", 0.76, True),
+            _exponent("exact_sum", True),
             paper_value=0.76,
         ),
         ClaimSpec(

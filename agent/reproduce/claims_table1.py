@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import math
 
-from agent.reproduce.analysis import table1_stats
+from agent.reproduce.analysis import diff_interval, table1_stats
 from agent.reproduce.claims import ClaimSpec, Context, fmt
 from agent.reproduce.paper import FINAL_EPISODES, PAPER_EPISODES, TABLE1, TABLE1_COLUMNS
 from agent.reproduce.registry import TABLE1_RUNS
@@ -18,9 +18,9 @@ NAMES = {"quantfpflow": "QuantFPFlow", "sac": "SAC", "ddpg": "DDPG", "random": "
 COLUMN_RULES = {
     "mean_return": "mean",
     "std_return": "spread",
-    "peak": "peak",
+    "peak": "mean",
     "global_rate": "rate",
-    "sample_efficiency": "peak",
+    "sample_efficiency": "mean",
 }
 QFP = "quantfpflow-corrected-circuit"
 
@@ -40,28 +40,38 @@ def scale_ok(run, agent_learns: bool = True) -> tuple[bool, str]:
 # ---------------------------------------------------------------------------------------------- Table 1
 
 
+def _ci(t: dict, name: str) -> str:
+    lo, hi = t[name + "_ci"]
+    return f"{fmt(t[name])} [{fmt(lo)}, {fmt(hi)}]"
+
+
 def _table1_cell(agent: str, col: str):
+    reading = "std_return_within" if col == "std_return" else col
+
     def measure(c: Context, spec: ClaimSpec) -> Measured:
         key = TABLE1_RUNS[agent]
         run, other = c.run(f"{key}-origin"), c.run(f"{key}-deceptive")
         if run is None:
             return Measured("n/a", cannot="run missing")
         t1, t2 = table1_stats(run), (table1_stats(other) if other else None)
-        ours = f"{fmt(t1[col])} (start origin, {t1['seeds']} seeds x {t1['episodes']} ep.)" + (
-            f"; deceptive {fmt(t2[col])}" if t2 else ""
+        if col == "std_return":
+            shown = f"within-run {_ci(t1, reading)} (judged), pooled {fmt(t1['std_return'])}"
+            dec = f"within-run {fmt(t2[reading])}, pooled {fmt(t2['std_return'])}" if t2 else ""
+        else:
+            shown, dec = _ci(t1, col), (fmt(t2[col]) if t2 else "")
+        if col == "mean_return" and t1["mean_return_iqm"]:
+            q = t1["mean_return_iqm"]
+            shown += f"; IQM {fmt(q['iqm'])} [{fmt(q['ci_low'])}, {fmt(q['ci_high'])}]"
+        ours = f"{shown} (start origin, {t1['seeds']} seeds x {t1['episodes']} ep.)" + (
+            f"; deceptive {dec}" if t2 else ""
         )
         ok, why = scale_ok(run, agent != "random")
         return Measured(
             ours,
-            value=t1[col],
-            se=t1.get(col + "_se", 0.0),
+            value=t1[reading],
+            interval=t1[reading + "_ci"],
+            units=t1["seeds"],
             cannot=None if ok else why,
-            extra={
-                "why_by_verdict": {
-                    "holds": "within tolerance (module rules)",
-                    "does not hold": "outside tolerance (module rules)",
-                }
-            },
         )
 
     return measure
@@ -93,14 +103,26 @@ def _origin_tables(c: Context) -> dict:
     return {a: (table1_stats(r) if (r := c.run(f"{TABLE1_RUNS[a]}-origin")) else None) for a in TABLE1}
 
 
+def _per_seed(t: dict, col: str) -> list[float]:
+    return t[col + "_per_seed"]
+
+
 def _ranking(col: str):
     def measure(c: Context, spec: ClaimSpec) -> Measured:
-        vals = {NAMES[a]: t[col] for a, t in _origin_tables(c).items() if t}
-        ours = ", ".join(f"{m} {fmt(v)}" for m, v in vals.items())
-        best = max(vals, key=vals.get) if vals else None
+        tabs = {a: t for a, t in _origin_tables(c).items() if t}
+        ours = ", ".join(f"{NAMES[a]} {fmt(t[col])}" for a, t in tabs.items())
         if not all(scale_ok(c.run(f"{TABLE1_RUNS[a]}-origin"), a != "random")[0] for a in TABLE1):
             return Measured(ours, cannot="SAC/DDPG/QuantFPFlow not at the paper's 400 episodes at this scale")
-        return Measured(ours, ok=best == "QuantFPFlow", why=f"best is {best}")
+        q = tabs["quantfpflow"]
+        rival = max((a for a in tabs if a != "quantfpflow"), key=lambda a: tabs[a][col])
+        lo, hi = diff_interval(_per_seed(q, col), _per_seed(tabs[rival], col))
+        ours += f"; QuantFPFlow - {NAMES[rival]} (the best other): [{fmt(lo)}, {fmt(hi)}]"
+        return Measured(
+            ours,
+            value=q[col] - tabs[rival][col],
+            interval=(lo, hi),
+            units=min(q["seeds"], tabs[rival]["seeds"]),
+        )
 
     return measure
 
@@ -110,15 +132,20 @@ def _relative_rate(c: Context, spec: ClaimSpec) -> Measured:
     q, s = t.get("quantfpflow"), t.get("sac")
     rel = (q["global_rate"] / s["global_rate"] - 1) if q and s and s["global_rate"] > 0 else math.nan
     ours = (
-        f"QuantFPFlow {fmt(q['global_rate']) if q else 'n/a'} vs SAC {fmt(s['global_rate']) if s else 'n/a'}"
+        f"QuantFPFlow {fmt(q['global_rate']) if q else 'n/a'} vs SAC "
+        f"{fmt(s['global_rate']) if s else 'n/a'}"
         f" -> {fmt(100 * rel)} % relative"
     )
     if not (scale_ok(c.run(f"{QFP}-origin"))[0] and scale_ok(c.run("sac-origin"))[0]):
         return Measured(ours, cannot="needs both at 400 episodes")
+    if not s["global_rate"] > 0:
+        return Measured(ours, cannot="SAC's global rate is 0: no relative change")
+    lo, hi = diff_interval(_per_seed(q, "global_rate"), _per_seed(s, "global_rate"), ratio=True)
     return Measured(
-        ours,
-        ok=q["global_rate"] > s["global_rate"] and abs(rel - 0.104) <= 0.05,
-        why="relative improvement vs 10.4 +- 5 points",
+        ours + f" [{fmt(100 * lo)}, {fmt(100 * hi)}] %",
+        value=rel,
+        interval=(lo, hi),
+        units=min(q["seeds"], s["seeds"]),
     )
 
 
@@ -131,7 +158,7 @@ def specs() -> list[ClaimSpec]:
             "Table 1; Fig. learning caption",
             "QuantFPFlow achieves the highest mean reward",
             "QuantFPFlow best",
-            "predicate",
+            "greater",
             "runs/*-origin/summary.json",
             _ranking("mean_return"),
         ),
@@ -140,7 +167,7 @@ def specs() -> list[ClaimSpec]:
             "Table 1; Fig. learning caption",
             "QuantFPFlow achieves the highest discovery rate",
             "QuantFPFlow best",
-            "predicate",
+            "greater",
             "runs/*-origin/summary.json",
             _ranking("global_rate"),
         ),
@@ -149,8 +176,9 @@ def specs() -> list[ClaimSpec]:
             "Abstract; Contribution 3; Sec. 5.2; Conclusion",
             "discovers the global optimum 10.4 % more frequently (33.9 % vs 30.7 %)",
             "+10.4 % relative (0.339/0.307 - 1 = 0.104: the paper's arithmetic is consistent)",
-            "predicate",
+            "relative",
             runs + "summary.json, runs/sac-origin/summary.json",
             _relative_rate,
+            paper_value=0.104,
         ),
     ]

@@ -18,9 +18,14 @@ __all__ = ["add_parser", "main", "run"]
 
 
 def _build(p: argparse.ArgumentParser) -> argparse.ArgumentParser:
-    p.add_argument("target", nargs="?", choices=("table1",), default=None,
-                   help="'table1': only train the four agents of Table 1 (--seeds, --episodes) and write "
-                        "table1.md, ours beside the paper's")
+    p.add_argument(
+        "target",
+        nargs="?",
+        choices=("table1",),
+        default=None,
+        help="'table1': only train the four agents of Table 1 (--seeds, --episodes) and write "
+        "table1.md, ours beside the paper's",
+    )
     p.add_argument("--episodes", type=int, default=400, help="episodes per seed for 'table1' (default 400)")
     g = p.add_mutually_exclusive_group()
     g.add_argument(
@@ -42,10 +47,15 @@ def _build(p: argparse.ArgumentParser) -> argparse.ArgumentParser:
     )
     p.add_argument("--jobs", type=int, default=None, help="training runs in parallel (default min(2, cores))")
     p.add_argument("--ray", dest="ray_address", default=None, help="Ray cluster address, passed to training")
-    p.add_argument("--agents", nargs="+", default=None, metavar="AGENT",
-                   help="train only these agents (quantfpflow random sac ddpg; default all); the report "
-                        "marks the claims of the others as not measured, and a later run without "
-                        "--agents into the same --out adds them")
+    p.add_argument(
+        "--agents",
+        nargs="+",
+        default=None,
+        metavar="AGENT",
+        help="train only these agents (quantfpflow random sac ddpg; default all); the report "
+        "marks the claims of the others as not measured, and a later run without "
+        "--agents into the same --out adds them",
+    )
     p.add_argument("--no-progress", action="store_true", help="no progress bars")
     return p
 
@@ -73,9 +83,13 @@ def run(args: argparse.Namespace) -> int:
         from agent.reproduce.table1 import run_table1
 
         try:
-            md = run_table1(args.out or "results/reproduce/table1", seeds=args.seeds or 3,
-                            episodes=args.episodes, jobs=args.jobs or 1,
-                            progress=not getattr(args, "no_progress", False))
+            md = run_table1(
+                args.out or "results/reproduce/table1",
+                seeds=args.seeds or 3,
+                episodes=args.episodes,
+                jobs=args.jobs or 1,
+                progress=not getattr(args, "no_progress", False),
+            )
         except ValueError as exc:
             print(f"qfpflow reproduce table1: error: {exc}", file=sys.stderr)
             return 2

@@ -323,7 +323,7 @@ def fig_scaling(data: dict, path) -> Path:
     """Wall time vs d (log-log) with fitted exponents; rho* MSE vs index qubits per backend."""
     fig, axes = plt.subplots(1, 2, figsize=(13, 4.5))
     ax = axes[0]
-    fits = {e["series"]: e for e in (data.get("exponents") or {}).get("all", [])}
+    fits = {e["series"]: e for e in (data.get("exponents") or {}).get("median", [])}
     if not data["series"]:
         _missing(ax, "data/scaling_time.csv missing")
     for name, s in data["series"].items():
@@ -336,7 +336,7 @@ def fig_scaling(data: dict, path) -> Path:
         yscale="log",
         xlabel="state dimension d",
         ylabel="seconds",
-        title="time vs d (fit log t = c + k log d, 95% CI, all repeats)",
+        title="time vs d (fit log t = c + k log d on the per-d medians, 95% CI)",
     )
     if data["series"]:
         dims = sorted({int(d) for s in data["series"].values() for d in s["dims"]})

@@ -9,9 +9,10 @@ import time
 from collections import Counter
 from pathlib import Path
 
+from agent.reproduce.audit import AUDIT
 from agent.reproduce.io import write_text
 from agent.reproduce.readings import READINGS
-from agent.reproduce.rules import PAPER_SCALE_RULE, RULES
+from agent.reproduce.rules import PAPER_SCALE_RULE, RULES, RULES_DOC, VERDICTS
 
 __all__ = ["FIGURE_CAPTIONS", "write_report"]
 
@@ -27,7 +28,8 @@ FIGURE_CAPTIONS = {
     "complexity": "Fig. complexity: error vs oracle queries (complexity study), per-step reward in the "
     "first 100 "
     "episodes, entropy vs update steps.",
-    "scaling": "Fig. scaling: wall time vs d with fitted exponents (95 % CI); rho* MSE vs index qubits.",
+    "scaling": "Fig. scaling: wall time vs d with exponents fitted on the per-d medians (95 % CI); rho* MSE "
+    "vs index qubits.",
     "phase": "Fig. phase: drift -grad V coloured by |drift|, 2-D stationary density with contours.",
     "mode_collapse": "Fig. mode_collapse: visitation vs rho* (beta = 1.5, 60 bins), KL over training, "
     "coverage.",
@@ -63,19 +65,30 @@ def write_report(out, rows, scale, meta: dict) -> Path:
         "- **Invocations into this directory:** "
         + ("; ".join(f"{i['started']}: {i['seconds']} s" for i in meta.get("invocations", [])) or "this one"),
         f"- **Verdicts:** {counts.get('holds', 0)} hold, {counts.get('does not hold', 0)} do not hold, "
-        f"{counts.get('cannot be measured', 0)} cannot be measured (of {len(rows)} claims)",
+        f"{counts.get('inconclusive', 0)} inconclusive, {counts.get('cannot be measured', 0)} cannot be "
+        f"measured (of {len(rows)} claims)",
         "",
         "## Claims",
         "",
-        "| id | where | claim | paper | ours | verdict | why | file |",
-        "|---|---|---|---|---|---|---|---|",
+        "| id | where | claim | paper | ours | verdict | rule | why | file |",
+        "|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         lines.append(
             "| "
             + " | ".join(
                 _cell(x)
-                for x in (r.id, r.where, r.claim, r.paper, r.ours, f"**{r.verdict}**", r.why, f"`{r.file}`")
+                for x in (
+                    r.id,
+                    r.where,
+                    r.claim,
+                    r.paper,
+                    r.ours,
+                    f"**{r.verdict}**",
+                    f"`{r.rule}`",
+                    r.why,
+                    f"`{r.file}`",
+                )
             )
             + " |"
         )
@@ -86,8 +99,14 @@ def write_report(out, rows, scale, meta: dict) -> Path:
         "",
         "## Verdict rules",
         "",
+        f"Verdicts: {', '.join(VERDICTS)}. {' '.join(RULES_DOC.split())}",
+        "",
         f"* Scale: {PAPER_SCALE_RULE}.",
         *(f"* `{r.name}`: {r.text}." for r in RULES.values()),
+        "",
+        "## Audit findings and what changed",
+        "",
+        *(f"- **{finding}** {answer}" for finding, answer in AUDIT),
         "",
         "## Readings taken where the paper is ambiguous",
         "",

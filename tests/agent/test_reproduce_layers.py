@@ -52,8 +52,7 @@ def test_every_claim_is_declared_with_a_known_rule_and_a_unique_id():
     assert len(ids) == len(set(ids)) and len(ids) >= 51
     for s in specs:
         assert s.rule in RULES and s.text and s.where and s.inputs
-        if s.rule not in ("predicate",):
-            assert s.paper_value is not None, s.id
+        assert (s.paper_value is not None) == RULES[s.rule].compares_paper, s.id
 
 
 def test_runs_come_from_the_registry_so_adding_an_agent_is_one_entry(monkeypatch):

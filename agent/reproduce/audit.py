@@ -1,0 +1,77 @@
+"""Findings of an independent audit of the reproduction report, each with what was changed or why not;
+the report renders this table (section "Audit findings")."""
+
+from __future__ import annotations
+
+from agent.reproduce.rules import MIN_SEEDS, MIN_UNITS
+
+__all__ = ["AUDIT"]
+
+AUDIT: tuple[tuple[str, str], ...] = (
+    (
+        "DDPG's global-optimum rate held at 0.596 against 0.223 because with 3 seeds the 2-SE tolerance was "
+        "0.54.",
+        f'Changed: every claim about trained agents needs >= {MIN_SEEDS} seeds (else "cannot be measured"), '
+        "and a number holds only when the paper's value lies in our 95 % bootstrap interval and the interval "
+        "is narrower than the rule's stated width (rules `mean`, `rate`, `spread`, `kl`, `relative`).",
+    ),
+    (
+        "QuantFPFlow's mean return and global rate held only because two of ten seeds failed and widened the "
+        "tolerance.",
+        "Changed: the tolerance no longer grows with the spread; failed seeds widen the interval, which now "
+        'gives "inconclusive" (a fourth verdict) instead of "holds". The IQM and its interval are shown '
+        "beside the mean.",
+    ),
+    (
+        "Table 1's spread compared the std pooled over seeds with the paper's +-, which reads as a "
+        "within-run "
+        "spread.",
+        "Changed: both readings are shown in the row (within-run: mean of the per-seed stds over the "
+        "final 80 "
+        "episodes; pooled); the rule is applied to the within-run reading, as stated in rule `spread`.",
+    ),
+    (
+        "Scaling exponents treated the repeats at one d as independent points (pseudo-replication).",
+        f"Changed: exponents are fitted on the per-d medians, the interval has len(d) - 2 degrees of freedom "
+        f"and needs >= {MIN_UNITS} values of d, and holds only when narrower than 0.41, the gap between the "
+        "paper's two exponents. The fit over every repeat is shown, not judged.",
+    ),
+    (
+        "SAC's KL plateau held at beta = 1.5 but not at beta = 1/D, a reading the report did not show.",
+        "Changed: the KL rows show both readings (beta = 1.5, the bonus's density, judged; beta = "
+        "1/D beside) "
+        "with per-seed intervals, and the verdict each reading would get.",
+    ),
+    (
+        "The FP solver's row compared the solver with the discrete density it reproduces by construction; "
+        "against the continuum the walls sit half a cell outside the grid ends.",
+        "Changed in the row: it now compares with the continuum exp(-V/D)/Z on [-3, 3]; on the paper's "
+        "potential both errors are at round-off, so no order is observable there. Not changed: the wall "
+        "placement and an observed-order test belong to qfp_circuits/fp_solver.py, outside the reproduction "
+        "package; left to its maintainers.",
+    ),
+    (
+        "The query study sized canonical QAE to an 81 % guarantee against Monte Carlo's 95 %, and quadrature "
+        "with knowledge of its true error; the README's 3-50x mixes problems and units.",
+        "Not changed here: the study is qfp_circuits/complexity.py, outside the reproduction package; the "
+        "claims rows quote its ratios as it writes them. Left to its maintainers.",
+    ),
+    (
+        "docs/annealed.md's KL = inf for Algorithm 1 is a rounding artefact of the V - min V shift.",
+        "Not changed here: docs/annealed.md and qfp_circuits/annealed.py are outside the "
+        "reproduction package; "
+        "the report's Algorithm 1 rows use total variation, which is finite.",
+    ),
+    (
+        "SAC and DDPG had 3 seeds; 3-5 runs give unreliable interval estimates (Agarwal et al., 2021).",
+        f"Changed: the full scale trains 10 seeds of every agent (a resume extends a run by more seeds), and "
+        f"no claim about trained agents is judged on fewer than {MIN_SEEDS}.",
+    ),
+    (
+        "The paper's idea, the FP bonus on a strong learner, was not tested.",
+        "Prepared: a registry entry with `versus` (agent/reproduce/registry.py) trains an agent and adds its "
+        "comparison rows (deceptive start, final-80 global rate and return, difference-of-means interval, "
+        "IQM intervals shown); the SAC-with-FP-bonus agent itself is added with its runs.",
+    ),
+)
+"""(finding, what changed or why not)."""

@@ -1,0 +1,236 @@
+"""Every verdict rule of agent.reproduce.rules on constructed inputs, the bootstrap intervals behind them
+against plain references, and a Table 1 claim judged end to end from constructed per-seed values."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from agent.metrics import stratified_bootstrap_ci
+from agent.reproduce.analysis import bootstrap_interval, diff_interval, mean_interval
+from agent.reproduce.claims import ClaimSpec, Context, render
+from agent.reproduce.rules import (
+    CANNOT,
+    FAILS,
+    HOLDS,
+    INCONCLUSIVE,
+    MIN_SEEDS,
+    MIN_UNITS,
+    RULES,
+    VERDICTS,
+    Measured,
+    judge,
+)
+
+INTERVAL_RULES = {  # rule -> (paper value, a narrow interval around it, its minimum units)
+    "mean": (1295.7, (1250.0, 1340.0), MIN_SEEDS),
+    "spread": (423.2, (400.0, 450.0), MIN_SEEDS),
+    "rate": (0.339, (0.31, 0.36), MIN_SEEDS),
+    "kl": (0.70, (0.66, 0.74), MIN_SEEDS),
+    "relative": (0.104, (0.05, 0.15), MIN_SEEDS),
+    "exponent": (0.35, (0.25, 0.45), MIN_UNITS),
+}
+
+
+def _m(lo, hi, units, value=None):
+    return Measured("x", value=0.5 * (lo + hi) if value is None else value, interval=(lo, hi), units=units)
+
+
+def test_four_verdicts_and_every_rule_is_covered_here():
+    assert VERDICTS == ("holds", "does not hold", "inconclusive", "cannot be measured")
+    assert set(RULES) == {*INTERVAL_RULES, "greater", "predicate", "predicate_seeds"}
+
+
+@pytest.mark.parametrize("rule", sorted(INTERVAL_RULES))
+def test_interval_rules_inside_narrow_holds_outside_fails_wide_is_inconclusive(rule):
+    paper, (lo, hi), units = INTERVAL_RULES[rule]
+    assert judge(rule, _m(lo, hi, units), paper)[0] == HOLDS
+    width = hi - lo
+    assert judge(rule, _m(paper + width, paper + 2 * width, units), paper)[0] == FAILS
+    assert judge(rule, _m(paper - 2 * width, paper - width, units), paper)[0] == FAILS
+    wide = 10 * abs(paper) + 10
+    assert judge(rule, _m(paper - wide, paper + wide, units), paper)[0] == INCONCLUSIVE
+
+
+@pytest.mark.parametrize("rule", sorted(INTERVAL_RULES))
+def test_a_three_seed_wide_interval_never_holds(rule):
+    paper, (lo, hi), units = INTERVAL_RULES[rule]
+    wide = 10 * abs(paper) + 10
+    for interval in ((lo, hi), (paper - wide, paper + wide)):
+        verdict, why = judge(rule, _m(*interval, units=3), paper)
+        assert verdict in (CANNOT, INCONCLUSIVE) and verdict != HOLDS
+    assert judge(rule, _m(lo, hi, units=3), paper) == (
+        CANNOT,
+        f"3 {RULES[rule].unit} at this scale; the rule needs >= {units}",
+    )
+
+
+def test_failed_seeds_widen_the_interval_instead_of_the_tolerance():
+    """Eight seeds near the paper's value and two failed ones (the audit's QuantFPFlow): the old 2-SE
+    tolerance would pass it; the interval rule cannot."""
+    per_seed = np.array([1290.0, 1310, 1280, 1320, 1300, 1295, 1305, 1285, 125, -826])
+    paper = 1295.7
+    se = per_seed.std(ddof=1) / np.sqrt(per_seed.size)
+    assert abs(per_seed.mean() - paper) <= 2 * se  # the old rule: "holds"
+    verdict, _ = judge("mean", _m(*mean_interval(per_seed), units=10, value=per_seed.mean()), paper)
+    assert verdict in (INCONCLUSIVE, FAILS)
+    tight = per_seed[:8]
+    assert judge("mean", _m(*mean_interval(tight), units=8, value=tight.mean()), paper)[0] == HOLDS
+
+
+@pytest.mark.parametrize("units", [MIN_SEEDS, 10])
+def test_greater_rule_reads_the_sign_of_the_difference_interval(units):
+    assert judge("greater", _m(0.1, 0.5, units), None)[0] == HOLDS
+    assert judge("greater", _m(-0.5, -0.1, units), None)[0] == FAILS
+    assert judge("greater", _m(-0.1, 0.5, units), None)[0] == INCONCLUSIVE
+    assert judge("greater", _m(0.1, 0.5, MIN_SEEDS - 1), None)[0] == CANNOT
+
+
+def test_predicates_and_cannot_and_non_finite_intervals():
+    assert judge("predicate", Measured("x", ok=True), None)[0] == HOLDS
+    assert judge("predicate", Measured("x", ok=False), None)[0] == FAILS
+    assert judge("predicate_seeds", Measured("x", ok=True, units=3), None)[0] == CANNOT
+    assert judge("predicate_seeds", Measured("x", ok=True, units=10), None)[0] == HOLDS
+    assert judge("mean", Measured("x", cannot="run missing"), 1.0) == (CANNOT, "run missing")
+    assert judge("mean", _m(float("nan"), 1.0, 10), 1.0)[0] == CANNOT
+
+
+def test_bootstrap_interval_matches_agent_metrics_and_a_plain_loop():
+    x = np.random.default_rng(3).normal(5.0, 2.0, 10)
+    _, lo, hi = stratified_bootstrap_ci(x, np.mean, rng=0)
+    assert mean_interval(x) == pytest.approx((lo, hi), rel=1e-12)
+    a, b = x, np.random.default_rng(4).normal(3.0, 1.0, 7)
+    gen = np.random.default_rng(0)
+    ia, ib = gen.integers(0, a.size, (2000, a.size)), gen.integers(0, b.size, (2000, b.size))
+    ref = [a[ia[r]].mean() - b[ib[r]].mean() for r in range(2000)]
+    assert diff_interval(a, b) == pytest.approx(tuple(np.percentile(ref, [2.5, 97.5])), rel=1e-12)
+    ratio = [a[ia[r]].mean() / b[ib[r]].mean() - 1 for r in range(2000)]
+    assert diff_interval(a, b, ratio=True) == pytest.approx(
+        tuple(np.percentile(ratio, [2.5, 97.5])), rel=1e-12
+    )
+    lo, hi = mean_interval(np.full(6, 2.5))
+    assert lo == hi == 2.5
+    with pytest.raises(ValueError, match="at least one value"):
+        bootstrap_interval([[]], lambda v: v.mean(axis=1))
+
+
+def test_render_names_rule_verdict_and_reason():
+    spec = ClaimSpec("c", "Table 1", "a mean", "1.0", "mean", "f.json", lambda c, s: None, paper_value=1.0)
+    row = render(spec, _m(0.95, 1.05, 10), "cmd")
+    assert (row.verdict, row.rule, row.command) == (HOLDS, "mean", "cmd") and "inside" in row.why
+    row = render(spec, _m(0.9, 1.1, 3), "cmd")
+    assert row.verdict == CANNOT and "3 seeds" in row.why
+    with pytest.raises(ValueError, match="rule must be one of"):
+        ClaimSpec("c", "w", "t", "p", "no such rule", "f", lambda c, s: None)
+    with pytest.raises(ValueError, match="paper_value is None"):
+        ClaimSpec("c", "w", "t", "p", "mean", "f", lambda c, s: None)
+
+
+def test_a_table1_claim_from_constructed_runs(tmp_path):
+    """The mean-return cell from RunData-like summaries: 3 seeds cannot be measured, 10 seeds around the
+    paper's value hold, 10 seeds far from it do not hold."""
+    from agent.reproduce.claims_table1 import specs
+    from agent.reproduce.data import RunData
+
+    spec = next(s for s in specs() if s.id == "table1_quantfpflow_mean_return")
+
+    def run(values):
+        n = 400
+        eps = {s: {"env_return": np.full(n, v), "steps": np.full(n, 200.0)} for s, v in enumerate(values)}
+        summary = {
+            "per_seed": {
+                str(s): {
+                    "table1_metrics": {
+                        "mean_return": v,
+                        "global_rate": 0.3,
+                        "peak": v,
+                        "sample_efficiency": v / 200,
+                    }
+                }
+                for s, v in enumerate(values)
+            }
+        }
+        return RunData(
+            "quantfpflow-corrected-circuit-origin",
+            "quantfpflow",
+            "QuantFPFlow (circuit)",
+            "origin",
+            "circuit",
+            "corrected",
+            tmp_path,
+            list(range(len(values))),
+            eps,
+            summary,
+        )
+
+    def verdict(values):
+        ctx = Context(tmp_path, [run(values)], None, {}, {})
+        return render(spec, spec.measure(ctx, spec), "").verdict
+
+    rng = np.random.default_rng(0)
+    assert verdict([1000.0, 1600.0, 1300.0]) == CANNOT
+    assert verdict(list(1295.7 + rng.normal(0, 20, 10))) == HOLDS
+    assert verdict(list(900.0 + rng.normal(0, 20, 10))) == FAILS
+    assert verdict(list(1295.7 + rng.normal(0, 900, 10))) in (INCONCLUSIVE, FAILS)
+
+
+def test_a_versus_entry_in_the_registry_adds_its_comparison_claims(tmp_path, monkeypatch):
+    from agent.reproduce import claims_agents, registry
+    from agent.reproduce.data import RunData
+
+    extra = registry.RunSpec(
+        "sac-fp",
+        "sac-fp",
+        "SAC + FP bonus",
+        color="tab:cyan",
+        seeds="sb3_seeds",
+        episodes="sb3_episodes",
+        cost=7.5,
+        sb3=True,
+        versus="sac",
+    )
+    monkeypatch.setattr(claims_agents, "RUNS", (*registry.RUNS, extra))
+    specs = {s.id: s for s in claims_agents.versus_specs()}
+    assert set(specs) == {"sac-fp_vs_sac_global_rate", "sac-fp_vs_sac_mean_return"}
+
+    def run(key, label, rate, seeds=10):
+        eps = {
+            s: {"env_return": np.full(400, 1000.0 * rate), "steps": np.full(400, 200.0)} for s in range(seeds)
+        }
+        summary = {
+            "per_seed": {
+                str(s): {
+                    "table1_metrics": {
+                        "mean_return": 1000.0 * rate + s,
+                        "peak": 1.0,
+                        "global_rate": rate + 0.01 * s,
+                        "sample_efficiency": 1.0,
+                    }
+                }
+                for s in range(seeds)
+            }
+        }
+        return RunData(
+            f"{key}-deceptive",
+            key,
+            label,
+            "deceptive",
+            None,
+            None,
+            tmp_path,
+            list(range(seeds)),
+            eps,
+            summary,
+        )
+
+    spec = specs["sac-fp_vs_sac_global_rate"]
+    for fp_rate, want in ((0.6, HOLDS), (0.1, FAILS)):
+        ctx = Context(
+            tmp_path, [run("sac-fp", "SAC + FP bonus", fp_rate), run("sac", "SAC", 0.3)], None, {}, {}
+        )
+        row = render(spec, spec.measure(ctx, spec), "")
+        assert row.verdict == want and "IQM" in row.ours
+    ctx = Context(
+        tmp_path, [run("sac-fp", "SAC + FP bonus", 0.6, seeds=3), run("sac", "SAC", 0.3, 3)], None, {}, {}
+    )
+    assert render(spec, spec.measure(ctx, spec), "").verdict == CANNOT
