@@ -10,10 +10,12 @@ Layers, each reading only what the one before it wrote:
 * figures that only draw those numbers, :mod:`agent.reproduce.figures` (the one module that imports
   matplotlib);
 * claims declared as data (:mod:`agent.reproduce.claims`; declared and measured in
-  :mod:`agent.reproduce.claims_table1`, :mod:`agent.reproduce.claims_agents` and
-  :mod:`agent.reproduce.claims_studies`), judged by the named rules of :mod:`agent.reproduce.rules`;
-* the report, :mod:`agent.reproduce.report`, rendered from the claim rows, the rules and
-  :mod:`agent.reproduce.readings`.
+  :mod:`agent.reproduce.claims_table1`, :mod:`agent.reproduce.claims_agents`,
+  :mod:`agent.reproduce.claims_visitation` and :mod:`agent.reproduce.claims_studies`), judged by the
+  named rules of :mod:`agent.reproduce.rules`;
+* the report, :mod:`agent.reproduce.report`, rendered from the claim rows, the rules,
+  :mod:`agent.reproduce.readings` (where the paper is ambiguous) and :mod:`agent.reproduce.audit` (an
+  audit's findings and what changed).
 
 The paper's numbers are in :mod:`agent.reproduce.paper`; :mod:`agent.reproduce.cli` is the
 ``qfpflow reproduce`` subcommand.

@@ -3,7 +3,8 @@ the paper, the claim's text, the paper's value, the rule that judges it, the fil
 the function that measures it, and one renderer that turns a spec and its measurement into a row.
 
 The specs are declared where they are measured: :mod:`agent.reproduce.claims_table1` (Table 1),
-:mod:`agent.reproduce.claims_agents` (every other claim about trained agents) and
+:mod:`agent.reproduce.claims_agents` and :mod:`agent.reproduce.claims_visitation` (every other claim
+about trained agents) and
 :mod:`agent.reproduce.claims_studies` (query complexity, FP densities, scaling, phase portrait); the
 rules are in :mod:`agent.reproduce.rules`. Measurements read only the pipeline's files and the numbers
 of :mod:`agent.reproduce.analysis` (``data/fig_<figure>.json``), never a figure.
@@ -23,7 +24,16 @@ import numpy as np
 from agent.reproduce.io import read_csv, read_json, write_json, write_text
 from agent.reproduce.rules import CANNOT, RULES, VERDICTS, Measured, judge
 
-__all__ = ["Claim", "ClaimSpec", "Context", "fmt", "measure_claims", "render", "write_claims"]
+__all__ = [
+    "Claim",
+    "ClaimSpec",
+    "Context",
+    "fmt",
+    "interval_text",
+    "measure_claims",
+    "render",
+    "write_claims",
+]
 
 
 @dataclass(frozen=True)
@@ -109,6 +119,11 @@ def fmt(x, p: int = 3) -> str:
     return f"{x:.{p}g}" if ax < 100 else f"{x:.1f}"
 
 
+def interval_text(lo: float, hi: float) -> str:
+    """An interval as the table shows it."""
+    return f"[{fmt(lo)}, {fmt(hi)}]"
+
+
 def render(spec: ClaimSpec, m: Measured, command: str) -> Claim:
     """The table row of ``spec`` given its measurement: the verdict of its rule, and why."""
     verdict, reason = judge(spec.rule, m, spec.paper_value)
@@ -135,12 +150,13 @@ def render(spec: ClaimSpec, m: Measured, command: str) -> Claim:
 
 def all_specs(ctx: Context) -> list[ClaimSpec]:
     """Every claim, in report order (some specs are generated from the scale's runs)."""
-    from agent.reproduce import claims_agents, claims_studies, claims_table1
+    from agent.reproduce import claims_agents, claims_studies, claims_table1, claims_visitation
 
     return (
         claims_studies.complexity_specs()
         + claims_table1.specs()
         + claims_agents.specs(ctx)
+        + claims_visitation.specs()
         + claims_studies.specs()
     )
 

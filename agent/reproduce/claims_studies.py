@@ -167,22 +167,23 @@ def _fp_missing() -> Measured:
 
 
 def _solver(c: Context, spec: ClaimSpec) -> Measured:
-    g = _grids(c)
-    if not g:
-        return _fp_missing()
-    errs = {k: v["max_err_pde_vs_continuum"] for k, v in g.items()}
+    order = c.json("data/fp_order.json")
+    if not order:
+        return Measured("n/a", cannot="its input data/fp_order.json is missing")
+    parts = []
+    for walls, r in order.items():
+        errs = ", ".join(f"n={n}: {e:.1e}" for n, e in zip(r["n"], r["max_rel_error"]))
+        orders = ", ".join("n/a" if o is None else f"{o:.1f}" for o in r["order"][1:])
+        parts.append(f"walls {walls}: max relative error {errs}; observed orders {orders}")
+    finest = max(r["max_rel_error"][-1] for r in order.values())
     return Measured(
-        ", ".join(
-            f"n={k}: max |PDE - continuum| / peak {v:.1e} (vs the discrete exp(-V/D)/Z_N "
-            f"{g[k]['max_err_pde_over_peak']:.1e}, TV {g[k]['tv_pde']:.1e})"
-            for k, v in errs.items()
-        ),
-        ok=max(errs.values()) < 1e-6,
-        why="against the continuum exp(-V/D)/Z on the stated box [-3, 3] (Z by quadrature), at the grid "
-        "points; the discrete comparison holds by construction (Scharfetter-Gummel's stationary state is "
-        "exp(-V/D)/Z_N). On this potential rho* is negligible near the walls, so both errors sit at "
-        "round-off "
-        "and no order of convergence can be observed from n = 7 and 9",
+        "; ".join(parts),
+        ok=finest < 1e-6,
+        why="against the continuum exp(-V/D)/Z on the stated box [-3, 3] (Z by quadrature) at the grid "
+        "points, both wall placements of qfp_circuits.fp_solver; holds if the finest grid's largest relative "
+        "error is below 1e-6. On the paper's potential rho* is ~0 at the walls, so the errors sit at "
+        "round-off and the observed order carries no information (the wall placement's first vs second "
+        "order shows on potentials with mass at the walls: qfp_circuits' solver tests)",
     )
 
 
@@ -320,7 +321,7 @@ def specs() -> list[ClaimSpec]:
             "the classical FP solver closely tracks the ground truth",
             "close",
             "predicate",
-            FP,
+            "data/fp_order.json",
             _solver,
         ),
         ClaimSpec(

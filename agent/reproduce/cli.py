@@ -2,9 +2,9 @@
 
     qfpflow reproduce [--quick | --full] [--out DIR] [--seeds K] [--jobs N] [--ray ADDRESS]
 
-``--quick`` (default) finishes in under 10 minutes on a 2-core machine (100 episodes, 3 seeds for
+``--quick`` (default) finishes in under 10 minutes on an idle 2-core machine (100 episodes, 3 seeds for
 QuantFPFlow and Random, a few SAC/DDPG episodes); ``--full`` is the paper's scale (400 episodes of 200
-steps, 10 seeds for QuantFPFlow and Random, 3 for SAC and DDPG; more with --seeds). Re-running into the
+steps, 10 seeds for every agent; more with --seeds). Re-running into the
 same --out skips finished stages and resumes training. Writes DIR/report.md, one PNG per paper figure and
 the CSV/JSON behind each (see agent.reproduce.pipeline).
 """

@@ -7,6 +7,7 @@ Layout of ``out``::
     runs/<key>/                 one agent.training.train directory per (agent, variant, backend, start)
     complexity/                 qfp_circuits.complexity study (trials CSV/JSON, summary, its own PNG)
     data/fp_distributions.json  V, rho* exact / circuit / Algorithm 1 / FP PDE at n = 7 and 9, evolution
+    data/fp_order.json          the FP solver against the continuum on [a, b]: errors, observed order
     data/phase.json             drift field and 2-D stationary density (scaling.phase_portrait)
     data/qubit_ablation.csv     scaling.qubit_ablation rows
     data/scaling_time.csv       scaling.time_vs_dimension rows; data/scaling_exponents.json their fits
@@ -165,6 +166,20 @@ def stage_fp(out: Path, scale: Scale, progress: bool = True) -> None:
         "tv_to_stationary": [total_variation(r * p.h / (r * p.h).sum(), p.masses_exact) for r in rho_t],
     }
     write_json(out / "data" / "fp_distributions.json", result)
+
+
+def stage_fp_order(out: Path, scale: Scale, progress: bool = True) -> None:
+    """The FP solver's stationary density against the continuum on the stated box, n from the smallest
+    to the largest of ``scale.fp_qubits``, with the walls half a cell outside and at the grid ends
+    (``qfp_circuits.fp_solver.continuum_order``): the errors and the observed orders."""
+    from qfp_circuits.fp_solver import WALLS, continuum_order
+    from qfp_circuits.problem import PAPER_D, PAPER_DOMAIN, PAPER_POTENTIAL
+
+    ns = range(min(scale.fp_qubits), max(scale.fp_qubits) + 1)
+    write_json(
+        out / "data" / "fp_order.json",
+        {w: continuum_order(PAPER_POTENTIAL, PAPER_D, PAPER_DOMAIN, ns, walls=w) for w in WALLS},
+    )
 
 
 def stage_phase(out: Path, scale: Scale, progress: bool = True) -> None:
@@ -346,6 +361,7 @@ def run_pipeline(
     write_json(meta_path, meta)
     compute = [
         ("fp", stage_fp, [out / "data" / "fp_distributions.json"]),
+        ("fp_order", stage_fp_order, [out / "data" / "fp_order.json"]),
         ("phase", stage_phase, [out / "data" / "phase.json"]),
         ("complexity", stage_complexity, [out / "complexity" / "complexity_summary.json"]),
         ("ablation", stage_ablation, [out / "data" / "qubit_ablation.csv"]),

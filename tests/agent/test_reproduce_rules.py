@@ -175,7 +175,7 @@ def test_a_table1_claim_from_constructed_runs(tmp_path):
 
 
 def test_a_versus_entry_in_the_registry_adds_its_comparison_claims(tmp_path, monkeypatch):
-    from agent.reproduce import claims_agents, registry
+    from agent.reproduce import claims_visitation, registry
     from agent.reproduce.data import RunData
 
     extra = registry.RunSpec(
@@ -189,8 +189,8 @@ def test_a_versus_entry_in_the_registry_adds_its_comparison_claims(tmp_path, mon
         sb3=True,
         versus="sac",
     )
-    monkeypatch.setattr(claims_agents, "RUNS", (*registry.RUNS, extra))
-    specs = {s.id: s for s in claims_agents.versus_specs()}
+    monkeypatch.setattr(claims_visitation, "RUNS", (*registry.RUNS, extra))
+    specs = {s.id: s for s in claims_visitation.versus_specs()}
     assert set(specs) == {"sac-fp_vs_sac_global_rate", "sac-fp_vs_sac_mean_return"}
 
     def run(key, label, rate, seeds=10):
