@@ -12,8 +12,8 @@ from typing import Any
 
 import numpy as np
 
-from agent.config import QuantFPFlowConfig
-from agent.metrics import aggregate_seeds
+from agent.common.metrics import aggregate_seeds
+from agent.quantfpflow.config import QuantFPFlowConfig
 from agent.reproduce.data import KL_EPS, VIS_BINS, VIS_EDGES, RunData, kl_smoothed, rho_star_bins, smooth
 from agent.reproduce.paper import FINAL_EPISODES, SMOOTHING_WINDOW
 from agent.reproduce.registry import RUNS, run_order

@@ -25,7 +25,7 @@ __all__ = [
 
 def landscape_data() -> dict:
     """Eq. (reward) along x_1 (other coordinates 0): the curve, both optima and the barrier."""
-    from agent.env import GLOBAL_CENTER, LOCAL_CENTER, reward
+    from agent.common.env import GLOBAL_CENTER, LOCAL_CENTER, reward
 
     x = np.linspace(-3, 3, 1201)
     r = reward(np.column_stack([x, np.zeros((x.size, 3))]))

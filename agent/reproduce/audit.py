@@ -45,22 +45,23 @@ AUDIT: tuple[tuple[str, str], ...] = (
     (
         "The FP solver's row compared the solver with the discrete density it reproduces by construction; "
         "against the continuum the walls sit half a cell outside the grid ends.",
-        "Changed in the row: it now compares with the continuum exp(-V/D)/Z on [-3, 3]; on the paper's "
-        "potential both errors are at round-off, so no order is observable there. Not changed: the wall "
-        "placement and an observed-order test belong to qfp_circuits/fp_solver.py, outside the reproduction "
-        "package; left to its maintainers.",
+        "Changed: qfp_circuits.physics.fp_solver now offers walls at the grid ends and "
+        "continuum_order(); the "
+        "row reports continuum_order for both wall placements (data/fp_order.json). On the paper's potential "
+        "rho* is ~0 at the walls, so the errors sit at round-off and the order is not observable there; the "
+        "solver's own tests observe first vs second order.",
     ),
     (
         "The query study sized canonical QAE to an 81 % guarantee against Monte Carlo's 95 %, and quadrature "
         "with knowledge of its true error; the README's 3-50x mixes problems and units.",
-        "Not changed here: the study is qfp_circuits/complexity.py, outside the reproduction package; the "
-        "claims rows quote its ratios as it writes them. Left to its maintainers.",
+        "Changed in qfp_circuits.studies.complexity (outside this package): canonical_median is sized to the "
+        "same 95 % and quadrature_adaptive sizes itself; ratios are given per problem in N_A and N_Q "
+        "(docs/complexity.md). The claims rows quote the study's ratios, canonical_median included.",
     ),
     (
         "docs/annealed.md's KL = inf for Algorithm 1 is a rounding artefact of the V - min V shift.",
-        "Not changed here: docs/annealed.md and qfp_circuits/annealed.py are outside the "
-        "reproduction package; "
-        "the report's Algorithm 1 rows use total variation, which is finite.",
+        "Changed in docs/annealed.md and qfp_circuits.physics.annealed (outside this package): a literal "
+        "transcription gives 55 nats. The report's Algorithm 1 rows use total variation, which is finite.",
     ),
     (
         "SAC and DDPG had 3 seeds; 3-5 runs give unreliable interval estimates (Agarwal et al., 2021).",

@@ -53,7 +53,7 @@ def _paper_trains(c: Context, spec: ClaimSpec) -> Measured:
         cannot=cannot,
         ok=False,
         why="eq. (fp_consistency) as written moves sigma^2 away from D; sigma overflows after ~225 "
-        "steps from sigma_0 = 1 whatever the data (agent/quantfpflow.py), so no episode 2 exists",
+        "steps from sigma_0 = 1 whatever the data (agent/quantfpflow/agent.py), so no episode 2 exists",
     )
 
 
@@ -320,7 +320,7 @@ def specs(c: Context) -> list[ClaimSpec]:
             "SAC entropy collapses from 7.5 to 1.5 nats (5x)",
             "7.5 -> 1.5 nats",
             "predicate",
-            ex + "; agent/metrics.py squashed_gaussian_entropy",
+            ex + "; agent/common/metrics.py squashed_gaussian_entropy",
             _sac_entropy,
         ),
         ClaimSpec(

@@ -4,7 +4,7 @@ of every registry entry with ``versus``, declared and measured here. The visitat
 
 from __future__ import annotations
 
-from agent.metrics import aggregate_seeds
+from agent.common.metrics import aggregate_seeds
 from agent.reproduce.analysis import diff_interval, mean_interval, table1_stats
 from agent.reproduce.claims import ClaimSpec, Context, fmt, interval_text
 from agent.reproduce.claims_table1 import QFP, scale_ok

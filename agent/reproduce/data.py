@@ -15,9 +15,9 @@ from pathlib import Path
 
 import numpy as np
 
+from agent.common.rundir import read_episodes, read_visitation
 from agent.reproduce.io import read_json
-from agent.training import read_episodes, read_visitation
-from qfp_circuits.problem import PAPER_DOMAIN, PAPER_POTENTIAL, FPProblem
+from qfp_circuits.physics.problem import PAPER_DOMAIN, PAPER_POTENTIAL, FPProblem
 
 __all__ = [
     "KL_EPS",

@@ -1,13 +1,12 @@
-"""The paper's numbers that the reproduction compares against, in one place.
-
-Until the project has one module of paper constants for every package, this is the home of those the
-reproduction needs: Table 1 (tab:results), its final-80-episode window, the paper's training scale
-(400 episodes of 200 steps) and the smoothing window of its learning curves (Fig. learning).
-"""
+"""The paper's numbers as the reproduction uses them, read from :mod:`qfp_circuits.paper` (the one home of
+the paper's constants): Table 1 keyed by agent name with our field names, its final-80-episode window,
+the paper's training scale, and the smoothing window of its learning curves (Fig. learning)."""
 
 from __future__ import annotations
 
 from types import MappingProxyType
+
+from qfp_circuits import paper
 
 __all__ = [
     "FINAL_EPISODES",
@@ -18,33 +17,25 @@ __all__ = [
     "TABLE1_COLUMNS",
 ]
 
-PAPER_EPISODES = 400
-"""Episodes per seed of every trained agent in the paper (Sec. 5.1)."""
-STEPS_PER_EPISODE = 200
-"""Environment steps per episode (Sec. 5.1)."""
-FINAL_EPISODES = 80
+PAPER_EPISODES = paper.EPISODES
+"""Episodes per seed of every trained agent in the paper."""
+STEPS_PER_EPISODE = paper.HORIZON
+"""Environment steps per episode."""
+FINAL_EPISODES = paper.FINAL_EPISODES
 """Table 1 averages the final 80 episodes of each run."""
 SMOOTHING_WINDOW = 25
 """Moving-average window of the paper's learning curves (Fig. learning)."""
 
 TABLE1_COLUMNS = MappingProxyType(
-    {
-        "mean_return": "mean reward",
-        "std_return": "reward s.d.",
-        "peak": "peak",
-        "global_rate": "glob. rate",
-        "sample_efficiency": "samp. eff.",
-    }
+    dict(zip(paper.TABLE1_COLUMNS, ("mean reward", "reward s.d.", "peak", "glob. rate", "samp. eff.")))
 )
 """Table 1's columns: our field name -> the paper's heading."""
 
 TABLE1 = MappingProxyType(
     {
-        "quantfpflow": MappingProxyType(dict(zip(TABLE1_COLUMNS, (1295.7, 423.2, 2235.5, 0.339, 5.877)))),
-        "sac": MappingProxyType(dict(zip(TABLE1_COLUMNS, (1284.0, 474.0, 2378.5, 0.307, 6.576)))),
-        "ddpg": MappingProxyType(dict(zip(TABLE1_COLUMNS, (628.4, 1005.5, 2274.5, 0.223, 5.969)))),
-        "random": MappingProxyType(dict(zip(TABLE1_COLUMNS, (-670.4, 73.6, -355.2, 0.001, -3.319)))),
+        method.lower(): MappingProxyType(dict(zip(paper.TABLE1_COLUMNS, values)))
+        for method, values in paper.TABLE1.items()
     }
 )
-"""Table 1 (tab:results), per agent: mean +- std of the return over the final 80 episodes, peak,
+"""Table 1 (tab:results), per agent name: mean +- std of the return over the final 80 episodes, peak,
 global-optimum rate and sample efficiency."""

@@ -55,7 +55,7 @@ class TrainRun:
     """Rough seconds per episode on the 2-core box (orders the process pool)."""
 
     def config(self):
-        from agent.config import QuantFPFlowConfig
+        from agent.quantfpflow.config import QuantFPFlowConfig
 
         return dataclasses.replace(QuantFPFlowConfig(), start=self.start, **dict(self.overrides))
 
@@ -110,12 +110,11 @@ class _Stages:
 
 def stage_fp(out: Path, scale: Scale, progress: bool = True) -> None:
     """V, rho* (exact, continuum, circuit, Algorithm 1, FP PDE) at each n, and the FP evolution."""
-    from qfp_circuits.annealed import run_annealed
     from qfp_circuits.backends import make_backend
-    from qfp_circuits.divergence import total_variation
-    from qfp_circuits.fp_solver import evolve, fp_operator, stationary
-    from qfp_circuits.problem import FPProblem
-    from qfp_circuits.scaling import continuum_density
+    from qfp_circuits.physics.annealed import run_annealed
+    from qfp_circuits.physics.divergence import total_variation
+    from qfp_circuits.physics.fp_solver import continuum_density, evolve, fp_operator, stationary
+    from qfp_circuits.physics.problem import FPProblem
 
     result: dict[str, Any] = {
         "problem": "V = 0.5 (x^2 - 2)^2 + 0.3 sin(3x), D = 0.3, domain (-3, 3)",
@@ -172,8 +171,8 @@ def stage_fp_order(out: Path, scale: Scale, progress: bool = True) -> None:
     """The FP solver's stationary density against the continuum on the stated box, n from the smallest
     to the largest of ``scale.fp_qubits``, with the walls half a cell outside and at the grid ends
     (``qfp_circuits.fp_solver.continuum_order``): the errors and the observed orders."""
-    from qfp_circuits.fp_solver import WALLS, continuum_order
-    from qfp_circuits.problem import PAPER_D, PAPER_DOMAIN, PAPER_POTENTIAL
+    from qfp_circuits.physics.fp_solver import WALLS, continuum_order
+    from qfp_circuits.physics.problem import PAPER_D, PAPER_DOMAIN, PAPER_POTENTIAL
 
     ns = range(min(scale.fp_qubits), max(scale.fp_qubits) + 1)
     write_json(
@@ -183,7 +182,7 @@ def stage_fp_order(out: Path, scale: Scale, progress: bool = True) -> None:
 
 
 def stage_phase(out: Path, scale: Scale, progress: bool = True) -> None:
-    from qfp_circuits.scaling import PHASE_POTENTIAL, phase_portrait
+    from qfp_circuits.studies.scaling import PHASE_POTENTIAL, phase_portrait
 
     pp = phase_portrait(num_index_qubits=5 if scale.name != "tiny" else 4)
     write_json(
@@ -197,14 +196,14 @@ def stage_phase(out: Path, scale: Scale, progress: bool = True) -> None:
 
 
 def complexity_config(scale: Scale):
-    from qfp_circuits.complexity import StudyConfig
+    from qfp_circuits.studies.complexity import StudyConfig
 
     if scale.complexity == "tiny":
         return StudyConfig(
             eps=(0.1, 0.03, 0.01), trials=2, methods=("canonical", "monte_carlo"), problems=("paper",)
         )
     if scale.complexity == "quick":
-        from qfp_circuits.commands.complexity import QUICK_EPS, QUICK_TRIALS
+        from qfp_circuits.studies.complexity import QUICK_EPS, QUICK_TRIALS
 
         return StudyConfig(eps=QUICK_EPS, trials=QUICK_TRIALS)
     return StudyConfig()
@@ -212,7 +211,7 @@ def complexity_config(scale: Scale):
 
 def stage_complexity(out: Path, scale: Scale, progress: bool = True) -> None:
     """qfp_circuits.complexity (``qfpflow complexity --quick --out DIR/complexity`` at quick scale)."""
-    from qfp_circuits.complexity import run_study, summarize
+    from qfp_circuits.studies.complexity import run_study, summarize
 
     config = complexity_config(scale)
     cdir = out / "complexity"
@@ -223,7 +222,7 @@ def stage_complexity(out: Path, scale: Scale, progress: bool = True) -> None:
 
 
 def stage_ablation(out: Path, scale: Scale, progress: bool = True) -> None:
-    from qfp_circuits.scaling import qubit_ablation, write_rows_csv
+    from qfp_circuits.studies.scaling import qubit_ablation, write_rows_csv
 
     path = out / "data" / "qubit_ablation.csv"
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -235,7 +234,7 @@ def stage_ablation(out: Path, scale: Scale, progress: bool = True) -> None:
 
 
 def stage_scaling(out: Path, scale: Scale, progress: bool = True) -> None:
-    from qfp_circuits.scaling import scaling_exponents, time_vs_dimension, write_rows_csv
+    from qfp_circuits.studies.scaling import scaling_exponents, time_vs_dimension, write_rows_csv
 
     kwargs = scale.scaling.kwargs()
     dims = scale.scaling.dims

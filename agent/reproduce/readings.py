@@ -8,7 +8,7 @@ __all__ = ["READINGS"]
 
 READINGS: tuple[tuple[str, tuple[str, ...]], ...] = (
     (
-        "agent/config.py (temperatures)",
+        "agent/quantfpflow/config.py (temperatures)",
         (
             (
                 "Temperatures: the paper has two. The density the bonus uses is ``QAE(V_FP, beta)`` "
@@ -19,7 +19,7 @@ READINGS: tuple[tuple[str, tuple[str, ...]], ...] = (
         ),
     ),
     (
-        "agent/config.py (fields the paper leaves open)",
+        "agent/quantfpflow/config.py (fields the paper leaves open)",
         (
             ("`backend`: Density backend (qfp_circuits.backends): circuit, analytic, annealed or exact."),
             (
@@ -72,7 +72,7 @@ READINGS: tuple[tuple[str, tuple[str, ...]], ...] = (
         ),
     ),
     (
-        "agent/env.py",
+        "agent/common/env.py",
         (
             (
                 '``reward_at="next"``: r is evaluated at s_{t+1}, the state the action led to, so the '
@@ -98,7 +98,7 @@ READINGS: tuple[tuple[str, tuple[str, ...]], ...] = (
         ),
     ),
     (
-        "agent/quantfpflow.py",
+        "agent/quantfpflow/agent.py",
         (
             (
                 "Shapes. The paper writes mu as a vector with s^T mu a scalar, but actions have m = 2 "
@@ -171,7 +171,7 @@ READINGS: tuple[tuple[str, tuple[str, ...]], ...] = (
         ),
     ),
     (
-        "qfp_circuits/problem.py",
+        "qfp_circuits/physics/problem.py",
         (
             (
                 "Grid convention (Algorithm 1, alg:qae, line 1): each dimension uses ``linspace(a, b, "

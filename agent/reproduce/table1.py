@@ -17,11 +17,12 @@ from pathlib import Path
 
 import numpy as np
 
-from agent.config import QuantFPFlowConfig
-from agent.metrics import aggregate_seeds, table1_metrics
+from agent.common.metrics import aggregate_seeds, table1_metrics
+from agent.common.rundir import read_episodes
+from agent.quantfpflow.config import QuantFPFlowConfig
 from agent.reproduce.io import write_json, write_text
 from agent.reproduce.paper import FINAL_EPISODES, TABLE1
-from agent.training import read_episodes, train
+from agent.training import train
 
 __all__ = ["AGENTS", "run_table1", "table1_rows", "table1_markdown"]
 

@@ -18,8 +18,9 @@ ROOT = Path(__file__).resolve().parents[2]
 
 
 def _python(code: str, *flags: str) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, *flags, "-c", code], cwd=ROOT, capture_output=True, text=True,
-                          timeout=300)
+    return subprocess.run(
+        [sys.executable, *flags, "-c", code], cwd=ROOT, capture_output=True, text=True, timeout=300
+    )
 
 
 def test_claims_and_report_need_no_matplotlib_and_run_under_OO(tmp_path):
@@ -58,8 +59,17 @@ def test_every_claim_is_declared_with_a_known_rule_and_a_unique_id():
 def test_runs_come_from_the_registry_so_adding_an_agent_is_one_entry(monkeypatch):
     base = {r.key for r in train_runs(SCALES["quick"])}
     assert "quantfpflow-corrected-annealed-deceptive" in base and "sac-origin" in base and len(base) == 14
-    extra = registry.RunSpec("sac-fp", "sac-fp", "SAC + FP bonus", color="tab:cyan", seeds="sb3_seeds",
-                             episodes="sb3_episodes", cost=7.5, sb3=True, versus="sac")
+    extra = registry.RunSpec(
+        "sac-fp",
+        "sac-fp",
+        "SAC + FP bonus",
+        color="tab:cyan",
+        seeds="sb3_seeds",
+        episodes="sb3_episodes",
+        cost=7.5,
+        sb3=True,
+        versus="sac",
+    )
     monkeypatch.setattr(registry, "RUNS", (*registry.RUNS, extra))
     import agent.reproduce.pipeline as pipeline
     import agent.reproduce.scales as scales

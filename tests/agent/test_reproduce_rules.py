@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from agent.metrics import stratified_bootstrap_ci
+from agent.common.metrics import stratified_bootstrap_ci
 from agent.reproduce.analysis import bootstrap_interval, diff_interval, mean_interval
 from agent.reproduce.claims import ClaimSpec, Context, render
 from agent.reproduce.rules import (

@@ -6,8 +6,8 @@ import math
 import numpy as np
 import pytest
 
-from qfp_circuits.commands import complexity as cmd
-from qfp_circuits.complexity import (
+from qfp_circuits.cli import main
+from qfp_circuits.studies.complexity import (
     COLUMNS,
     StudyConfig,
     canonical_eval_qubits,
@@ -61,7 +61,7 @@ def test_resume_under_other_row_settings_is_refused_naming_them(tmp_path):
     run_study(StudyConfig(**TINY), tmp_path, progress=False)
     first = (tmp_path / "complexity_trials.csv").read_text()
     with pytest.raises(ValueError, match=r"source \('circuit' there, 'analytic' now\)"):
-        run_study(StudyConfig(**TINY, source="analytic"), tmp_path, progress=False)
+        run_study(StudyConfig(**TINY, engine="analytic"), tmp_path, progress=False)
     with pytest.raises(ValueError, match=r"max_circuit_m \(13 there, 5 now\)"):
         run_study(StudyConfig(**TINY, max_circuit_m=5), tmp_path, progress=False)
     assert (tmp_path / "complexity_trials.csv").read_text() == first  # nothing written
@@ -122,13 +122,13 @@ def test_sizing_rules():
 def test_eps_outside_range_is_an_error_naming_it(bad, capsys):
     with pytest.raises(ValueError, match=repr(bad)):
         StudyConfig(eps=(0.1, bad))
-    assert cmd.main(["--eps", str(bad), "--no-plot", "--out", "unused"]) == 2
+    assert main(["complexity", "--eps", str(bad), "--no-plot", "--out", "unused"]) == 2
     assert str(bad) in capsys.readouterr().err
 
 
 def test_cli_json(tmp_path, capsys):
-    rc = cmd.main(["--eps", "0.1", "0.04", "0.015", "--trials", "2", "--methods", "canonical", "quadrature",
-                   "--problems", "harmonic", "--out", str(tmp_path), "--json", "--no-plot"])
+    rc = main(["complexity", "--eps", "0.1", "0.04", "0.015", "--trials", "2", "--methods", "canonical",
+               "quadrature", "--problems", "harmonic", "--out", str(tmp_path), "--json", "--no-plot"])
     assert rc == 0
     out = json.loads(capsys.readouterr().out)
     assert set(out["methods"]) == {"harmonic/canonical", "harmonic/quadrature"}
@@ -141,7 +141,7 @@ def test_cli_json(tmp_path, capsys):
 @pytest.mark.slow
 def test_fitted_slopes_mc_half_iqae_one(tmp_path):
     config = StudyConfig(eps=tuple(np.logspace(-1.5, -3.5, 6)), trials=20, methods=("monte_carlo", "iqae"),
-                         problems=("paper",), source="analytic")
+                         problems=("paper",), engine="analytic")
     summary = summarize(run_study(config, tmp_path, progress=False))
     assert summary["methods"]["paper/monte_carlo"]["slope"] == pytest.approx(-0.5, abs=0.12)
     assert summary["methods"]["paper/iqae"]["slope"] == pytest.approx(-1.0, abs=0.25)
