@@ -65,7 +65,9 @@ def train_runs(scale: Scale) -> list[TrainRun]:
     runs = []
     for start in scale.starts:
         for spec in RUNS:
-            if spec.agent not in scale.agents:
+            if spec.agent not in scale.agents or not getattr(scale, spec.seeds):
+                continue
+            if spec.starts is not None and start not in spec.starts:
                 continue
             for key, label, _, backend, cost in expand(spec, scale.backends):
                 over = ((("backend", backend),) if backend else ()) + spec.overrides

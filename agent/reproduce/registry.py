@@ -44,6 +44,8 @@ class RunSpec:
     """Key of a run to compare it with in the claims (None: no comparison claims)."""
     visitation: bool = True
     """Drawn in the visitation and mode-collapse panels."""
+    starts: tuple[str, ...] | None = None
+    """Only these env starts (None: every start of the scale)."""
 
 
 RUNS: tuple[RunSpec, ...] = (
@@ -84,6 +86,38 @@ RUNS: tuple[RunSpec, ...] = (
         sb3=True,
     ),
     RunSpec("random", "random", "Random", color="grey", seeds="random_seeds", episodes="episodes", cost=0.06),
+    # the fair test of the paper's idea (issue: does the FP bonus help a strong learner escape the local
+    # optimum?): SAC trained on r + alpha log(1/rho*(x_1)) from the circuit backend, at the paper's alpha
+    RunSpec(
+        "sac-fp",
+        "sac-fp",
+        "SAC + FP bonus",
+        color="tab:cyan",
+        seeds="sb3_seeds",
+        episodes="sb3_episodes",
+        cost=7.2,
+        sb3=True,
+        backend="circuit",
+        versus="sac",
+    ),
+    # and its alpha sweep, from the deceptive start only, on a few seeds (the paper's alpha is 0.5)
+    *(
+        RunSpec(
+            f"sac-fp-alpha{alpha:g}",
+            "sac-fp",
+            f"SAC + FP bonus (alpha {alpha:g})",
+            color=color,
+            seeds="sweep_seeds",
+            episodes="sb3_episodes",
+            cost=7.2,
+            overrides=(("alpha", alpha),),
+            sb3=True,
+            backend="circuit",
+            visitation=False,
+            starts=("deceptive",),
+        )
+        for alpha, color in ((0.1, "tab:olive"), (2.0, "navy"))
+    ),
 )
 
 TABLE1_RUNS = {

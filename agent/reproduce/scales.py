@@ -65,6 +65,8 @@ class Scale:
     random_seeds: int
     sb3_seeds: int
     sb3_episodes: int
+    sweep_seeds: int = 0
+    """Seeds of each run of the sac-fp alpha sweep (0: no sweep)."""
     starts: tuple[str, ...] = ("origin", "deceptive")
     backends: tuple[str, ...] = ("circuit", "annealed", "exact")
     """Density backends of the corrected QuantFPFlow (the paper variant runs on ``circuit``)."""
@@ -85,7 +87,8 @@ class Scale:
             return self
         if k < 1:
             raise ValueError(f"--seeds must be >= 1, but is {k}")
-        return dataclasses.replace(self, qfp_seeds=k, random_seeds=k, sb3_seeds=min(self.sb3_seeds, k))
+        return dataclasses.replace(self, qfp_seeds=k, random_seeds=k, sb3_seeds=min(self.sb3_seeds, k),
+                                   sweep_seeds=min(self.sweep_seeds, k))
 
     def with_agents(self, agents) -> Scale:
         """The scale training only ``agents`` (None: all)."""
@@ -130,6 +133,7 @@ SCALES: dict[str, Scale] = {
         qfp_seeds=10,
         random_seeds=10,
         sb3_seeds=10,  # rliable: 3-5 runs give unreliable intervals (Agarwal et al., 2021)
+        sweep_seeds=3,
         sb3_episodes=400,
         complexity="full",
         scaling=ScalingStudy(dims=(1, 2, 3, 4), repeats=5),

@@ -4,7 +4,6 @@
 from __future__ import annotations
 
 import ast
-import dataclasses
 import subprocess
 import sys
 from pathlib import Path
@@ -58,11 +57,17 @@ def test_every_claim_is_declared_with_a_known_rule_and_a_unique_id():
 
 def test_runs_come_from_the_registry_so_adding_an_agent_is_one_entry(monkeypatch):
     base = {r.key for r in train_runs(SCALES["quick"])}
-    assert "quantfpflow-corrected-annealed-deceptive" in base and "sac-origin" in base and len(base) == 14
+    assert "quantfpflow-corrected-annealed-deceptive" in base and "sac-origin" in base and len(base) == 16
+    assert {"sac-fp-origin", "sac-fp-deceptive"} <= base  # the registry's own sac-fp entry
+    full = {r.key: r for r in train_runs(SCALES["full"])}
+    sweep = {k for k in full if k.startswith("sac-fp-alpha")}
+    assert sweep == {"sac-fp-alpha0.1-deceptive", "sac-fp-alpha2-deceptive"}  # deceptive start only
+    assert all(len(full[k].seeds) == SCALES["full"].sweep_seeds == 3 for k in sweep)
+    assert dict(full["sac-fp-alpha2-deceptive"].overrides)["alpha"] == 2.0
     extra = registry.RunSpec(
-        "sac-fp",
-        "sac-fp",
-        "SAC + FP bonus",
+        "sac-bigbatch",
+        "sac",
+        "SAC (batch 512)",
         color="tab:cyan",
         seeds="sb3_seeds",
         episodes="sb3_episodes",
@@ -72,14 +77,13 @@ def test_runs_come_from_the_registry_so_adding_an_agent_is_one_entry(monkeypatch
     )
     monkeypatch.setattr(registry, "RUNS", (*registry.RUNS, extra))
     import agent.reproduce.pipeline as pipeline
-    import agent.reproduce.scales as scales
 
     monkeypatch.setattr(pipeline, "RUNS", registry.RUNS)
-    sc = dataclasses.replace(SCALES["tiny"], agents=(*scales.AGENTS, "sac-fp"))
-    runs = {r.key: r for r in train_runs(sc)}
-    assert {"sac-fp-origin", "sac-fp-deceptive"} <= set(runs)
-    r = runs["sac-fp-origin"]
-    assert r.agent == "sac-fp" and r.episodes == sc.sb3_episodes and dict(r.agent_kwargs) == sc.sb3.kwargs()
+    runs = {r.key: r for r in train_runs(SCALES["tiny"])}
+    assert {"sac-bigbatch-origin", "sac-bigbatch-deceptive"} <= set(runs)
+    r = runs["sac-bigbatch-origin"]
+    assert r.agent == "sac" and r.episodes == SCALES["tiny"].sb3_episodes
+    assert dict(r.agent_kwargs) == SCALES["tiny"].sb3.kwargs()
 
 
 def _imported(path: Path) -> set[str]:
