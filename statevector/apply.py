@@ -21,7 +21,10 @@ no copy) and touches only that. Kernels:
 * :func:`apply_diagonal` - a diagonal on k qubits by broadcasting;
 * :func:`apply_swap` - exchange of two slices;
 * :func:`apply_ucry` - the uniformly controlled RY in one blocked, vectorised pass;
-* :func:`apply_dense` - a k-qubit matrix by ``tensordot`` on the reshaped tensor (also the reference).
+* :func:`apply_matrix` - a k-qubit matrix (the fused gates of :mod:`statevector.fusion`), block by
+  block: each block of the state is gathered into a ``(2^k, rest)`` scratch array, multiplied by the
+  matrix (one small BLAS call, kept in cache) and scattered back, so no full-size temporary exists;
+* :func:`apply_dense` - a k-qubit matrix by ``tensordot`` on the reshaped tensor (the reference).
 
 Speed: ``psi`` is reshaped not to ``(2,) * n`` but to the few axes that the gate's qubits cut it into
 (at most two per qubit), so numpy's inner loops run over long contiguous stretches; those layouts and
@@ -38,7 +41,8 @@ from typing import NamedTuple
 
 import numpy as np
 
-__all__ = ["control_slice", "apply_1q", "apply_diagonal", "apply_swap", "apply_ucry", "apply_dense"]
+__all__ = ["control_slice", "apply_1q", "apply_diagonal", "apply_swap", "apply_ucry", "apply_matrix",
+           "apply_dense"]
 
 #: Complex elements of one half-block processed at a time (keeps the temporaries in L2 cache).
 BLOCK = 1 << 14
@@ -83,12 +87,9 @@ class _Cut(NamedTuple):
     lowest: bool          # the target lies below every other special qubit
 
 
-@functools.lru_cache(maxsize=4096)
-def _cut(n: int, target: int, controls: tuple, ctrl_state: int, ucontrols: tuple = ()) -> _Cut:
-    special = (target, *controls, *ucontrols)
-    if len(set(special)) != len(special) or any(not 0 <= q < n for q in special):
-        raise ValueError(f"target {target}, controls {controls} and multiplexer controls {ucontrols} must "
-                         f"be distinct qubits of 0..{n - 1}")
+def _layout(n: int, special) -> tuple[list, dict]:
+    """``psi``'s shape cut at the ``special`` qubits (a gap axis of 2^gap between them, one axis of 2
+    per special qubit, highest qubit first) and each special qubit's axis."""
     shape, axis, prev = [], {}, n
     for q in sorted(special, reverse=True):
         if prev - 1 - q:
@@ -98,6 +99,16 @@ def _cut(n: int, target: int, controls: tuple, ctrl_state: int, ucontrols: tuple
         prev = q
     if prev:
         shape.append(1 << prev)
+    return shape, axis
+
+
+@functools.lru_cache(maxsize=4096)
+def _cut(n: int, target: int, controls: tuple, ctrl_state: int, ucontrols: tuple = ()) -> _Cut:
+    special = (target, *controls, *ucontrols)
+    if len(set(special)) != len(special) or any(not 0 <= q < n for q in special):
+        raise ValueError(f"target {target}, controls {controls} and multiplexer controls {ucontrols} must "
+                         f"be distinct qubits of 0..{n - 1}")
+    shape, axis = _layout(n, special)
     idx = [slice(None)] * len(shape)
     for j, c in enumerate(controls):
         idx[axis[c]] = (ctrl_state >> j) & 1
@@ -401,6 +412,49 @@ def apply_ucry(psi, n, angles, target, ucontrols, controls=(), ctrl_state=0) -> 
         np.multiply(bb, cb, out=bb)
         np.add(bb, tmp2, out=bb)  # c b + s a
         np.copyto(ab, tmp1)
+
+
+@functools.lru_cache(maxsize=4096)
+def _matrix_plan(n: int, qubits: tuple, controls: tuple, ctrl_state: int, block: int):
+    """How :func:`apply_matrix` walks the state: the layout cut at the gate's qubits and controls, the
+    index fixing the controls, the transpose that brings the gate's axes to the front (matrix order:
+    ``qubits[k-1]`` first), and the blocks over the remaining axes."""
+    special = (*qubits, *controls)
+    if len(set(special)) != len(special) or any(not 0 <= q < n for q in special):
+        raise ValueError(f"qubits {qubits} and controls {controls} must be distinct qubits of 0..{n - 1}")
+    shape, axis = _layout(n, special)
+    idx = [slice(None)] * len(shape)
+    for j, c in enumerate(controls):
+        idx[axis[c]] = (ctrl_state >> j) & 1
+    kept = [a for a in range(len(shape)) if not isinstance(idx[a], int)]
+    front = [kept.index(axis[q]) for q in reversed(qubits)]
+    perm = tuple(front + [a for a in range(len(kept)) if a not in front])
+    rest = tuple(shape[kept[a]] for a in perm[len(qubits):])
+    blocks = tuple((slice(None),) * len(qubits) + b for b in _chunks(rest, max(1, block >> len(qubits))))
+    return tuple(shape), tuple(idx), perm, blocks
+
+
+def apply_matrix(psi, n, matrix, qubits, controls=(), ctrl_state=0) -> None:
+    """Apply a 2^k x 2^k ``matrix`` on ``qubits`` (optionally controlled) in cache-sized blocks.
+
+    Same result as :func:`apply_dense`; the matrix product per block is BLAS's, so callers that care
+    about load pin BLAS to one thread (:func:`statevector.blas.blas_threads`)."""
+    qubits, controls = tuple(qubits), tuple(controls)
+    k = len(qubits)
+    u = np.asarray(matrix, dtype=psi.dtype)
+    if u.shape != (1 << k, 1 << k):
+        raise ValueError(f"a matrix on {k} qubits must be {1 << k} x {1 << k}, got {u.shape}")
+    shape, idx, perm, blocks = _matrix_plan(n, qubits, controls, ctrl_state, BLOCK)
+    v = psi.reshape(shape)[idx].transpose(perm)
+    dim = 1 << k
+    b1 = b2 = None
+    for blk in blocks:
+        xb = v[blk]
+        if b1 is None or b1.shape != xb.shape:
+            b1, b2 = _buffer(0, xb.shape, psi.dtype), _buffer(1, xb.shape, psi.dtype)
+        np.copyto(b1, xb)
+        np.matmul(u, b1.reshape(dim, -1), out=b2.reshape(dim, -1))
+        np.copyto(xb, b2)
 
 
 def apply_dense(psi, n, matrix, qubits, controls=(), ctrl_state=0) -> None:

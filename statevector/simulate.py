@@ -17,7 +17,9 @@ import weakref
 
 import numpy as np
 
-from .apply import apply_1q, apply_dense, apply_diagonal, apply_swap, apply_ucry
+from .apply import apply_1q, apply_dense, apply_diagonal, apply_matrix, apply_swap, apply_ucry
+from .blas import blas_threads
+from .fusion import fuse
 from .gates import (
     Barrier,
     CircuitGate,
@@ -29,7 +31,7 @@ from .gates import (
     UnitaryGate,
 )
 
-__all__ = ["METHODS", "run_circuit", "apply_operation", "flat_size"]
+__all__ = ["METHODS", "run_circuit", "apply_operation", "flat_size", "standard_matrix"]
 
 METHODS = ("fast", "gates", "dense")
 
@@ -43,7 +45,7 @@ _squares_cache: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
 
 @functools.lru_cache(maxsize=4096)
-def _standard_matrix(name: str, params: tuple) -> np.ndarray:
+def standard_matrix(name: str, params: tuple) -> np.ndarray:
     """A standard gate's matrix, built once per (name, parameters) and read-only."""
     mat = StandardGate(name, params).to_matrix()
     mat.setflags(write=False)
@@ -128,7 +130,7 @@ def apply_operation(psi, n, op, qubits, controls=(), ctrl_state=0, method="fast"
         if op.name == "swap":
             apply_swap(psi, n, qubits[0], qubits[1], controls, ctrl_state)
         elif op.name != "id":
-            apply_1q(psi, n, _standard_matrix(op.name, op.params), qubits[0], controls, ctrl_state)
+            apply_1q(psi, n, standard_matrix(op.name, op.params), qubits[0], controls, ctrl_state)
     elif isinstance(op, DiagonalGate):
         apply_diagonal(psi, n, op.diag, qubits, controls, ctrl_state)
     elif isinstance(op, UCRYGate):
@@ -137,10 +139,10 @@ def apply_operation(psi, n, op, qubits, controls=(), ctrl_state=0, method="fast"
         if op.num_qubits == 1:
             apply_1q(psi, n, op.matrix, qubits[0], controls, ctrl_state)
         else:
-            apply_dense(psi, n, op.matrix, qubits, controls, ctrl_state)
+            apply_matrix(psi, n, op.matrix, qubits, controls, ctrl_state)
     elif isinstance(op, PowerGate):
         if method == "fast" and _use_matrix_power(op, 1 << (n - op.num_qubits - len(controls))):
-            apply_dense(psi, n, _power_matrix(op), qubits, controls, ctrl_state)
+            apply_matrix(psi, n, _power_matrix(op), qubits, controls, ctrl_state)
         else:
             for _ in range(op.exponent):
                 apply_operation(psi, n, op.base, qubits, controls, ctrl_state, method)
@@ -152,12 +154,21 @@ def apply_operation(psi, n, op, qubits, controls=(), ctrl_state=0, method="fast"
         raise TypeError(f"the simulator does not know how to apply {op!r}")
 
 
-def run_circuit(circuit, psi: np.ndarray, method: str = "fast", qubits=None) -> np.ndarray:
-    """Run ``circuit`` on the vector ``psi`` in place (on ``qubits`` of it if given); return ``psi``."""
+def run_circuit(circuit, psi: np.ndarray, method: str = "fast", qubits=None, fusion=None) -> np.ndarray:
+    """Run ``circuit`` on the vector ``psi`` in place (on ``qubits`` of it if given); return ``psi``.
+
+    ``fusion`` (default: on for ``"fast"``, off otherwise) first merges runs of small gates with
+    :func:`statevector.fusion.fuse`. BLAS is held to one thread meanwhile (:mod:`statevector.blas`)."""
     if method not in METHODS:
         raise ValueError(f"unknown simulation method {method!r}; choose one of {METHODS}")
+    if fusion is None:
+        fusion = method == "fast"
+    elif not isinstance(fusion, bool):
+        raise ValueError(f"fusion must be True, False or None, got {fusion!r}")
     n = psi.size.bit_length() - 1
     mapping = list(range(circuit.num_qubits)) if qubits is None else list(qubits)
-    for inst in circuit.data:
-        apply_operation(psi, n, inst.operation, tuple(mapping[q] for q in inst.qubits), method=method)
+    data = fuse(circuit.data, circuit.num_qubits) if fusion and method != "dense" else circuit.data
+    with blas_threads(1):
+        for inst in data:
+            apply_operation(psi, n, inst.operation, tuple(mapping[q] for q in inst.qubits), method=method)
     return psi

@@ -1,0 +1,219 @@
+"""Gate fusion: runs of small gates merged into few dense unitaries before simulation.
+
+:func:`fuse` rewrites a list of instructions (a circuit's ``data``) into an equivalent one:
+
+* gates are collected into *open groups*, each on a set of at most ``max_qubits`` qubits; the open
+  groups act on disjoint qubits, so they commute with each other and with whatever is emitted while
+  they stay open. A gate joins (and merges) the open groups it touches when the union stays within
+  ``max_qubits`` and the cost model says one merged group is no dearer than the parts; otherwise the
+  groups it touches are emitted and it opens a new one;
+* a group is emitted as one :class:`UnitaryGate` on its qubits (its matrix built by running the group's
+  gates on the identity with the simulator's own kernels) when the cost model says the dense
+  application is cheaper than the gates one by one, else as its original gates; a group of diagonal
+  gates becomes one :class:`DiagonalGate` (on up to ``max_diagonal_qubits`` qubits);
+* only plain unitary gates are fused (:func:`is_fusable`: standard gates, explicit unitaries,
+  diagonals, ucry, and those under controls); a gate on more qubits than ``max_qubits`` (a
+  multi-controlled X, say) is kept as it is, so its control structure still reaches the kernels;
+* anything else (barriers, sub-circuits, powers, and any instruction that is not a gate: measurements,
+  resets, conditioned gates) is a fusion barrier: every open group is emitted before it.
+
+The cost model (:func:`dense_cost`, :func:`gate_cost`) is in microseconds on one core, from the
+measurements in ``benchmarks/README.md``: a call overhead plus a per-amplitude cost that grows with
+the number of qubits of the dense matrix.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .gates import ControlledGate, DiagonalGate, Gate, StandardGate, UCRYGate, UnitaryGate
+
+__all__ = ["fuse", "is_fusable", "is_diagonal", "dense_cost", "gate_cost", "MAX_QUBITS",
+           "MAX_DIAGONAL_QUBITS"]
+
+#: Default largest dense unitary the pass builds (qubits).
+MAX_QUBITS = 5
+#: Default largest merged diagonal (qubits); a diagonal costs one broadcast pass whatever its size.
+MAX_DIAGONAL_QUBITS = 10
+
+#: Microseconds: the Python overhead of one kernel call; ns per amplitude of the dense kernel on k
+#: qubits (k = 1..5, then doubling per qubit) and of the structured kernels (see benchmarks/README.md).
+CALL_US = 12.0
+DENSE_NS = (8.0, 11.0, 14.0, 20.0, 26.0)
+GATE_NS = {"1q": 7.0, "x": 4.0, "diag": 3.5, "other": 14.0}
+
+
+def dense_cost(k: int, n: int) -> float:
+    """Estimated microseconds of one dense k-qubit matrix on an n-qubit state."""
+    per = DENSE_NS[k - 1] if k <= len(DENSE_NS) else DENSE_NS[-1] * 2 ** (k - len(DENSE_NS))
+    return CALL_US + per * (1 << n) * 1e-3
+
+
+def is_diagonal(op: Gate) -> bool:
+    """True for gates whose matrix is diagonal by construction (not by inspecting a matrix)."""
+    if isinstance(op, ControlledGate):
+        return is_diagonal(op.base)
+    if isinstance(op, StandardGate):
+        return op.is_diagonal
+    return isinstance(op, DiagonalGate)
+
+
+def is_fusable(op) -> bool:
+    """True for a plain unitary gate the pass may merge (anything else is a fusion barrier)."""
+    if isinstance(op, ControlledGate):
+        return is_fusable(op.base)
+    return isinstance(op, (StandardGate, UnitaryGate, DiagonalGate, UCRYGate))
+
+
+def gate_cost(op: Gate, n: int) -> float:
+    """Estimated microseconds of applying ``op`` unfused on an n-qubit state (controls shrink it)."""
+    ctrl = op.num_ctrl_qubits if isinstance(op, ControlledGate) else 0
+    base = op.base if isinstance(op, ControlledGate) else op
+    if is_diagonal(base):
+        kind = "diag"
+    elif isinstance(base, StandardGate) and base.name in ("x", "swap"):
+        kind = "x"
+    elif base.num_qubits == 1:
+        kind = "1q"
+    else:
+        kind = "other"
+    return CALL_US + GATE_NS[kind] * (1 << max(n - ctrl, 0)) * 1e-3
+
+
+class _Group:
+    __slots__ = ("qubits", "insts", "diagonal", "cost")
+
+    def __init__(self, inst, diagonal: bool, cost: float):
+        self.qubits = set(inst.qubits)
+        self.insts = [inst]
+        self.diagonal = diagonal
+        self.cost = cost  # sum of the members' unfused costs
+
+
+def _one_qubit_matrix(op):
+    """The 2x2 matrix of an uncontrolled 1-qubit gate (cached for standard gates), else None."""
+    from .simulate import standard_matrix
+
+    if isinstance(op, StandardGate) and op.num_qubits == 1:
+        return standard_matrix(op.name, op.params)
+    if isinstance(op, UnitaryGate) and op.num_qubits == 1:
+        return op.matrix
+    return None
+
+
+def _fused_matrix(group: _Group, qubits: list[int]) -> np.ndarray:
+    """The group's unitary (index ``sum_j b(qubits[j]) 2^j``), or its diagonal for a diagonal group.
+
+    Runs of 1-qubit gates on one qubit are multiplied as 2x2 matrices first; each product and each
+    other gate is then applied with the simulator's own kernels to the identity."""
+    from .simulate import apply_operation
+
+    k = len(qubits)
+    local = {q: j for j, q in enumerate(qubits)}
+    if group.diagonal:
+        vec = np.ones(1 << k, dtype=complex)
+        for inst in group.insts:
+            apply_operation(vec, k, inst.operation, tuple(local[q] for q in inst.qubits), method="gates")
+        return vec
+    # column j of U is U|j>: the 2^k columns side by side are one 2k-qubit "state" whose low k
+    # qubits are the row index (flat index j * 2^k + i), so a kernel applies a gate to all columns
+    dim = 1 << k
+    mat = np.eye(dim, dtype=complex).ravel()
+    pending: dict[int, np.ndarray] = {}
+
+    def apply_pending(j: int) -> None:
+        g = pending.pop(j)
+        view = mat.reshape(-1, 2, 1 << j)  # (higher row bits and columns, row bit j, lower row bits)
+        a, b = view[:, 0], view[:, 1]
+        a0 = g[0, 0] * a + g[0, 1] * b
+        b *= g[1, 1]
+        b += g[1, 0] * a
+        a[...] = a0
+
+    for inst in group.insts:
+        js = tuple(local[q] for q in inst.qubits)
+        g = _one_qubit_matrix(inst.operation)
+        if g is not None:
+            pending[js[0]] = g if js[0] not in pending else g @ pending[js[0]]
+            continue
+        for j in js:
+            if j in pending:
+                apply_pending(j)
+        apply_operation(mat, 2 * k, inst.operation, js, method="gates")
+    for j in list(pending):
+        apply_pending(j)
+    return mat.reshape(dim, dim).T
+
+
+def _emitted_cost(group: _Group, n: int) -> float:
+    if len(group.insts) == 1:
+        return group.cost
+    if group.diagonal:
+        return min(group.cost, dense_cost(1, n))
+    return min(group.cost, dense_cost(len(group.qubits), n))
+
+
+def _emit(group: _Group, n: int, out: list) -> None:
+    from .circuit import Instruction
+
+    if len(group.insts) == 1 or _emitted_cost(group, n) >= group.cost:
+        out.extend(group.insts)
+        return
+    qubits = sorted(group.qubits)
+    mat = _fused_matrix(group, qubits)
+    gate = DiagonalGate(mat) if group.diagonal else UnitaryGate(mat, "fused")
+    out.append(Instruction(gate, tuple(qubits)))
+
+
+def fuse(data, num_qubits: int, max_qubits: int = MAX_QUBITS,
+         max_diagonal_qubits: int = MAX_DIAGONAL_QUBITS) -> list:
+    """An instruction list equal to ``data`` (a circuit's instructions on ``num_qubits`` qubits) with
+    runs of small gates fused; see the module docstring. ``max_qubits`` >= 1 bounds a dense group."""
+    for name, val in (("max_qubits", max_qubits), ("max_diagonal_qubits", max_diagonal_qubits)):
+        if isinstance(val, bool) or not isinstance(val, (int, np.integer)) or not 1 <= val <= 12:
+            raise ValueError(f"{name} must be an integer in 1..12, got {val!r}")
+    n = num_qubits
+    out: list = []
+    owner: dict[int, _Group] = {}  # qubit -> its open group
+
+    def flush(groups) -> None:
+        for g in groups:
+            for q in g.qubits:
+                del owner[q]
+            _emit(g, n, out)
+
+    for inst in data:
+        op = getattr(inst, "operation", None)
+        if not isinstance(op, Gate) or not is_fusable(op):
+            flush(list(dict.fromkeys(owner.values())))  # every open group, in opening order
+            out.append(inst)
+            continue
+        diag = is_diagonal(op)
+        limit = max_diagonal_qubits if diag else max_qubits
+        if op.num_qubits > limit:
+            flush(list(dict.fromkeys(owner[q] for q in inst.qubits if q in owner)))
+            out.append(inst)
+            continue
+        touched = list(dict.fromkeys(owner[q] for q in inst.qubits if q in owner))
+        cost = gate_cost(op, n)
+        while touched and len(set(inst.qubits).union(*(g.qubits for g in touched))) > limit:
+            big = max(touched, key=lambda g: len(g.qubits))  # emit the largest until the rest fits
+            touched.remove(big)
+            flush([big])
+        qubits = set(inst.qubits).union(*(g.qubits for g in touched))
+        merged_diag = diag and all(g.diagonal for g in touched)
+        ok = len(qubits) <= (max_diagonal_qubits if merged_diag else max_qubits)
+        if ok and touched:  # maximal runs: merge whenever the union fits (the emission decides)
+            for g in touched:
+                for q in g.qubits:
+                    del owner[q]
+            group = _Group(inst, merged_diag, cost + sum(g.cost for g in touched))
+            group.qubits = qubits
+            group.insts = [i for g in touched for i in g.insts] + [inst]
+        else:
+            flush(touched)
+            group = _Group(inst, diag, cost)
+        for q in group.qubits:
+            owner[q] = group
+    flush(list(dict.fromkeys(owner.values())))
+    return out
