@@ -56,6 +56,10 @@ UCRY_EXPAND_BELOW = 64
 #: ... unless the expanded table would hold more than this many entries.
 UCRY_TABLE_MAX = 1 << 18
 
+#: :func:`apply_matrix` skips all-zero blocks for matrices on at least this many qubits (where the
+#: product costs 2^k multiply-adds per amplitude, and a test for zeros one pass).
+SKIP_ZERO_MIN_QUBITS = 6
+
 _scratch = threading.local()
 
 
@@ -453,6 +457,8 @@ def apply_matrix(psi, n, matrix, qubits, controls=(), ctrl_state=0) -> None:
         if b1 is None or b1.shape != xb.shape:
             b1, b2 = _buffer(0, xb.shape, psi.dtype), _buffer(1, xb.shape, psi.dtype)
         np.copyto(b1, xb)
+        if k >= SKIP_ZERO_MIN_QUBITS and not b1.any():
+            continue  # U 0 = 0: a large matrix costs far more than this one pass over the block
         np.matmul(u, b1.reshape(dim, -1), out=b2.reshape(dim, -1))
         np.copyto(xb, b2)
 

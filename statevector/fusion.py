@@ -14,8 +14,11 @@
 * only plain unitary gates are fused (:func:`is_fusable`: standard gates, explicit unitaries,
   diagonals, ucry, and those under controls); a gate on more qubits than ``max_qubits`` (a
   multi-controlled X, say) is kept as it is, so its control structure still reaches the kernels;
-* anything else (barriers, sub-circuits, powers, and any instruction that is not a gate: measurements,
-  resets, conditioned gates) is a fusion barrier: every open group is emitted before it.
+* an uncontrolled sub-circuit (:class:`CircuitGate`) is inlined first, its gates mapped onto the
+  circuit's qubits, so that its gates fuse with their neighbours;
+* anything else (barriers, controlled sub-circuits, powers, and any instruction that is not a gate:
+  measurements, resets, conditioned gates) is a fusion barrier: the open groups on its qubits (on all
+  qubits for a barrier or a non-gate) are emitted before it.
 
 The cost model (:func:`dense_cost`, :func:`gate_cost`) is in microseconds on one core, from the
 measurements in ``benchmarks/README.md``: a call overhead plus a per-amplitude cost that grows with
@@ -26,7 +29,16 @@ from __future__ import annotations
 
 import numpy as np
 
-from .gates import ControlledGate, DiagonalGate, Gate, StandardGate, UCRYGate, UnitaryGate
+from .gates import (
+    Barrier,
+    CircuitGate,
+    ControlledGate,
+    DiagonalGate,
+    Gate,
+    StandardGate,
+    UCRYGate,
+    UnitaryGate,
+)
 
 __all__ = ["fuse", "is_fusable", "is_diagonal", "dense_cost", "gate_cost", "MAX_QUBITS",
            "MAX_DIAGONAL_QUBITS"]
@@ -149,53 +161,103 @@ def _emitted_cost(group: _Group, n: int) -> float:
     if len(group.insts) == 1:
         return group.cost
     if group.diagonal:
-        return min(group.cost, dense_cost(1, n))
+        return min(group.cost, CALL_US + GATE_NS["diag"] * (1 << n) * 1e-3)
     return min(group.cost, dense_cost(len(group.qubits), n))
 
 
-def _emit(group: _Group, n: int, out: list) -> None:
+def _materialise(item, n: int, out: list) -> None:
+    """Append an instruction, or a group as one fused gate (or as its gates where that is cheaper)."""
     from .circuit import Instruction
 
-    if len(group.insts) == 1 or _emitted_cost(group, n) >= group.cost:
-        out.extend(group.insts)
-        return
-    qubits = sorted(group.qubits)
-    mat = _fused_matrix(group, qubits)
-    gate = DiagonalGate(mat) if group.diagonal else UnitaryGate(mat, "fused")
-    out.append(Instruction(gate, tuple(qubits)))
+    if not isinstance(item, _Group):
+        out.append(item)
+    elif len(item.insts) == 1 or _emitted_cost(item, n) >= item.cost:
+        out.extend(item.insts)
+    else:
+        qubits = sorted(item.qubits)
+        mat = _fused_matrix(item, qubits)
+        gate = DiagonalGate(mat) if item.diagonal else UnitaryGate(mat, "fused")
+        out.append(Instruction(gate, tuple(qubits)))
 
 
-def fuse(data, num_qubits: int, max_qubits: int = MAX_QUBITS,
-         max_diagonal_qubits: int = MAX_DIAGONAL_QUBITS) -> list:
-    """An instruction list equal to ``data`` (a circuit's instructions on ``num_qubits`` qubits) with
-    runs of small gates fused; see the module docstring. ``max_qubits`` >= 1 bounds a dense group."""
-    for name, val in (("max_qubits", max_qubits), ("max_diagonal_qubits", max_diagonal_qubits)):
-        if isinstance(val, bool) or not isinstance(val, (int, np.integer)) or not 1 <= val <= 12:
-            raise ValueError(f"{name} must be an integer in 1..12, got {val!r}")
-    n = num_qubits
-    out: list = []
-    owner: dict[int, _Group] = {}  # qubit -> its open group
-
-    def flush(groups) -> None:
-        for g in groups:
-            for q in g.qubits:
-                del owner[q]
-            _emit(g, n, out)
+def inline(data):
+    """The instructions with every uncontrolled :class:`CircuitGate` replaced by its definition's
+    instructions (recursively), mapped onto the outer qubits; everything else as it is."""
+    from .circuit import Instruction
 
     for inst in data:
         op = getattr(inst, "operation", None)
-        if not isinstance(op, Gate) or not is_fusable(op):
+        if isinstance(op, CircuitGate):
+            for sub in inline(op.definition.data):
+                yield Instruction(sub.operation, tuple(inst.qubits[q] for q in sub.qubits))
+        else:
+            yield inst
+
+
+def _check_limit(name: str, val) -> None:
+    if isinstance(val, bool) or not isinstance(val, (int, np.integer)) or not 1 <= val <= 12:
+        raise ValueError(f"{name} must be an integer in 1..12, got {val!r}")
+
+
+def fuse(data, num_qubits: int, max_qubits: int | None = None,
+         max_diagonal_qubits: int = MAX_DIAGONAL_QUBITS) -> list:
+    """An instruction list equal to ``data`` (a circuit's instructions on ``num_qubits`` qubits) with
+    runs of small gates fused; see the module docstring. ``max_qubits`` bounds a dense group; by
+    default the pass plans with every bound 2..:data:`MAX_QUBITS` and keeps the plan of least
+    estimated cost (planning is cheap; only the kept plan's matrices are built)."""
+    if max_qubits is not None:
+        _check_limit("max_qubits", max_qubits)
+    _check_limit("max_diagonal_qubits", max_diagonal_qubits)
+    insts = [_classify(inst, num_qubits) for inst in inline(data)]
+    bounds = range(2, MAX_QUBITS + 1) if max_qubits is None else (max_qubits,)
+    plans = [_plan(insts, num_qubits, k, max_diagonal_qubits) for k in bounds]
+    items = min(plans, key=lambda p: p[1])[0]
+    out: list = []
+    for item in items:
+        _materialise(item, num_qubits, out)
+    return out
+
+
+_BARRIER, _KEEP, _FUSE = 0, 1, 2
+
+
+def _classify(inst, n: int) -> tuple:
+    """(instruction, kind, diagonal, number of qubits, unfused cost), computed once for every plan."""
+    op = getattr(inst, "operation", None)
+    if not isinstance(op, Gate) or isinstance(op, Barrier):
+        return inst, _BARRIER, False, 0, 0.0
+    if not is_fusable(op):
+        return inst, _KEEP, False, op.num_qubits, 0.0
+    return inst, _FUSE, is_diagonal(op), op.num_qubits, gate_cost(op, n)
+
+
+def _plan(insts, n: int, max_qubits: int, max_diagonal_qubits: int) -> tuple[list, float]:
+    """The greedy grouping with dense groups of at most ``max_qubits``: instructions and groups in
+    emission order, and the estimated cost of the fusable part."""
+    out: list = []
+    total = 0.0
+    owner: dict[int, _Group] = {}  # qubit -> its open group
+
+    def flush(groups) -> None:
+        nonlocal total
+        for g in groups:
+            for q in g.qubits:
+                del owner[q]
+            total += _emitted_cost(g, n)
+            out.append(g)
+
+    for inst, kind, diag, nq, cost in insts:
+        if kind == _BARRIER:
             flush(list(dict.fromkeys(owner.values())))  # every open group, in opening order
             out.append(inst)
             continue
-        diag = is_diagonal(op)
         limit = max_diagonal_qubits if diag else max_qubits
-        if op.num_qubits > limit:
+        if kind == _KEEP or nq > limit:
             flush(list(dict.fromkeys(owner[q] for q in inst.qubits if q in owner)))
+            total += cost
             out.append(inst)
             continue
         touched = list(dict.fromkeys(owner[q] for q in inst.qubits if q in owner))
-        cost = gate_cost(op, n)
         while touched and len(set(inst.qubits).union(*(g.qubits for g in touched))) > limit:
             big = max(touched, key=lambda g: len(g.qubits))  # emit the largest until the rest fits
             touched.remove(big)
@@ -216,4 +278,4 @@ def fuse(data, num_qubits: int, max_qubits: int = MAX_QUBITS,
         for q in group.qubits:
             owner[q] = group
     flush(list(dict.fromkeys(owner.values())))
-    return out
+    return out, total

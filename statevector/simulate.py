@@ -2,9 +2,14 @@
 
 Three methods, all exact and tested against each other:
 
-* ``"fast"`` (default): structured kernels, and a (controlled) power of a sub-circuit on few qubits is
-  applied through the sub-circuit's unitary raised to that power (repeated squaring), instead of walking
-  the sub-circuit gate by gate ``exponent`` times;
+* ``"fast"`` (default): the circuit is first fused (:mod:`statevector.fusion`); structured kernels; a
+  (controlled) power of a sub-circuit on few qubits is applied through the sub-circuit's unitary raised
+  to that power (repeated squaring), instead of walking the sub-circuit gate by gate ``exponent``
+  times; and a run of consecutive (controlled) powers of one sub-circuit on the same qubits, as in
+  phase estimation, goes through its eigendecomposition ``U = V D V^dagger``: since ``V^dagger V = I``
+  on every control branch, the run is ``V . prod_j C-D^(e_j) . V^dagger``, two dense applications and
+  one diagonal pass per power (:func:`eigen_route`, with a guard that falls back when the Schur form
+  of U is not diagonal to 1e-12 or does not reproduce U to 1e-12);
 * ``"gates"``: the same kernels, every sub-circuit and power walked gate by gate;
 * ``"dense"``: the reference path, every top-level instruction through its full matrix (built by
   :func:`statevector.operator.reference_matrix`, gate by gate) and :func:`apply_dense`.
@@ -25,6 +30,7 @@ from .gates import (
     CircuitGate,
     ControlledGate,
     DiagonalGate,
+    Gate,
     PowerGate,
     StandardGate,
     UCRYGate,
@@ -42,6 +48,10 @@ _unitary_cache: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 _power_cache: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 _size_cache: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 _squares_cache: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+_eigen_cache: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+#: The eigen route's guard: max |offdiag(T)| of U's complex Schur form T and max |V D V^dagger - U|.
+EIGEN_TOL = 1e-12
 
 
 @functools.lru_cache(maxsize=4096)
@@ -89,6 +99,96 @@ def _power_matrix(op: PowerGate) -> np.ndarray:
             j += 1
         _power_cache[op] = np.eye(1 << op.num_qubits, dtype=complex) if out is None else out
     return _power_cache[op]
+
+
+#: Weight of the anti-Hermitian part in the Hermitian matrix that :func:`eigen_route` diagonalises.
+_EIGEN_MIX = 0.6180339887498949
+
+
+def eigen_route(base):
+    """``(V, lam)`` with ``U = V diag(lam) V^dagger``, V unitary, for the base's unitary U; or None.
+
+    U is normal, so it shares its eigenvectors with the Hermitian ``H = (U + U^dagger)/2 +
+    c (U - U^dagger)/(2i)`` (eigenvalues ``cos phi + c sin phi``, which separates the pairs
+    ``e^{+-i phi}`` that ``U + U^dagger`` alone would merge); ``eigh`` gives an orthonormal V even in
+    U's degenerate eigenspaces, and ``lam = diag(V^dagger U V)``. Guard: ``V^dagger U V`` must be
+    diagonal to :data:`EIGEN_TOL` and ``V diag(lam) V^dagger`` reproduce U to it (two distinct eigenvalues
+    of U that H happens to merge fail it); otherwise None, and the caller takes the matrix-power route."""
+    if base not in _eigen_cache:
+        u = _unitary(base)
+        uh = u.conj().T
+        _, v = np.linalg.eigh(0.5 * (u + uh) - 0.5j * _EIGEN_MIX * (u - uh))
+        d = v.conj().T @ u @ v
+        lam = np.diag(d).copy()
+        off = np.max(np.abs(d - np.diag(lam)), initial=0.0)
+        ok = off <= EIGEN_TOL and np.max(np.abs((v * lam) @ v.conj().T - u)) <= EIGEN_TOL
+        _eigen_cache[base] = (v, lam) if ok else None
+    return _eigen_cache[base]
+
+
+def _power_parts(op, qubits):
+    """A (controlled) power of a sub-circuit as ``(base, exponent, targets, controls, ctrl_state)``."""
+    controls, ctrl_state = (), 0
+    if isinstance(op, ControlledGate):
+        k = op.num_ctrl_qubits
+        controls, ctrl_state, qubits, op = tuple(qubits[:k]), op.ctrl_state, tuple(qubits[k:]), op.base
+    if isinstance(op, PowerGate) and isinstance(op.base, CircuitGate) \
+            and op.num_qubits <= POWER_DENSE_MAX_QUBITS:
+        return op.base, op.exponent, tuple(qubits), controls, ctrl_state
+    return None
+
+
+def _power_runs(data, mapping):
+    """Top-level instructions as ``[inst]`` lists, one each, except runs: a (controlled) power of a
+    sub-circuit followed by more powers of the same sub-circuit on the same targets, with any gates
+    on other qubits in between (they commute with V and V^dagger on the targets). A run is a list of
+    ``(parts, inst)`` (``parts`` from :func:`_power_parts`, None for a gate in between) ending on a
+    power and holding at least two."""
+    data = list(data)
+    parts = []
+    for inst in data:
+        op = getattr(inst, "operation", None)
+        p = None
+        if isinstance(op, (ControlledGate, PowerGate)):
+            p = _power_parts(op, tuple(mapping[q] for q in inst.qubits))
+        parts.append(p)
+    out, i = [], 0
+    while i < len(data):
+        head = parts[i]
+        last, count, j = i, 1, i + 1
+        while head is not None and j < len(data):
+            p = parts[j]
+            if p is not None and p[0] is head[0] and p[2] == head[2]:
+                last, count = j, count + 1
+            elif p is not None or not isinstance(getattr(data[j], "operation", None), Gate) \
+                    or set(mapping[q] for q in data[j].qubits) & set(head[2]):
+                break
+            j += 1
+        if count >= 2:
+            out.append([(parts[t], data[t]) for t in range(i, last + 1)])
+            i = last + 1
+        else:
+            out.append([data[i]])
+            i += 1
+    return out
+
+
+def _apply_power_run(psi, n, run, mapping) -> bool:
+    """Apply a run from :func:`_power_runs` through the eigendecomposition; False if refused."""
+    eig = eigen_route(run[0][0][0])
+    if eig is None:
+        return False
+    v, lam = eig
+    targets = run[0][0][2]
+    apply_matrix(psi, n, v.conj().T, targets)
+    for parts, inst in run:
+        if parts is None:
+            apply_operation(psi, n, inst.operation, tuple(mapping[q] for q in inst.qubits))
+        else:
+            _, e, _, controls, ctrl_state = parts
+            apply_diagonal(psi, n, lam ** e, targets, controls, ctrl_state)
+    apply_matrix(psi, n, v, targets)
+    return True
 
 
 #: Rough costs in BLAS multiply-adds: one elementwise kernel pass per amplitude, and the Python
@@ -169,6 +269,10 @@ def run_circuit(circuit, psi: np.ndarray, method: str = "fast", qubits=None, fus
     mapping = list(range(circuit.num_qubits)) if qubits is None else list(qubits)
     data = fuse(circuit.data, circuit.num_qubits) if fusion and method != "dense" else circuit.data
     with blas_threads(1):
-        for inst in data:
-            apply_operation(psi, n, inst.operation, tuple(mapping[q] for q in inst.qubits), method=method)
+        for item in _power_runs(data, mapping) if method == "fast" else ([i] for i in data):
+            if len(item) > 1 and _apply_power_run(psi, n, item, mapping):
+                continue
+            for inst in item if len(item) == 1 else (inst for _, inst in item):
+                apply_operation(psi, n, inst.operation, tuple(mapping[q] for q in inst.qubits),
+                                method=method)
     return psi
