@@ -260,3 +260,24 @@ def test_superset_basis_keeps_named_gates():
     out = transpile(qc, ("cx", "u", "h", "swap"))
     assert out.count_ops() == {"cx": 6, "u": 7, "h": 3, "swap": 1}
     assert Operator(out).equiv(Operator(qc))
+
+
+@pytest.mark.parametrize("basis", BASES, ids=["cx-u", "rot"])
+def test_controlled_conjugation_controls_only_the_middle(basis):
+    rng = np.random.default_rng(9)
+    w = _circ(3, lambda qc: (qc.ry(0.4, 0), qc.cx(0, 2), qc.unitary(unitary_group.rvs(4, random_state=rng),
+                                                                     [1, 2]))).to_gate("W")
+    body = _circ(3, lambda qc: (qc.x([0, 1, 2]), qc.h(2), qc.ccx(0, 1, 2), qc.h(2), qc.x([0, 1, 2])))
+    sub = QuantumCircuit(3)
+    sub.z(2)
+    sub.append(w.inverse(), [0, 1, 2])
+    sub.compose(body, inplace=True)
+    sub.append(w, [0, 1, 2])
+    cg = sub.to_gate("Qlike")
+    out = check(_circ(4, lambda qc: qc.append(cg.control(1), [3, 0, 1, 2])), basis)
+    # W and W^-1 and the X layers stay uncontrolled: far fewer CX than controlling every gate
+    plain = sum(count_ops_transpiled(_circ(4, lambda qc, i=i: qc.append(
+        i.operation.control(1), [3, *i.qubits])), basis)["cx"] for i in sub.data)
+    assert out.count_ops()["cx"] < plain // 2
+    check(_circ(5, lambda qc: qc.append(cg.power(3).control(2, ctrl_state=1), [4, 3, 0, 1, 2])), basis)
+
