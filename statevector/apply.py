@@ -60,6 +60,12 @@ UCRY_TABLE_MAX = 1 << 18
 #: product costs 2^k multiply-adds per amplitude, and a test for zeros one pass).
 SKIP_ZERO_MIN_QUBITS = 6
 
+#: Threads :func:`apply_matrix` splits its blocks over, for states of at least PARALLEL_MIN_QUBITS
+#: qubits. One by default: on a machine whose cores are shared a second thread measured no gain
+#: (benchmarks/README.md); set it to the number of free cores on a dedicated machine.
+THREADS = 1
+PARALLEL_MIN_QUBITS = 18
+
 _scratch = threading.local()
 
 
@@ -450,17 +456,40 @@ def apply_matrix(psi, n, matrix, qubits, controls=(), ctrl_state=0) -> None:
         raise ValueError(f"a matrix on {k} qubits must be {1 << k} x {1 << k}, got {u.shape}")
     shape, idx, perm, blocks = _matrix_plan(n, qubits, controls, ctrl_state, BLOCK)
     v = psi.reshape(shape)[idx].transpose(perm)
+    if THREADS > 1 and n >= PARALLEL_MIN_QUBITS and len(blocks) >= 2 * THREADS:
+        step = -(-len(blocks) // THREADS)
+        parts = [blocks[i:i + step] for i in range(0, len(blocks), step)]
+        list(_pool().map(lambda part: _matrix_blocks(v, u, k, part, psi.dtype), parts))
+    else:
+        _matrix_blocks(v, u, k, blocks, psi.dtype)
+
+
+def _matrix_blocks(v, u, k, blocks, dtype) -> None:
+    """Gather, multiply and scatter ``blocks`` of the view (this thread's scratch buffers)."""
     dim = 1 << k
     b1 = b2 = None
     for blk in blocks:
         xb = v[blk]
         if b1 is None or b1.shape != xb.shape:
-            b1, b2 = _buffer(0, xb.shape, psi.dtype), _buffer(1, xb.shape, psi.dtype)
+            b1, b2 = _buffer(0, xb.shape, dtype), _buffer(1, xb.shape, dtype)
         np.copyto(b1, xb)
         if k >= SKIP_ZERO_MIN_QUBITS and not b1.any():
             continue  # U 0 = 0: a large matrix costs far more than this one pass over the block
         np.matmul(u, b1.reshape(dim, -1), out=b2.reshape(dim, -1))
         np.copyto(xb, b2)
+
+
+_pools: dict = {}
+
+
+def _pool():
+    """A thread pool of :data:`THREADS` workers, made once per size (numpy releases the GIL in
+    copies and matrix products, so the blocks of one state run on several cores)."""
+    if THREADS not in _pools:
+        from concurrent.futures import ThreadPoolExecutor
+
+        _pools[THREADS] = ThreadPoolExecutor(THREADS, thread_name_prefix="statevector")
+    return _pools[THREADS]
 
 
 def apply_dense(psi, n, matrix, qubits, controls=(), ctrl_state=0) -> None:

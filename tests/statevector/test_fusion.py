@@ -144,9 +144,11 @@ def test_cost_model_is_monotone():
 
 @pytest.mark.parametrize("qubits,controls", [((0,), ()), ((3, 1), ()), ((0, 2, 5), ()), ((6, 4), (0,)),
                                              ((1, 2), (6, 3)), ((5, 0, 3, 6), ()), ((2,), (0, 1))])
-@pytest.mark.parametrize("block", [4, 1 << 14])
-def test_apply_matrix_matches_tensordot_reference(qubits, controls, block, monkeypatch):
+@pytest.mark.parametrize("block,threads", [(4, 1), (1 << 14, 1), (4, 2)])
+def test_apply_matrix_matches_tensordot_reference(qubits, controls, block, threads, monkeypatch):
     monkeypatch.setattr(ap, "BLOCK", block)
+    monkeypatch.setattr(ap, "THREADS", threads)
+    monkeypatch.setattr(ap, "PARALLEL_MIN_QUBITS", 3)
     rng = np.random.default_rng(len(qubits) * 7 + len(controls))
     n = 7
     u = random_unitary(rng, 1 << len(qubits))
