@@ -15,13 +15,14 @@ import argparse
 import multiprocessing as mp
 import os
 import sys
-import time
 
 import numpy as np
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 if ROOT not in sys.path:
     sys.path.insert(0, ROOT)
+
+from bench_statevector import best_time  # noqa: E402
 
 import statevector.apply as ap  # noqa: E402
 from statevector.apply import apply_1q, apply_matrix  # noqa: E402
@@ -43,18 +44,8 @@ def _threads2(fn, psi, n, u5) -> None:
 
 
 def timed(fn, repeats: int) -> float:
-    fn()
-    t0 = time.perf_counter()
-    fn()
-    once = time.perf_counter() - t0
-    number = max(1, int(2e-2 / max(once, 1e-7)))
-    best = float("inf")
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        for _ in range(number):
-            fn()
-        best = min(best, (time.perf_counter() - t0) / number)
-    return best
+    fn()  # warm-up: layouts and scratch buffers are cached
+    return best_time(fn, repeats, min_time=2e-2)
 
 
 def measure(qubits, repeats):
