@@ -223,7 +223,8 @@ def build_ours(n, specs):
     return qc
 
 
-def build_qiskit(n, specs):
+def build_qiskit(n, specs, save: bool = True):
+    import qiskit_aer  # noqa: F401  (registers save_statevector)
     from qiskit import QuantumCircuit
     from qiskit.circuit.library import UnitaryGate
 
@@ -233,7 +234,8 @@ def build_qiskit(n, specs):
             qc.append(UnitaryGate(ps[0], check_input=False), list(qs))
         else:
             getattr(qc, g)(*ps, *qs)
-    qc.save_statevector()
+    if save:
+        qc.save_statevector()
     return qc
 
 

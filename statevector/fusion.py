@@ -257,21 +257,36 @@ def _plan(insts, n: int, max_qubits: int, max_diagonal_qubits: int) -> tuple[lis
             total += cost
             out.append(inst)
             continue
-        touched = list(dict.fromkeys(owner[q] for q in inst.qubits if q in owner))
-        while touched and len(set(inst.qubits).union(*(g.qubits for g in touched))) > limit:
+        touched = []
+        for q in inst.qubits:
+            g = owner.get(q)
+            if g is not None and g not in touched:
+                touched.append(g)
+        if not touched:
+            group = _Group(inst, diag, cost)
+            for q in inst.qubits:
+                owner[q] = group
+            continue
+        width = len(inst.qubits) + sum(len(g.qubits) for g in touched) \
+            - sum(1 for q in inst.qubits if q in owner)
+        while touched and width > limit:
             big = max(touched, key=lambda g: len(g.qubits))  # emit the largest until the rest fits
             touched.remove(big)
+            width -= len(big.qubits) - sum(1 for q in inst.qubits if q in big.qubits)
             flush([big])
-        qubits = set(inst.qubits).union(*(g.qubits for g in touched))
         merged_diag = diag and all(g.diagonal for g in touched)
-        ok = len(qubits) <= (max_diagonal_qubits if merged_diag else max_qubits)
-        if ok and touched:  # maximal runs: merge whenever the union fits (the emission decides)
-            for g in touched:
-                for q in g.qubits:
-                    del owner[q]
-            group = _Group(inst, merged_diag, cost + sum(g.cost for g in touched))
-            group.qubits = qubits
-            group.insts = [i for g in touched for i in g.insts] + [inst]
+        if touched and width <= (max_diagonal_qubits if merged_diag else max_qubits):
+            # maximal runs: merge whenever the union fits (the emission decides); the first group
+            # touched takes in the others (disjoint, so their order between them does not matter)
+            group = touched[0]
+            for g in touched[1:]:
+                group.qubits |= g.qubits
+                group.insts.extend(g.insts)
+                group.cost += g.cost
+            group.qubits.update(inst.qubits)
+            group.insts.append(inst)
+            group.cost += cost
+            group.diagonal = merged_diag
         else:
             flush(touched)
             group = _Group(inst, diag, cost)
