@@ -32,10 +32,14 @@ def states(qc, seed=0):
 
 
 @pytest.mark.parametrize("seed", range(3))
-def test_controlled_powers_match_walk_and_dense(seed):
+def test_controlled_powers_match_walk_and_dense(seed, monkeypatch):
     sub = random_circuit(np.random.default_rng(seed), 3, 10)
     qc = qpe_like(sub, 4)
+    taken = []
+    monkeypatch.setattr(sm, "_apply_power_run",
+                        lambda *a, f=sm._apply_power_run: taken.append(len(a[2])) or f(*a))
     out = states(qc, seed)
+    assert taken == [4 + 3]  # one run: the four powers and the three H between them
     assert np.max(np.abs(out["fast"] - out["gates"])) <= 1e-12
     assert np.max(np.abs(out["fast"] - out["dense"])) <= 1e-12
     assert sm.eigen_route(qc.data[3 + 1].operation.base.base) is not None
