@@ -111,17 +111,19 @@ def eigen_route(base):
     U is normal, so it shares its eigenvectors with the Hermitian ``H = (U + U^dagger)/2 +
     c (U - U^dagger)/(2i)`` (eigenvalues ``cos phi + c sin phi``, which separates the pairs
     ``e^{+-i phi}`` that ``U + U^dagger`` alone would merge); ``eigh`` gives an orthonormal V even in
-    U's degenerate eigenspaces, and ``lam = diag(V^dagger U V)``. Guard: ``V^dagger U V`` must be
-    diagonal to :data:`EIGEN_TOL` and ``V diag(lam) V^dagger`` reproduce U to it (two distinct eigenvalues
-    of U that H happens to merge fail it); otherwise None, and the caller takes the matrix-power route."""
+    U's degenerate eigenspaces, and ``lam = diag(V^dagger U V)``. Guard: ``dim * max |U V - V diag(lam)|``
+    must be at most :data:`EIGEN_TOL`; it bounds both ``max |V diag(lam) V^dagger - U|`` and the
+    off-diagonal part of ``V^dagger U V`` (two distinct eigenvalues of U that H happens to merge fail
+    it). Otherwise None, and the caller takes the matrix-power route."""
     if base not in _eigen_cache:
         u = _unitary(base)
         uh = u.conj().T
         _, v = np.linalg.eigh(0.5 * (u + uh) - 0.5j * _EIGEN_MIX * (u - uh))
-        d = v.conj().T @ u @ v
-        lam = np.diag(d).copy()
-        off = np.max(np.abs(d - np.diag(lam)), initial=0.0)
-        ok = off <= EIGEN_TOL and np.max(np.abs((v * lam) @ v.conj().T - u)) <= EIGEN_TOL
+        uv = u @ v
+        lam = np.einsum("ij,ij->j", v.conj(), uv)  # diag(V^dagger U V)
+        # with R = U V - V diag(lam) and |V_jk| <= 1: |(R V^dagger)_ij| <= dim max |R|, and
+        # R V^dagger = U - V diag(lam) V^dagger, V^dagger R = V^dagger U V - diag(lam)
+        ok = np.max(np.abs(uv - v * lam), initial=0.0) * u.shape[0] <= EIGEN_TOL
         _eigen_cache[base] = (v, lam) if ok else None
     return _eigen_cache[base]
 
