@@ -45,6 +45,7 @@ import numpy as np
 import scipy.linalg
 
 from .circuit import Instruction, QuantumCircuit
+from .conjugation import control_plan
 from .gates import (
     Barrier,
     CircuitGate,
@@ -316,72 +317,6 @@ def _pad_controls(angles: np.ndarray, k: int) -> np.ndarray:
     return out
 
 
-def _size(op: Gate) -> int:
-    """Leaf gates under ``op`` (a power counts its base ``exponent`` times): the cost proxy of
-    :func:`_control_plan`."""
-    if isinstance(op, ControlledGate):
-        return _size(op.base)
-    if isinstance(op, PowerGate):
-        return op.exponent * _size(op.base)
-    if isinstance(op, CircuitGate):
-        return sum(_size(i.operation) for i in op.definition.data)
-    return 1
-
-
-def _inverse_pair(a: Instruction, b: Instruction, unitaries: dict) -> bool:
-    """True when ``b`` undoes ``a`` on the same qubits (standard gates by value, others numerically
-    when they act on at most 10 qubits)."""
-    if a.qubits != b.qubits:
-        return False
-    ga, gb = a.operation, b.operation
-    if isinstance(ga, StandardGate) and isinstance(gb, StandardGate):
-        return ga.inverse() == gb
-    if isinstance(ga, StandardGate) or isinstance(gb, StandardGate) or ga.num_qubits > 10:
-        return False
-    from .operator import Operator
-
-    for g in (ga, gb):
-        if id(g) not in unitaries:
-            unitaries[id(g)] = Operator(g).data
-    prod = unitaries[id(gb)] @ unitaries[id(ga)]
-    return bool(np.max(np.abs(prod - np.eye(prod.shape[0]))) <= 1e-10)
-
-
-def _control_plan(insts: list) -> list:
-    """Which gates of a sub-circuit need the controls: ``[(inst, controlled)]`` in order.
-
-    ``C(W V W^-1) = W C(V) W^-1`` (when the controls are off, W W^-1 = I), so a gate and a later
-    gate that undoes it on the same qubits may both stay uncontrolled, and only what lies between
-    is controlled: for ``Q = -S_chi A^dagger S0 A`` the sub-circuits A and A^dagger stay bare and
-    only the two reflections are controlled (and the H pair around S0's multi-controlled X). An
-    interval dynamic programme chooses the nested pairs that leave the fewest leaf gates controlled
-    (:func:`_size`). Pairs that cross (``x0 x1 ... x0 x1``, which commute into nested ones) are not
-    found: the X layers of S0 stay controlled except the one on S0's target."""
-    n = len(insts)
-    unitaries: dict = {}
-    sizes = [_size(i.operation) for i in insts]
-    memo: dict = {}
-
-    def best(s: int, e: int):
-        """(controlled leaf gates, plan) for insts[s:e]."""
-        if s >= e:
-            return 0, ()
-        if (s, e) in memo:
-            return memo[(s, e)]
-        cost, rest = best(s + 1, e)
-        out = (cost + sizes[s], ((s, True),) + rest)
-        for j in range(s + 1, e):
-            if _inverse_pair(insts[s], insts[j], unitaries):
-                c1, p1 = best(s + 1, j)
-                c2, p2 = best(j + 1, e)
-                if c1 + c2 < out[0]:
-                    out = (c1 + c2, ((s, False),) + p1 + ((j, False),) + p2)
-        memo[(s, e)] = out
-        return out
-
-    return [(insts[i], ctl) for i, ctl in best(0, n)[1]]
-
-
 def _expand_controlled(op: ControlledGate, mode: str):
     k, base, cs = op.num_ctrl_qubits, op.base, op.ctrl_state
     full = (1 << k) - 1
@@ -412,7 +347,7 @@ def _expand_controlled(op: ControlledGate, mode: str):
     if isinstance(base, CircuitGate):
         insts = [i for i in base.definition.data if not isinstance(i.operation, Barrier)]
         return [(ControlledGate.of(i.operation, k), ctrls + tuple(tg[q] for q in i.qubits)) if ctl
-                else (i.operation, tuple(tg[q] for q in i.qubits)) for i, ctl in _control_plan(insts)]
+                else (i.operation, tuple(tg[q] for q in i.qubits)) for i, ctl in control_plan(insts)]
     if isinstance(base, PowerGate):
         return [(ControlledGate.of(base.base, k), ctrls + tg)] * base.exponent
     if base.num_qubits == 1:

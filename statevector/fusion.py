@@ -43,7 +43,7 @@ from .gates import (
 __all__ = ["fuse", "is_fusable", "is_diagonal", "dense_cost", "gate_cost", "MAX_QUBITS",
            "MAX_DIAGONAL_QUBITS"]
 
-#: Default largest dense unitary the pass builds (qubits).
+#: Largest dense group the pass plans with (it tries every bound 2..MAX_QUBITS, see fuse).
 MAX_QUBITS = 5
 #: Default largest merged diagonal (qubits); a diagonal costs one broadcast pass whatever its size.
 MAX_DIAGONAL_QUBITS = 10
