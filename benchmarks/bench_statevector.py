@@ -5,7 +5,8 @@ For each n and each gate (h, ry, cx, ccx, a 7-control ucry) on a low (0), middle
 (n - 1) target, with controls on the qubits just above the target (cyclically):
 
 * ``kernel``: ``statevector.simulate.apply_operation`` on a preallocated state (the public dispatch
-  path of ``run_circuit`` without the state copy);
+  path of ``run_circuit`` without the state copy), with OpenBLAS held to one thread as ``run_circuit``
+  holds it;
 * ``evolve``: ``Statevector.evolve`` of a one-gate circuit (includes copying the state);
 * ``aer``: AerSimulator(method="statevector", fusion off), per-gate time estimated as
   (time of a circuit of K gates - time of 0 gates) / K, with ``save_statevector``, the times being
@@ -27,12 +28,18 @@ import datetime
 import json
 import os
 import platform
+import sys
 import time
 
 import numpy as np
 
-from statevector import QuantumCircuit, Statevector
-from statevector.simulate import apply_operation
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+if ROOT not in sys.path:  # measure this checkout's package, not an installed one
+    sys.path.insert(0, ROOT)
+
+from statevector import QuantumCircuit, Statevector  # noqa: E402
+from statevector.blas import blas_threads  # noqa: E402
+from statevector.simulate import apply_operation  # noqa: E402
 
 GATES = ("h", "ry", "cx", "ccx", "ucry")
 NUM_UCRY_CONTROLS = 7
@@ -181,7 +188,8 @@ def bench(n: int, repeats: int, aer, qul, rng) -> list[dict]:
             qc = ours(gate, qubits, n)
             inst = qc.data[0]
             op, qargs = inst.operation, tuple(inst.qubits)
-            kernel = best_time(lambda op=op, qargs=qargs: apply_operation(psi, n, op, qargs), repeats)
+            with blas_threads(1):  # as run_circuit holds it (statevector/blas.py)
+                kernel = best_time(lambda op=op, qargs=qargs: apply_operation(psi, n, op, qargs), repeats)
             sv = Statevector._from_owned(psi.copy())
             evolve = best_time(lambda sv=sv, qc=qc: sv.evolve(qc), repeats)
             row = {"n": n, "gate": gate, "pos": label, "target": target, "qubits": qubits,
