@@ -209,6 +209,8 @@ def fuse(data, num_qubits: int, max_qubits: int | None = None,
         _check_limit("max_qubits", max_qubits)
     _check_limit("max_diagonal_qubits", max_diagonal_qubits)
     insts = [_classify(inst, num_qubits) for inst in inline(data)]
+    if sum(1 for item in insts if item[1] == _FUSE) < 2:  # nothing to merge: skip the planning
+        return [item[0] for item in insts]
     bounds = range(2, MAX_QUBITS + 1) if max_qubits is None else (max_qubits,)
     plans = [_plan(insts, num_qubits, k, max_diagonal_qubits) for k in bounds]
     items = min(plans, key=lambda p: p[1])[0]
