@@ -17,6 +17,7 @@ Three methods, all exact and tested against each other:
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import weakref
 
@@ -49,6 +50,10 @@ _power_cache: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 _size_cache: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 _squares_cache: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 _eigen_cache: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+#: ``run_circuit`` holds OpenBLAS to one thread from this state size on (below it the kernels' BLAS
+#: calls are too small to be threaded, and setting the pool twice per call costs more than a gate).
+BLAS_PIN_MIN_QUBITS = 12
 
 #: The eigen route's guard: max |offdiag(T)| of U's complex Schur form T and max |V D V^dagger - U|.
 EIGEN_TOL = 1e-12
@@ -260,7 +265,8 @@ def run_circuit(circuit, psi: np.ndarray, method: str = "fast", qubits=None, fus
     """Run ``circuit`` on the vector ``psi`` in place (on ``qubits`` of it if given); return ``psi``.
 
     ``fusion`` (default: on for ``"fast"``, off otherwise) first merges runs of small gates with
-    :func:`statevector.fusion.fuse`. BLAS is held to one thread meanwhile (:mod:`statevector.blas`)."""
+    :func:`statevector.fusion.fuse`. BLAS is held to one thread meanwhile (:mod:`statevector.blas`)
+    for states of at least :data:`BLAS_PIN_MIN_QUBITS` qubits."""
     if method not in METHODS:
         raise ValueError(f"unknown simulation method {method!r}; choose one of {METHODS}")
     if fusion is None:
@@ -270,7 +276,7 @@ def run_circuit(circuit, psi: np.ndarray, method: str = "fast", qubits=None, fus
     n = psi.size.bit_length() - 1
     mapping = list(range(circuit.num_qubits)) if qubits is None else list(qubits)
     data = fuse(circuit.data, circuit.num_qubits) if fusion and method != "dense" else circuit.data
-    with blas_threads(1):
+    with blas_threads(1) if n >= BLAS_PIN_MIN_QUBITS else contextlib.nullcontext():
         for item in _power_runs(data, mapping) if method == "fast" else ([i] for i in data):
             if len(item) > 1 and _apply_power_run(psi, n, item, mapping):
                 continue
