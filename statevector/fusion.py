@@ -5,8 +5,8 @@
 * gates are collected into *open groups*, each on a set of at most ``max_qubits`` qubits; the open
   groups act on disjoint qubits, so they commute with each other and with whatever is emitted while
   they stay open. A gate joins (and merges) the open groups it touches when the union stays within
-  ``max_qubits`` and the cost model says one merged group is no dearer than the parts; otherwise the
-  groups it touches are emitted and it opens a new one;
+  ``max_qubits`` (maximal runs); otherwise the largest of those groups are emitted until the rest
+  fits. By default the pass plans with every bound 2..:data:`MAX_QUBITS` and keeps the cheapest plan;
 * a group is emitted as one :class:`UnitaryGate` on its qubits (its matrix built by running the group's
   gates on the identity with the simulator's own kernels) when the cost model says the dense
   application is cheaper than the gates one by one, else as its original gates; a group of diagonal
