@@ -16,9 +16,10 @@
   multi-controlled X, say) is kept as it is, so its control structure still reaches the kernels;
 * an uncontrolled sub-circuit (:class:`CircuitGate`) is inlined first, its gates mapped onto the
   circuit's qubits, so that its gates fuse with their neighbours;
-* anything else (barriers, controlled sub-circuits, powers, and any instruction that is not a gate:
-  measurements, resets, conditioned gates) is a fusion barrier: the open groups on its qubits (on all
-  qubits for a barrier or a non-gate) are emitted before it.
+* anything else (barriers, controlled sub-circuits, powers, and any instruction that is not a plain
+  unitary gate: measurements, resets, gates under a classical condition, i.e. every instruction whose
+  ``is_unitary`` is False) is a fusion barrier: the open groups on its qubits (on all qubits for a
+  barrier or a non-unitary instruction) are emitted before it.
 
 The cost model (:func:`dense_cost`, :func:`gate_cost`) is in microseconds on one core, from the
 measurements in ``benchmarks/README.md``: a call overhead plus a per-amplitude cost that grows with
@@ -187,7 +188,7 @@ def inline(data):
 
     for inst in data:
         op = getattr(inst, "operation", None)
-        if isinstance(op, CircuitGate):
+        if isinstance(op, CircuitGate) and getattr(inst, "is_unitary", True):  # not a conditioned one
             for sub in inline(op.definition.data):
                 yield Instruction(sub.operation, tuple(inst.qubits[q] for q in sub.qubits))
         else:
@@ -226,8 +227,8 @@ _BARRIER, _KEEP, _FUSE = 0, 1, 2
 def _classify(inst, n: int) -> tuple:
     """(instruction, kind, diagonal, number of qubits, unfused cost), computed once for every plan."""
     op = getattr(inst, "operation", None)
-    if not isinstance(op, Gate) or isinstance(op, Barrier):
-        return inst, _BARRIER, False, 0, 0.0
+    if not isinstance(op, Gate) or isinstance(op, Barrier) or not getattr(inst, "is_unitary", True):
+        return inst, _BARRIER, False, 0, 0.0  # a conditioned gate too: it must not merge
     if not is_fusable(op):
         return inst, _KEEP, False, op.num_qubits, 0.0
     return inst, _FUSE, is_diagonal(op), op.num_qubits, gate_cost(op, n)

@@ -156,7 +156,7 @@ def _power_runs(data, mapping):
     for inst in data:
         op = getattr(inst, "operation", None)
         p = None
-        if isinstance(op, (ControlledGate, PowerGate)):
+        if isinstance(op, (ControlledGate, PowerGate)) and getattr(inst, "is_unitary", True):
             p = _power_parts(op, tuple(mapping[q] for q in inst.qubits))
         parts.append(p)
     out, i = [], 0
@@ -168,6 +168,7 @@ def _power_runs(data, mapping):
             if p is not None and p[0] is head[0] and p[2] == head[2]:
                 last, count = j, count + 1
             elif p is not None or not isinstance(getattr(data[j], "operation", None), Gate) \
+                    or not getattr(data[j], "is_unitary", True) \
                     or set(mapping[q] for q in data[j].qubits) & set(head[2]):
                 break
             j += 1

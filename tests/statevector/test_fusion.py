@@ -195,3 +195,25 @@ def test_fused_unitary_is_labelled_and_exact():
 
     assert np.max(np.abs(out[0].operation.matrix - Operator(qc).data)) <= 1e-12
     assert not isinstance(Barrier(2), UnitaryGate) and not is_fusable(Barrier(2))
+
+
+def test_measurements_and_conditioned_gates_are_fusion_barriers():
+    from statevector import ClassicalRegister, QuantumRegister
+
+    qr, cr = QuantumRegister(2, "q"), ClassicalRegister(1, "c")
+    qc = QuantumCircuit(qr, cr)
+    qc.h(0)
+    qc.t(0)
+    qc.measure(0, 0)
+    qc.h(0)
+    qc.x(0).c_if(cr, 1)  # a plain X gate under a condition: must neither merge nor lose its condition
+    qc.h(0)
+    qc.t(0)
+    out = fuse(qc.data, 2)
+    assert [i.name for i in out] == ["unitary", "measure", "h", "x", "unitary"]
+    assert out[3] is qc.data[4] and out[3].condition is not None
+    sub = QuantumCircuit(1)
+    sub.h(0)
+    qc2 = QuantumCircuit(qr, cr)
+    qc2.append(sub.to_gate(), [0]).c_if(cr, 0)  # a conditioned sub-circuit is not inlined
+    assert fuse(qc2.data, 2)[0] is qc2.data[0]
