@@ -171,8 +171,8 @@ def _random(n, gates, rng):
 
 def _qae_specs(m):
     """The paper's canonical QAE (n = 7, m evaluation qubits) with A and the controlled powers dense."""
-    from qfp_circuits.execution import AmplitudeCircuits
-    from qfp_circuits.problem import FPProblem
+    from qfp_circuits.circuits.execution import AmplitudeCircuits
+    from qfp_circuits.physics.problem import FPProblem
     from statevector.operator import Operator
 
     ac = AmplitudeCircuits(FPProblem.paper(7))

@@ -25,8 +25,8 @@ if ROOT not in sys.path:
 
 from bench_circuits import _qae_specs, build_qiskit  # noqa: E402
 
-from qfp_circuits.execution import AmplitudeCircuits  # noqa: E402
-from qfp_circuits.problem import FPProblem  # noqa: E402
+from qfp_circuits.circuits.execution import AmplitudeCircuits  # noqa: E402
+from qfp_circuits.physics.problem import FPProblem  # noqa: E402
 
 
 def ours(m: int) -> tuple[float, np.ndarray]:

@@ -8,7 +8,8 @@ import pytest
 nbformat = pytest.importorskip("nbformat")
 nbclient = pytest.importorskip("nbclient")
 
-NOTEBOOKS = sorted((Path(__file__).resolve().parents[1] / "notebooks").glob("*.ipynb"))
+ROOT = Path(__file__).resolve().parents[1]
+NOTEBOOKS = sorted((ROOT / "notebooks").glob("*.ipynb"))
 
 
 def test_there_are_notebooks():
@@ -26,4 +27,6 @@ def test_notebook_executes(path, monkeypatch, tmp_path):
     monkeypatch.chdir(tmp_path)  # anything a notebook writes lands in a scratch folder
     client = nbclient.NotebookClient(nb, timeout=600, kernel_name="python3",
                                      resources={"metadata": {"path": str(tmp_path)}})
-    client.execute(env=dict(os.environ))
+    # the kernel imports the packages of this working tree, not whatever an install points at
+    path_entries = [str(ROOT), *filter(None, os.environ.get("PYTHONPATH", "").split(os.pathsep))]
+    client.execute(env={**os.environ, "PYTHONPATH": os.pathsep.join(path_entries)})

@@ -5,19 +5,20 @@ import json
 import numpy as np
 import pytest
 
-from agent.cli import add_train_parser, config_from_args, main, run_train
-from agent.config import QuantFPFlowConfig
-from agent.quantfpflow import QuantFPFlow
-from agent.training import (
+from agent.cli import add_train_parser, config_from_args, run_train
+from agent.common.rundir import (
     CSV_COLUMNS,
     VISITATION_COLUMNS,
-    make_env,
     read_episodes,
     read_visitation,
-    train,
     visitation_counts,
     visitation_edges,
 )
+from agent.quantfpflow import QuantFPFlow
+from agent.quantfpflow.config import QuantFPFlowConfig
+from agent.runner import make_env
+from agent.training import train
+from qfp_circuits.cli import main
 
 CFG = QuantFPFlowConfig(backend="circuit", eval_qubits=5, shots=4, variant="corrected")
 
@@ -134,7 +135,7 @@ def test_kill_and_resume_equals_uninterrupted(tmp_path, monkeypatch, agent_name)
 
         monkeypatch.setattr(QuantFPFlow, "_run_episode", dying)
     else:
-        from agent.baselines import RandomAgent
+        from agent.baselines.random import RandomAgent
 
         original = RandomAgent.learn
 
@@ -254,9 +255,9 @@ def test_cli(tmp_path, capsys):
     assert "seed 1: finished, 2 episodes" in capsys.readouterr().out
     with pytest.raises(SystemExit):
         parser.parse_args(["train", "--agent", "ppo", "--seeds", "0", "--out", "x"])
-    with pytest.raises(SystemExit):
-        main(["train", "--agent", "random", "--shots", "0", "--seeds", "0", "--out", str(tmp_path / "r")])
-    assert "shots must be an int >= 1, but is 0" in capsys.readouterr().err
+    assert main(["train", "--agent", "random", "--shots", "0", "--seeds", "0", "--out",
+                 str(tmp_path / "r")]) == 2
+    assert "qfpflow train: error: shots must be an int >= 1, but is 0" in capsys.readouterr().err
     assert main(["train", "--agent", "random", "--episodes", "1", "--seeds", "0", "--out",
                  str(tmp_path / "r"), "--no-progress"]) == 0
     args = parser.parse_args(["train", "--agent", "random", "--seeds", "0", "--out", "x", "--jobs", "3"])
@@ -370,7 +371,8 @@ def test_sigkill_at_random_moments_and_resume_equals_uninterrupted(tmp_path):
     cfg = dataclasses.replace(CFG, backend="exact")
     train("quantfpflow", cfg, [0, 1], 30, tmp_path / "full", progress=False)
     out = tmp_path / "killed"
-    script = ("import sys; from agent.config import QuantFPFlowConfig; from agent.training import train; "
+    script = ("import sys; from agent.quantfpflow import QuantFPFlowConfig; "
+              "from agent.training import train; "
               "train('quantfpflow', QuantFPFlowConfig.from_dict(__import__('json').loads(sys.argv[2])), "
               "[0, 1], 30, sys.argv[1], resume=True, progress=False)")
     env = {**os.environ, "PYTHONPATH": os.pathsep.join([os.getcwd(), os.environ.get("PYTHONPATH", "")])}

@@ -2,8 +2,8 @@
 
 import numpy as np
 
-from qfp_circuits.execution import AmplitudeCircuits
-from qfp_circuits.problem import FPProblem
+from qfp_circuits.circuits.execution import AmplitudeCircuits
+from qfp_circuits.physics.problem import FPProblem
 from statevector import Operator, QuantumCircuit
 from statevector.decompose import count_ops_transpiled, transpile_exact
 

@@ -23,6 +23,9 @@ from collections.abc import Callable, Mapping
 import numpy as np
 from scipy import stats
 
+from qfp_circuits import paper
+from qfp_circuits.rng import as_generator
+
 Rng = np.random.Generator | int
 
 
@@ -57,6 +60,14 @@ class EpisodeMetrics:
         row = dataclasses.asdict(self)
         row["return"] = row.pop("ret")
         return {k: row[k] for k in ROW_KEYS}
+
+    @classmethod
+    def without_bonus(cls, env_rewards, in_global, in_local, entropies, seed: int, episode: int,
+                      wall_time: float) -> EpisodeMetrics:
+        """``from_steps`` for an agent without an exploration bonus (the baselines)."""
+        n = len(env_rewards)
+        return cls.from_steps(seed, episode, np.asarray(env_rewards), np.zeros(n), np.asarray(in_global),
+                              np.asarray(in_local), np.asarray(entropies), wall_time)
 
     @classmethod
     def from_steps(
@@ -143,7 +154,7 @@ def squashed_gaussian_entropy(mu, log_std, rng: Rng, n_samples: int = 4096) -> f
     if mu.ndim == 0 or not (np.all(np.isfinite(mu)) and np.all(np.isfinite(log_std))):
         raise ValueError(f"mu and log_std must be finite with shape (..., m), but are {mu!r}, {log_std!r}")
     sigma = np.exp(log_std)
-    u = mu + sigma * np.random.default_rng(rng).standard_normal((int(n_samples), *mu.shape))
+    u = mu + sigma * as_generator(rng).standard_normal((int(n_samples), *mu.shape))
     correction = np.mean(np.sum(_log1m_tanh_sq(u), axis=-1), axis=0)
     h = gaussian_entropy(sigma) + correction
     return float(h) if np.ndim(h) == 0 else h
@@ -174,7 +185,8 @@ def uniform_box_entropy(low, high) -> float:
 # ---------------------------------------------------------------------------------------------- Table 1
 
 
-def table1_metrics(returns, global_rates, final: int = 80, steps=200) -> dict[str, float]:
+def table1_metrics(returns, global_rates, final: int = paper.FINAL_EPISODES,
+                   steps=paper.HORIZON) -> dict[str, float]:
     """Table 1's columns from one run's per-episode arrays (in training order).
 
     * ``mean_return``, ``std_return``: mean and std (ddof=0) of the return over the final ``final``
@@ -248,7 +260,7 @@ def stratified_bootstrap_ci(
         raise ValueError(
             f"need reps >= 1 and 0 < confidence < 1, but reps={reps!r}, confidence={confidence!r}"
         )
-    gen = np.random.default_rng(rng)
+    gen = as_generator(rng)
     point = float(statistic(np.concatenate(groups)))
     idx = [gen.integers(0, g.size, size=(int(reps), g.size)) for g in groups]
     boot = np.array(
