@@ -12,6 +12,7 @@ index, so ``Statevector.from_label("01")`` has qubit 0 in |1> and qubit 1 in |0>
 from . import qasm2
 from .circuit import Instruction, InstructionSet, QuantumCircuit, QuantumRegister, Qubit
 from .classical import ClassicalRegister, Clbit, Measure, NonUnitaryError, Reset
+from .density import DensityMatrix
 from .gates import (
     CircuitGate,
     ControlledGate,
@@ -38,6 +39,7 @@ __all__ = [
     "InstructionSet",
     "Instruction",
     "Statevector",
+    "DensityMatrix",
     "Sampler",
     "BitArray",
     "Operator",

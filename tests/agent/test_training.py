@@ -33,8 +33,9 @@ def _rows(out):
 
 def _check_visitation_sums(out):
     """Every visitation row sums to its episode's steps, and both files hold the same episodes."""
-    steps = {(int(r["seed"]), int(r["episode"])): int(r["steps"])
-             for r in read_episodes(out / "episodes.csv")}
+    steps = {
+        (int(r["seed"]), int(r["episode"])): int(r["steps"]) for r in read_episodes(out / "episodes.csv")
+    }
     _, vis = read_visitation(out / "visitation.csv")
     assert {(s, e) for s, a in vis.items() for e in range(len(a))} == set(steps)
     for seed, counts in vis.items():
@@ -54,8 +55,13 @@ def test_writes_config_episodes_summary(tmp_path):
     assert [(r["seed"], r["episode"]) for r in rows] == [("0", "0"), ("0", "1"), ("1", "0"), ("1", "1")]
     on_disk = json.loads((tmp_path / "summary.json").read_text())
     assert on_disk == json.loads(json.dumps(summary))
-    assert set(summary["per_seed"]["0"]["table1_metrics"]) == {"mean_return", "std_return", "peak",
-                                                               "global_rate", "sample_efficiency"}
+    assert set(summary["per_seed"]["0"]["table1_metrics"]) == {
+        "mean_return",
+        "std_return",
+        "peak",
+        "global_rate",
+        "sample_efficiency",
+    }
     assert summary["across_seeds"]["mean_return"]["n_seeds"] == 2 and summary["stopped"] == {}
     ck = json.loads((tmp_path / "checkpoints" / "seed_1.json").read_text())
     assert ck["status"] == "finished" and ck["episodes_done"] == 2
@@ -63,8 +69,12 @@ def test_writes_config_episodes_summary(tmp_path):
     lines = (tmp_path / "visitation.csv").read_text().splitlines()
     assert lines[0] == "seed,episode,below," + ",".join(f"b{k}" for k in range(60)) + ",above"
     assert tuple(lines[0].split(",")) == VISITATION_COLUMNS and len(lines) == 5
-    assert [tuple(line.split(",")[:2]) for line in lines[1:]] == [("0", "0"), ("0", "1"), ("1", "0"),
-                                                                  ("1", "1")]
+    assert [tuple(line.split(",")[:2]) for line in lines[1:]] == [
+        ("0", "0"),
+        ("0", "1"),
+        ("1", "0"),
+        ("1", "1"),
+    ]
     _check_visitation_sums(tmp_path)
     edges, vis = read_visitation(tmp_path)  # the run folder works too
     assert np.array_equal(edges, np.linspace(-3, 3, 61)) and sorted(vis) == [0, 1]
@@ -104,10 +114,13 @@ def test_visitation_equals_histogram_of_rerun_trajectory(tmp_path):
             x1.append(env.state[0])  # reward_at="next": the reward is evaluated at s_{t+1}
         x1 = np.array(x1)
         inside = x1[(x1 >= -3) & (x1 < 3)]
-        expected = [int(np.sum(x1 < -3)), *np.histogram(inside, bins=np.linspace(-3, 3, 61))[0].tolist(),
-                    int(np.sum(x1 >= 3))]
+        expected = [
+            int(np.sum(x1 < -3)),
+            *np.histogram(inside, bins=np.linspace(-3, 3, 61))[0].tolist(),
+            int(np.sum(x1 >= 3)),
+        ]
         assert vis[5][episode].tolist() == expected
-    assert vis[5][:, 1 + 10:1 + 20].sum() > 0  # deceptive start: x_1 near -1.5
+    assert vis[5][:, 1 + 10 : 1 + 20].sum() > 0  # deceptive start: x_1 near -1.5
 
 
 def test_seeded_determinism(tmp_path):
@@ -162,7 +175,8 @@ def test_kill_and_resume_equals_uninterrupted(tmp_path, monkeypatch, agent_name)
     train(agent_name, CFG, [0, 1], 4, part, resume=True, progress=False)
     assert _rows(part) == _rows(tmp_path / "full")
     assert json.loads((part / "summary.json").read_text()) == json.loads(
-        (tmp_path / "full" / "summary.json").read_text())
+        (tmp_path / "full" / "summary.json").read_text()
+    )
 
 
 def test_out_dir_holding_another_run_is_refused(tmp_path):
@@ -171,8 +185,15 @@ def test_out_dir_holding_another_run_is_refused(tmp_path):
         train("random", CFG, [0], 1, tmp_path, progress=False)
     differs = r"differs from this run in \['agent', .*'config.backend', .*'config.variant'\]"
     with pytest.raises(ValueError, match=differs):
-        train("quantfpflow", QuantFPFlowConfig(backend="exact", variant="paper"), [0], 1, tmp_path,
-              resume=True, progress=False)
+        train(
+            "quantfpflow",
+            QuantFPFlowConfig(backend="exact", variant="paper"),
+            [0],
+            1,
+            tmp_path,
+            resume=True,
+            progress=False,
+        )
     with pytest.raises(ValueError, match=r"\['seeds'\]"):  # not an extension of [0]
         train("random", CFG, [1, 0], 1, tmp_path, resume=True, progress=False)
     rows = _rows(tmp_path)
@@ -192,7 +213,8 @@ def test_resume_with_more_seeds_extends_the_run(tmp_path, agent_name):
     assert _rows(tmp_path / "part") == _rows(tmp_path / "full")
     assert json.loads((tmp_path / "part" / "config.json").read_text())["seeds"] == [0, 1, 2]
     assert json.loads((tmp_path / "part" / "summary.json").read_text()) == json.loads(
-        (tmp_path / "full" / "summary.json").read_text())
+        (tmp_path / "full" / "summary.json").read_text()
+    )
 
 
 def test_stopped_seed_keeps_finished_episodes_and_others_go_on(tmp_path, capsys):
@@ -240,33 +262,79 @@ def test_sb3_agents_end_to_end_and_unfinished_seeds_rerun(tmp_path, agent_name):
 def test_cli(tmp_path, capsys):
     parser = argparse.ArgumentParser()
     add_train_parser(parser.add_subparsers(dest="command"))
-    args = parser.parse_args(["train", "--agent", "quantfpflow", "--backend", "exact", "--variant",
-                              "corrected", "--start", "deceptive", "--index-qubits", "6", "--episodes", "2",
-                              "--seeds", "0", "1", "--out", str(tmp_path / "q"), "--no-progress"])
+    args = parser.parse_args(
+        [
+            "train",
+            "--agent",
+            "quantfpflow",
+            "--backend",
+            "exact",
+            "--variant",
+            "corrected",
+            "--start",
+            "deceptive",
+            "--index-qubits",
+            "6",
+            "--episodes",
+            "2",
+            "--seeds",
+            "0",
+            "1",
+            "--out",
+            str(tmp_path / "q"),
+            "--no-progress",
+        ]
+    )
     cfg = config_from_args(args)
     assert (cfg.backend, cfg.variant, cfg.start, cfg.index_qubits, cfg.shots) == (
-        "exact", "corrected", "deceptive", 6, 16)
+        "exact",
+        "corrected",
+        "deceptive",
+        6,
+        16,
+    )
     assert (cfg.policy_bias, cfg.alpha) == (False, 0.5)  # defaults when the options are absent
-    more = config_from_args(parser.parse_args(["train", "--agent", "quantfpflow", "--policy-bias", "--alpha",
-                                               "0", "--seeds", "0", "--out", "x"]))
+    more = config_from_args(
+        parser.parse_args(
+            ["train", "--agent", "quantfpflow", "--policy-bias", "--alpha", "0", "--seeds", "0", "--out", "x"]
+        )
+    )
     assert (more.policy_bias, more.alpha) == (True, 0.0)
     assert run_train(args) == 0
     assert len(read_episodes(tmp_path / "q" / "episodes.csv")) == 4
     assert "seed 1: finished, 2 episodes" in capsys.readouterr().out
     with pytest.raises(SystemExit):
         parser.parse_args(["train", "--agent", "ppo", "--seeds", "0", "--out", "x"])
-    assert main(["train", "--agent", "random", "--shots", "0", "--seeds", "0", "--out",
-                 str(tmp_path / "r")]) == 2
+    assert (
+        main(["train", "--agent", "random", "--shots", "0", "--seeds", "0", "--out", str(tmp_path / "r")])
+        == 2
+    )
     assert "qfpflow train: error: shots must be an int >= 1, but is 0" in capsys.readouterr().err
-    assert main(["train", "--agent", "random", "--episodes", "1", "--seeds", "0", "--out",
-                 str(tmp_path / "r"), "--no-progress"]) == 0
+    assert (
+        main(
+            [
+                "train",
+                "--agent",
+                "random",
+                "--episodes",
+                "1",
+                "--seeds",
+                "0",
+                "--out",
+                str(tmp_path / "r"),
+                "--no-progress",
+            ]
+        )
+        == 0
+    )
     args = parser.parse_args(["train", "--agent", "random", "--seeds", "0", "--out", "x", "--jobs", "3"])
     assert (args.jobs, args.ray) == (3, None)
     args = parser.parse_args(["train", "--agent", "random", "--seeds", "0", "--out", "x", "--ray", "auto"])
     assert (args.jobs, args.ray) == (1, "auto")
     with pytest.raises(SystemExit):
-        parser.parse_args(["train", "--agent", "random", "--seeds", "0", "--out", "x", "--jobs", "2",
-                           "--ray", "auto"])
+        parser.parse_args(
+            ["train", "--agent", "random", "--seeds", "0", "--out", "x", "--jobs", "2", "--ray", "auto"]
+        )
 
 
 def test_resume_of_a_run_written_before_a_config_field_existed(tmp_path, monkeypatch):
@@ -297,8 +365,15 @@ def test_resume_of_a_run_written_before_a_config_field_existed(tmp_path, monkeyp
     assert _rows(part) == _rows(tmp_path / "full")
     # a field that is present with another value is still a different run
     with pytest.raises(ValueError, match=r"\['config.policy_bias'\]"):
-        train("quantfpflow", dataclasses.replace(cfg, policy_bias=True), [0], 4, part, resume=True,
-              progress=False)
+        train(
+            "quantfpflow",
+            dataclasses.replace(cfg, policy_bias=True),
+            [0],
+            4,
+            part,
+            resume=True,
+            progress=False,
+        )
 
 
 def test_a_run_refused_before_its_first_episode_leaves_nothing_behind(tmp_path, monkeypatch):
@@ -371,10 +446,12 @@ def test_sigkill_at_random_moments_and_resume_equals_uninterrupted(tmp_path):
     cfg = dataclasses.replace(CFG, backend="exact")
     train("quantfpflow", cfg, [0, 1], 30, tmp_path / "full", progress=False)
     out = tmp_path / "killed"
-    script = ("import sys; from agent.quantfpflow import QuantFPFlowConfig; "
-              "from agent.training import train; "
-              "train('quantfpflow', QuantFPFlowConfig.from_dict(__import__('json').loads(sys.argv[2])), "
-              "[0, 1], 30, sys.argv[1], resume=True, progress=False)")
+    script = (
+        "import sys; from agent.quantfpflow import QuantFPFlowConfig; "
+        "from agent.training import train; "
+        "train('quantfpflow', QuantFPFlowConfig.from_dict(__import__('json').loads(sys.argv[2])), "
+        "[0, 1], 30, sys.argv[1], resume=True, progress=False)"
+    )
     env = {**os.environ, "PYTHONPATH": os.pathsep.join([os.getcwd(), os.environ.get("PYTHONPATH", "")])}
     rng = np.random.default_rng(2024)
     kills, seen = 0, []
@@ -402,4 +479,5 @@ def test_sigkill_at_random_moments_and_resume_equals_uninterrupted(tmp_path):
     assert kills >= 1 and any(0 < n < 60 for n in seen), seen  # at least one kill landed mid-run
     assert _rows(out) == _rows(tmp_path / "full")
     assert json.loads((out / "summary.json").read_text()) == json.loads(
-        (tmp_path / "full" / "summary.json").read_text())
+        (tmp_path / "full" / "summary.json").read_text()
+    )
