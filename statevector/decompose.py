@@ -46,6 +46,7 @@ import scipy.linalg
 
 from .circuit import Instruction, QuantumCircuit
 from .classical import Measure, Reset
+from .conjugation import control_plan
 from .gates import (
     Barrier,
     CircuitGate,
@@ -345,8 +346,9 @@ def _expand_controlled(op: ControlledGate, mode: str):
         diag[full::1 << k] = base.diag
         return [(DiagonalGate(diag), ctrls + tg)]
     if isinstance(base, CircuitGate):
-        return [(ControlledGate.of(i.operation, k), ctrls + tuple(tg[q] for q in i.qubits))
-                for i in base.definition.data if not isinstance(i.operation, Barrier)]
+        insts = [i for i in base.definition.data if not isinstance(i.operation, Barrier)]
+        return [(ControlledGate.of(i.operation, k), ctrls + tuple(tg[q] for q in i.qubits)) if ctl
+                else (i.operation, tuple(tg[q] for q in i.qubits)) for i, ctl in control_plan(insts)]
     if isinstance(base, PowerGate):
         return [(ControlledGate.of(base.base, k), ctrls + tg)] * base.exponent
     if base.num_qubits == 1:

@@ -2,9 +2,14 @@
 
 Three methods, all exact and tested against each other:
 
-* ``"fast"`` (default): structured kernels, and a (controlled) power of a sub-circuit on few qubits is
-  applied through the sub-circuit's unitary raised to that power (repeated squaring), instead of walking
-  the sub-circuit gate by gate ``exponent`` times;
+* ``"fast"`` (default): the circuit is first fused (:mod:`statevector.fusion`); structured kernels; a
+  (controlled) power of a sub-circuit on few qubits is applied through the sub-circuit's unitary raised
+  to that power (repeated squaring), instead of walking the sub-circuit gate by gate ``exponent``
+  times; and a run of consecutive (controlled) powers of one sub-circuit on the same qubits, as in
+  phase estimation, goes through its eigendecomposition ``U = V D V^dagger``: since ``V^dagger V = I``
+  on every control branch, the run is ``V . prod_j C-D^(e_j) . V^dagger``, two dense applications and
+  one diagonal pass per power (:func:`eigen_route`, with a guard that falls back when the Schur form
+  of U is not diagonal to 1e-12 or does not reproduce U to 1e-12);
 * ``"gates"``: the same kernels, every sub-circuit and power walked gate by gate;
 * ``"dense"``: the reference path, every top-level instruction through its full matrix (built by
   :func:`statevector.operator.reference_matrix`, gate by gate) and :func:`apply_dense`.
@@ -12,24 +17,28 @@ Three methods, all exact and tested against each other:
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import weakref
 
 import numpy as np
 
-from .apply import apply_1q, apply_dense, apply_diagonal, apply_swap, apply_ucry
+from .apply import apply_1q, apply_dense, apply_diagonal, apply_matrix, apply_swap, apply_ucry
+from .blas import blas_threads
+from .fusion import fuse
 from .gates import (
     Barrier,
     CircuitGate,
     ControlledGate,
     DiagonalGate,
+    Gate,
     PowerGate,
     StandardGate,
     UCRYGate,
     UnitaryGate,
 )
 
-__all__ = ["METHODS", "run_circuit", "apply_operation", "flat_size"]
+__all__ = ["METHODS", "run_circuit", "apply_operation", "flat_size", "standard_matrix"]
 
 METHODS = ("fast", "gates", "dense")
 
@@ -40,10 +49,18 @@ _unitary_cache: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 _power_cache: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 _size_cache: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 _squares_cache: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+_eigen_cache: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+#: ``run_circuit`` holds OpenBLAS to one thread from this state size on (below it the kernels' BLAS
+#: calls are too small to be threaded, and setting the pool twice per call costs more than a gate).
+BLAS_PIN_MIN_QUBITS = 12
+
+#: The eigen route's guard: max |offdiag(T)| of U's complex Schur form T and max |V D V^dagger - U|.
+EIGEN_TOL = 1e-12
 
 
 @functools.lru_cache(maxsize=4096)
-def _standard_matrix(name: str, params: tuple) -> np.ndarray:
+def standard_matrix(name: str, params: tuple) -> np.ndarray:
     """A standard gate's matrix, built once per (name, parameters) and read-only."""
     mat = StandardGate(name, params).to_matrix()
     mat.setflags(write=False)
@@ -89,6 +106,99 @@ def _power_matrix(op: PowerGate) -> np.ndarray:
     return _power_cache[op]
 
 
+#: Weight of the anti-Hermitian part in the Hermitian matrix that :func:`eigen_route` diagonalises.
+_EIGEN_MIX = 0.6180339887498949
+
+
+def eigen_route(base):
+    """``(V, lam)`` with ``U = V diag(lam) V^dagger``, V unitary, for the base's unitary U; or None.
+
+    U is normal, so it shares its eigenvectors with the Hermitian ``H = (U + U^dagger)/2 +
+    c (U - U^dagger)/(2i)`` (eigenvalues ``cos phi + c sin phi``, which separates the pairs
+    ``e^{+-i phi}`` that ``U + U^dagger`` alone would merge); ``eigh`` gives an orthonormal V even in
+    U's degenerate eigenspaces, and ``lam = diag(V^dagger U V)``. Guard: ``dim * max |U V - V diag(lam)|``
+    must be at most :data:`EIGEN_TOL`; it bounds both ``max |V diag(lam) V^dagger - U|`` and the
+    off-diagonal part of ``V^dagger U V`` (two distinct eigenvalues of U that H happens to merge fail
+    it). Otherwise None, and the caller takes the matrix-power route."""
+    if base not in _eigen_cache:
+        u = _unitary(base)
+        uh = u.conj().T
+        _, v = np.linalg.eigh(0.5 * (u + uh) - 0.5j * _EIGEN_MIX * (u - uh))
+        uv = u @ v
+        lam = np.einsum("ij,ij->j", v.conj(), uv)  # diag(V^dagger U V)
+        # with R = U V - V diag(lam) and |V_jk| <= 1: |(R V^dagger)_ij| <= dim max |R|, and
+        # R V^dagger = U - V diag(lam) V^dagger, V^dagger R = V^dagger U V - diag(lam)
+        ok = np.max(np.abs(uv - v * lam), initial=0.0) * u.shape[0] <= EIGEN_TOL
+        _eigen_cache[base] = (v, lam) if ok else None
+    return _eigen_cache[base]
+
+
+def _power_parts(op, qubits):
+    """A (controlled) power of a sub-circuit as ``(base, exponent, targets, controls, ctrl_state)``."""
+    controls, ctrl_state = (), 0
+    if isinstance(op, ControlledGate):
+        k = op.num_ctrl_qubits
+        controls, ctrl_state, qubits, op = tuple(qubits[:k]), op.ctrl_state, tuple(qubits[k:]), op.base
+    if isinstance(op, PowerGate) and isinstance(op.base, CircuitGate) \
+            and op.num_qubits <= POWER_DENSE_MAX_QUBITS:
+        return op.base, op.exponent, tuple(qubits), controls, ctrl_state
+    return None
+
+
+def _power_runs(data, mapping):
+    """Top-level instructions as ``[inst]`` lists, one each, except runs: a (controlled) power of a
+    sub-circuit followed by more powers of the same sub-circuit on the same targets, with any gates
+    on other qubits in between (they commute with V and V^dagger on the targets). A run is a list of
+    ``(parts, inst)`` (``parts`` from :func:`_power_parts`, None for a gate in between) ending on a
+    power and holding at least two."""
+    data = list(data)
+    parts = []
+    for inst in data:
+        op = getattr(inst, "operation", None)
+        p = None
+        if isinstance(op, (ControlledGate, PowerGate)) and getattr(inst, "is_unitary", True):
+            p = _power_parts(op, tuple(mapping[q] for q in inst.qubits))
+        parts.append(p)
+    out, i = [], 0
+    while i < len(data):
+        head = parts[i]
+        last, count, j = i, 1, i + 1
+        while head is not None and j < len(data):
+            p = parts[j]
+            if p is not None and p[0] is head[0] and p[2] == head[2]:
+                last, count = j, count + 1
+            elif p is not None or not isinstance(getattr(data[j], "operation", None), Gate) \
+                    or not getattr(data[j], "is_unitary", True) \
+                    or set(mapping[q] for q in data[j].qubits) & set(head[2]):
+                break
+            j += 1
+        if count >= 2:
+            out.append([(parts[t], data[t]) for t in range(i, last + 1)])
+            i = last + 1
+        else:
+            out.append([data[i]])
+            i += 1
+    return out
+
+
+def _apply_power_run(psi, n, run, mapping) -> bool:
+    """Apply a run from :func:`_power_runs` through the eigendecomposition; False if refused."""
+    eig = eigen_route(run[0][0][0])
+    if eig is None:
+        return False
+    v, lam = eig
+    targets = run[0][0][2]
+    apply_matrix(psi, n, v.conj().T, targets)
+    for parts, inst in run:
+        if parts is None:
+            apply_operation(psi, n, inst.operation, tuple(mapping[q] for q in inst.qubits))
+        else:
+            _, e, _, controls, ctrl_state = parts
+            apply_diagonal(psi, n, lam ** e, targets, controls, ctrl_state)
+    apply_matrix(psi, n, v, targets)
+    return True
+
+
 #: Rough costs in BLAS multiply-adds: one elementwise kernel pass per amplitude, and the Python
 #: overhead of one kernel call (measured orders of magnitude, not tuned constants).
 _PASS_COST, _CALL_COST = 8, 40_000
@@ -128,7 +238,7 @@ def apply_operation(psi, n, op, qubits, controls=(), ctrl_state=0, method="fast"
         if op.name == "swap":
             apply_swap(psi, n, qubits[0], qubits[1], controls, ctrl_state)
         elif op.name != "id":
-            apply_1q(psi, n, _standard_matrix(op.name, op.params), qubits[0], controls, ctrl_state)
+            apply_1q(psi, n, standard_matrix(op.name, op.params), qubits[0], controls, ctrl_state)
     elif isinstance(op, DiagonalGate):
         apply_diagonal(psi, n, op.diag, qubits, controls, ctrl_state)
     elif isinstance(op, UCRYGate):
@@ -137,10 +247,10 @@ def apply_operation(psi, n, op, qubits, controls=(), ctrl_state=0, method="fast"
         if op.num_qubits == 1:
             apply_1q(psi, n, op.matrix, qubits[0], controls, ctrl_state)
         else:
-            apply_dense(psi, n, op.matrix, qubits, controls, ctrl_state)
+            apply_matrix(psi, n, op.matrix, qubits, controls, ctrl_state)
     elif isinstance(op, PowerGate):
         if method == "fast" and _use_matrix_power(op, 1 << (n - op.num_qubits - len(controls))):
-            apply_dense(psi, n, _power_matrix(op), qubits, controls, ctrl_state)
+            apply_matrix(psi, n, _power_matrix(op), qubits, controls, ctrl_state)
         else:
             for _ in range(op.exponent):
                 apply_operation(psi, n, op.base, qubits, controls, ctrl_state, method)
@@ -152,12 +262,26 @@ def apply_operation(psi, n, op, qubits, controls=(), ctrl_state=0, method="fast"
         raise TypeError(f"the simulator does not know how to apply {op!r}")
 
 
-def run_circuit(circuit, psi: np.ndarray, method: str = "fast", qubits=None) -> np.ndarray:
-    """Run ``circuit`` on the vector ``psi`` in place (on ``qubits`` of it if given); return ``psi``."""
+def run_circuit(circuit, psi: np.ndarray, method: str = "fast", qubits=None, fusion=None) -> np.ndarray:
+    """Run ``circuit`` on the vector ``psi`` in place (on ``qubits`` of it if given); return ``psi``.
+
+    ``fusion`` (default: on for ``"fast"``, off otherwise) first merges runs of small gates with
+    :func:`statevector.fusion.fuse`. BLAS is held to one thread meanwhile (:mod:`statevector.blas`)
+    for states of at least :data:`BLAS_PIN_MIN_QUBITS` qubits."""
     if method not in METHODS:
         raise ValueError(f"unknown simulation method {method!r}; choose one of {METHODS}")
+    if fusion is None:
+        fusion = method == "fast"
+    elif not isinstance(fusion, bool):
+        raise ValueError(f"fusion must be True, False or None, got {fusion!r}")
     n = psi.size.bit_length() - 1
     mapping = list(range(circuit.num_qubits)) if qubits is None else list(qubits)
-    for inst in circuit.data:
-        apply_operation(psi, n, inst.operation, tuple(mapping[q] for q in inst.qubits), method=method)
+    data = fuse(circuit.data, circuit.num_qubits) if fusion and method != "dense" else circuit.data
+    with blas_threads(1) if n >= BLAS_PIN_MIN_QUBITS else contextlib.nullcontext():
+        for item in _power_runs(data, mapping) if method == "fast" else ([i] for i in data):
+            if len(item) > 1 and _apply_power_run(psi, n, item, mapping):
+                continue
+            for inst in item if len(item) == 1 else (inst for _, inst in item):
+                apply_operation(psi, n, inst.operation, tuple(mapping[q] for q in inst.qubits),
+                                method=method)
     return psi

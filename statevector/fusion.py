@@ -1,0 +1,299 @@
+"""Gate fusion: runs of small gates merged into few dense unitaries before simulation.
+
+:func:`fuse` rewrites a list of instructions (a circuit's ``data``) into an equivalent one:
+
+* gates are collected into *open groups*, each on a set of at most ``max_qubits`` qubits; the open
+  groups act on disjoint qubits, so they commute with each other and with whatever is emitted while
+  they stay open. A gate joins (and merges) the open groups it touches when the union stays within
+  ``max_qubits`` (maximal runs); otherwise the largest of those groups are emitted until the rest
+  fits. By default the pass plans with every bound 2..:data:`MAX_QUBITS` and keeps the cheapest plan;
+* a group is emitted as one :class:`UnitaryGate` on its qubits (its matrix built by running the group's
+  gates on the identity with the simulator's own kernels) when the cost model says the dense
+  application is cheaper than the gates one by one, else as its original gates; a group of diagonal
+  gates becomes one :class:`DiagonalGate` (on up to ``max_diagonal_qubits`` qubits);
+* only plain unitary gates are fused (:func:`is_fusable`: standard gates, explicit unitaries,
+  diagonals, ucry, and those under controls); a gate on more qubits than ``max_qubits`` (a
+  multi-controlled X, say) is kept as it is, so its control structure still reaches the kernels;
+* an uncontrolled sub-circuit (:class:`CircuitGate`) is inlined first, its gates mapped onto the
+  circuit's qubits, so that its gates fuse with their neighbours;
+* anything else (barriers, controlled sub-circuits, powers, and any instruction that is not a plain
+  unitary gate: measurements, resets, gates under a classical condition, i.e. every instruction whose
+  ``is_unitary`` is False) is a fusion barrier: the open groups on its qubits (on all qubits for a
+  barrier or a non-unitary instruction) are emitted before it.
+
+The cost model (:func:`dense_cost`, :func:`gate_cost`) is in microseconds on one core, from the
+measurements in ``benchmarks/README.md``: a call overhead plus a per-amplitude cost that grows with
+the number of qubits of the dense matrix.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .gates import (
+    Barrier,
+    CircuitGate,
+    ControlledGate,
+    DiagonalGate,
+    Gate,
+    StandardGate,
+    UCRYGate,
+    UnitaryGate,
+)
+
+__all__ = ["fuse", "is_fusable", "is_diagonal", "dense_cost", "gate_cost", "MAX_QUBITS",
+           "MAX_DIAGONAL_QUBITS"]
+
+#: Largest dense group the pass plans with (it tries every bound 2..MAX_QUBITS, see fuse).
+MAX_QUBITS = 5
+#: Default largest merged diagonal (qubits); a diagonal costs one broadcast pass whatever its size.
+MAX_DIAGONAL_QUBITS = 10
+
+#: Microseconds: the Python overhead of one kernel call; ns per amplitude of the dense kernel on k
+#: qubits (k = 1..5, then doubling per qubit) and of the structured kernels (see benchmarks/README.md).
+CALL_US = 12.0
+DENSE_NS = (8.0, 11.0, 14.0, 20.0, 26.0)
+GATE_NS = {"1q": 7.0, "x": 4.0, "diag": 3.5, "other": 14.0}
+
+
+def dense_cost(k: int, n: int) -> float:
+    """Estimated microseconds of one dense k-qubit matrix on an n-qubit state."""
+    per = DENSE_NS[k - 1] if k <= len(DENSE_NS) else DENSE_NS[-1] * 2 ** (k - len(DENSE_NS))
+    return CALL_US + per * (1 << n) * 1e-3
+
+
+def is_diagonal(op: Gate) -> bool:
+    """True for gates whose matrix is diagonal by construction (not by inspecting a matrix)."""
+    if isinstance(op, ControlledGate):
+        return is_diagonal(op.base)
+    if isinstance(op, StandardGate):
+        return op.is_diagonal
+    return isinstance(op, DiagonalGate)
+
+
+def is_fusable(op) -> bool:
+    """True for a plain unitary gate the pass may merge (anything else is a fusion barrier)."""
+    if isinstance(op, ControlledGate):
+        return is_fusable(op.base)
+    return isinstance(op, (StandardGate, UnitaryGate, DiagonalGate, UCRYGate))
+
+
+def gate_cost(op: Gate, n: int) -> float:
+    """Estimated microseconds of applying ``op`` unfused on an n-qubit state (controls shrink it)."""
+    ctrl = op.num_ctrl_qubits if isinstance(op, ControlledGate) else 0
+    base = op.base if isinstance(op, ControlledGate) else op
+    if is_diagonal(base):
+        kind = "diag"
+    elif isinstance(base, StandardGate) and base.name in ("x", "swap"):
+        kind = "x"
+    elif base.num_qubits == 1:
+        kind = "1q"
+    else:
+        kind = "other"
+    return CALL_US + GATE_NS[kind] * (1 << max(n - ctrl, 0)) * 1e-3
+
+
+class _Group:
+    __slots__ = ("qubits", "insts", "diagonal", "cost")
+
+    def __init__(self, inst, diagonal: bool, cost: float):
+        self.qubits = set(inst.qubits)
+        self.insts = [inst]
+        self.diagonal = diagonal
+        self.cost = cost  # sum of the members' unfused costs
+
+
+def _one_qubit_matrix(op):
+    """The 2x2 matrix of an uncontrolled 1-qubit gate (cached for standard gates), else None."""
+    from .simulate import standard_matrix
+
+    if isinstance(op, StandardGate) and op.num_qubits == 1:
+        return standard_matrix(op.name, op.params)
+    if isinstance(op, UnitaryGate) and op.num_qubits == 1:
+        return op.matrix
+    return None
+
+
+def _fused_matrix(group: _Group, qubits: list[int]) -> np.ndarray:
+    """The group's unitary (index ``sum_j b(qubits[j]) 2^j``), or its diagonal for a diagonal group.
+
+    Runs of 1-qubit gates on one qubit are multiplied as 2x2 matrices first; each product and each
+    other gate is then applied with the simulator's own kernels to the identity."""
+    from .simulate import apply_operation
+
+    k = len(qubits)
+    local = {q: j for j, q in enumerate(qubits)}
+    if group.diagonal:
+        vec = np.ones(1 << k, dtype=complex)
+        for inst in group.insts:
+            apply_operation(vec, k, inst.operation, tuple(local[q] for q in inst.qubits), method="gates")
+        return vec
+    # column j of U is U|j>: the 2^k columns side by side are one 2k-qubit "state" whose low k
+    # qubits are the row index (flat index j * 2^k + i), so a kernel applies a gate to all columns
+    dim = 1 << k
+    mat = np.eye(dim, dtype=complex).ravel()
+    pending: dict[int, np.ndarray] = {}
+
+    def apply_pending(j: int) -> None:
+        g = pending.pop(j)
+        view = mat.reshape(-1, 2, 1 << j)  # (higher row bits and columns, row bit j, lower row bits)
+        a, b = view[:, 0], view[:, 1]
+        a0 = g[0, 0] * a + g[0, 1] * b
+        b *= g[1, 1]
+        b += g[1, 0] * a
+        a[...] = a0
+
+    for inst in group.insts:
+        js = tuple(local[q] for q in inst.qubits)
+        g = _one_qubit_matrix(inst.operation)
+        if g is not None:
+            pending[js[0]] = g if js[0] not in pending else g @ pending[js[0]]
+            continue
+        for j in js:
+            if j in pending:
+                apply_pending(j)
+        apply_operation(mat, 2 * k, inst.operation, js, method="gates")
+    for j in list(pending):
+        apply_pending(j)
+    return mat.reshape(dim, dim).T
+
+
+def _emitted_cost(group: _Group, n: int) -> float:
+    if len(group.insts) == 1:
+        return group.cost
+    if group.diagonal:
+        return min(group.cost, CALL_US + GATE_NS["diag"] * (1 << n) * 1e-3)
+    return min(group.cost, dense_cost(len(group.qubits), n))
+
+
+def _materialise(item, n: int, out: list) -> None:
+    """Append an instruction, or a group as one fused gate (or as its gates where that is cheaper)."""
+    from .circuit import Instruction
+
+    if not isinstance(item, _Group):
+        out.append(item)
+    elif len(item.insts) == 1 or _emitted_cost(item, n) >= item.cost:
+        out.extend(item.insts)
+    else:
+        qubits = sorted(item.qubits)
+        mat = _fused_matrix(item, qubits)
+        gate = DiagonalGate(mat) if item.diagonal else UnitaryGate(mat, "fused")
+        out.append(Instruction(gate, tuple(qubits)))
+
+
+def inline(data):
+    """The instructions with every uncontrolled :class:`CircuitGate` replaced by its definition's
+    instructions (recursively), mapped onto the outer qubits; everything else as it is."""
+    from .circuit import Instruction
+
+    for inst in data:
+        op = getattr(inst, "operation", None)
+        if isinstance(op, CircuitGate) and getattr(inst, "is_unitary", True):  # not a conditioned one
+            for sub in inline(op.definition.data):
+                yield Instruction(sub.operation, tuple(inst.qubits[q] for q in sub.qubits))
+        else:
+            yield inst
+
+
+def _check_limit(name: str, val) -> None:
+    if isinstance(val, bool) or not isinstance(val, (int, np.integer)) or not 1 <= val <= 12:
+        raise ValueError(f"{name} must be an integer in 1..12, got {val!r}")
+
+
+def fuse(data, num_qubits: int, max_qubits: int | None = None,
+         max_diagonal_qubits: int = MAX_DIAGONAL_QUBITS) -> list:
+    """An instruction list equal to ``data`` (a circuit's instructions on ``num_qubits`` qubits) with
+    runs of small gates fused; see the module docstring. ``max_qubits`` bounds a dense group; by
+    default the pass plans with every bound 2..:data:`MAX_QUBITS` and keeps the plan of least
+    estimated cost (planning is cheap; only the kept plan's matrices are built)."""
+    if max_qubits is not None:
+        _check_limit("max_qubits", max_qubits)
+    _check_limit("max_diagonal_qubits", max_diagonal_qubits)
+    insts = [_classify(inst, num_qubits) for inst in inline(data)]
+    if sum(1 for item in insts if item[1] == _FUSE) < 2:  # nothing to merge: skip the planning
+        return [item[0] for item in insts]
+    bounds = range(2, MAX_QUBITS + 1) if max_qubits is None else (max_qubits,)
+    plans = [_plan(insts, num_qubits, k, max_diagonal_qubits) for k in bounds]
+    items = min(plans, key=lambda p: p[1])[0]
+    out: list = []
+    for item in items:
+        _materialise(item, num_qubits, out)
+    return out
+
+
+_BARRIER, _KEEP, _FUSE = 0, 1, 2
+
+
+def _classify(inst, n: int) -> tuple:
+    """(instruction, kind, diagonal, number of qubits, unfused cost), computed once for every plan."""
+    op = getattr(inst, "operation", None)
+    if not isinstance(op, Gate) or isinstance(op, Barrier) or not getattr(inst, "is_unitary", True):
+        return inst, _BARRIER, False, 0, 0.0  # a conditioned gate too: it must not merge
+    if not is_fusable(op):
+        return inst, _KEEP, False, op.num_qubits, 0.0
+    return inst, _FUSE, is_diagonal(op), op.num_qubits, gate_cost(op, n)
+
+
+def _plan(insts, n: int, max_qubits: int, max_diagonal_qubits: int) -> tuple[list, float]:
+    """The greedy grouping with dense groups of at most ``max_qubits``: instructions and groups in
+    emission order, and the estimated cost of the fusable part."""
+    out: list = []
+    total = 0.0
+    owner: dict[int, _Group] = {}  # qubit -> its open group
+
+    def flush(groups) -> None:
+        nonlocal total
+        for g in groups:
+            for q in g.qubits:
+                del owner[q]
+            total += _emitted_cost(g, n)
+            out.append(g)
+
+    for inst, kind, diag, nq, cost in insts:
+        if kind == _BARRIER:
+            flush(list(dict.fromkeys(owner.values())))  # every open group, in opening order
+            out.append(inst)
+            continue
+        limit = max_diagonal_qubits if diag else max_qubits
+        if kind == _KEEP or nq > limit:
+            flush(list(dict.fromkeys(owner[q] for q in inst.qubits if q in owner)))
+            total += cost
+            out.append(inst)
+            continue
+        touched = []
+        for q in inst.qubits:
+            g = owner.get(q)
+            if g is not None and g not in touched:
+                touched.append(g)
+        if not touched:
+            group = _Group(inst, diag, cost)
+            for q in inst.qubits:
+                owner[q] = group
+            continue
+        width = len(inst.qubits) + sum(len(g.qubits) for g in touched) \
+            - sum(1 for q in inst.qubits if q in owner)
+        while touched and width > limit:
+            big = max(touched, key=lambda g: len(g.qubits))  # emit the largest until the rest fits
+            touched.remove(big)
+            width -= len(big.qubits) - sum(1 for q in inst.qubits if q in big.qubits)
+            flush([big])
+        merged_diag = diag and all(g.diagonal for g in touched)
+        if touched and width <= (max_diagonal_qubits if merged_diag else max_qubits):
+            # maximal runs: merge whenever the union fits (the emission decides); the first group
+            # touched takes in the others (disjoint, so their order between them does not matter)
+            group = touched[0]
+            for g in touched[1:]:
+                group.qubits |= g.qubits
+                group.insts.extend(g.insts)
+                group.cost += g.cost
+            group.qubits.update(inst.qubits)
+            group.insts.append(inst)
+            group.cost += cost
+            group.diagonal = merged_diag
+        else:
+            flush(touched)
+            group = _Group(inst, diag, cost)
+        for q in group.qubits:
+            owner[q] = group
+    flush(list(dict.fromkeys(owner.values())))
+    return out, total
