@@ -15,6 +15,12 @@ Coordinates
 Allowed: numeric constants, ``pi``, ``e``, binary ``+ - * / **``, unary ``+ -`` and calls (no
 keywords) of ``sin cos tan exp log log1p sqrt abs tanh sinh cosh arctan arcsin arccos`` (one
 argument) and ``minimum maximum`` (two arguments).  Error messages give 1-based columns.
+
+Limits (each a ``ValueError`` naming the value): at most :data:`MAX_EXPRESSION_LENGTH` characters,
+checked before anything else (a 10^7-character text is refused in microseconds); at most
+:data:`MAX_DEPTH` nested operations and calls, so that parsing, compiling and evaluating never recurse
+past Python's stack; numeric literals must be finite as float64 (``1e999`` and a 400-digit integer are
+refused, not turned into inf or an OverflowError).
 """
 
 from __future__ import annotations
@@ -22,12 +28,20 @@ from __future__ import annotations
 import ast
 import operator
 import re
+import warnings
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
 
-__all__ = ["Potential", "parse_potential", "validate_expression"]
+__all__ = ["Potential", "parse_potential", "validate_expression", "MAX_EXPRESSION_LENGTH", "MAX_DEPTH"]
+
+MAX_EXPRESSION_LENGTH = 10_000
+"""Characters of an expression (the paper's potential has 30)."""
+MAX_DEPTH = 200
+"""Nesting depth of operations and calls (``x+x+...+x`` of 200 terms is 200 deep)."""
+_SHOWN = 200
+"""Characters of an over-long text quoted in an error message."""
 
 Closure = Callable[[np.ndarray], np.ndarray]
 
@@ -54,10 +68,14 @@ ALLOWED = (
 )
 
 
+def _shown(text: str) -> str:
+    return repr(text) if len(text) <= _SHOWN else f"{text[:_SHOWN]!r}... ({len(text):,} characters)"
+
+
 def _error(text: str, node: ast.AST, what: str) -> ValueError:
     token = ast.get_source_segment(text, node) or type(node).__name__
     column = getattr(node, "col_offset", 0) + 1
-    return ValueError(f"{what} {token!r} at column {column} of {text!r}; allowed: {ALLOWED}")
+    return ValueError(f"{what} {_shown(token)} at column {column} of {_shown(text)}; allowed: {ALLOWED}")
 
 
 class _Compiler:
@@ -68,6 +86,7 @@ class _Compiler:
         self.dim = dim
         self.max_index = -1
         self.bare_x = False
+        self.depth = 0
 
     def coordinate(self, node: ast.AST, index: int) -> Closure:
         if index < 0 or (self.dim is not None and index >= self.dim):
@@ -78,10 +97,24 @@ class _Compiler:
         return lambda X: X[..., index]
 
     def compile(self, node: ast.AST) -> Closure:
+        self.depth += 1
+        if self.depth > MAX_DEPTH:
+            raise _error(self.text, node, f"operations nested deeper than {MAX_DEPTH} levels at")
+        try:
+            return self._compile(node)
+        finally:
+            self.depth -= 1
+
+    def _compile(self, node: ast.AST) -> Closure:
         if isinstance(node, ast.Constant):
             if isinstance(node.value, bool) or not isinstance(node.value, (int, float)):
                 raise _error(self.text, node, "unsupported constant")
-            value = np.float64(node.value)  # numpy semantics: 1/0 -> inf, not ZeroDivisionError
+            try:
+                value = np.float64(float(node.value))  # numpy semantics: 1/0 -> inf, not ZeroDivisionError
+            except OverflowError:
+                value = np.float64(np.inf)
+            if not np.isfinite(value):
+                raise _error(self.text, node, "number too large for a float64 (at most 1.8e308):")
             return lambda X: value
         if isinstance(node, ast.Name):
             return self.name(node)
@@ -141,14 +174,38 @@ class _Compiler:
         return lambda X: fn(first(X), second(X))
 
 
-def _compile_text(text: str, dim: int | None) -> tuple[Closure, int]:
+def _live_arrays(node: ast.AST) -> tuple[int, bool]:
+    """(most new arrays alive at once while the closures of an accepted ``node`` run, whether its value
+    is an array): an operand is held while the next is computed, then the result is allocated."""
+    if isinstance(node, ast.Constant) or (isinstance(node, ast.Name) and node.id in CONSTANTS):
+        return 0, False
+    if isinstance(node, (ast.Name, ast.Subscript)):
+        return 0, True  # a coordinate: X itself or a view of it
+    children = (node.left, node.right) if isinstance(node, ast.BinOp) else \
+        (node.operand,) if isinstance(node, ast.UnaryOp) else tuple(node.args)
+    peak = held = 0
+    shaped = False
+    for child in children:
+        child_peak, child_shaped = _live_arrays(child)
+        peak = max(peak, held + child_peak)
+        held += child_shaped and not isinstance(child, (ast.Name, ast.Subscript))
+        shaped = shaped or child_shaped
+    return max(peak, held + shaped), shaped
+
+
+def _compile_text(text: str, dim: int | None) -> tuple[Closure, int, int]:
     if not isinstance(text, str):
-        raise ValueError(f"potential expression must be a str, got {text!r}")
+        raise ValueError(f"potential expression must be a str, got {type(text).__name__} {text!r:.200}")
+    if len(text) > MAX_EXPRESSION_LENGTH:
+        raise ValueError(f"potential expression of {len(text):,} characters refused: at most "
+                         f"{MAX_EXPRESSION_LENGTH:,} characters")
     if dim is not None and (type(dim) is not int or dim < 1):
         raise ValueError(f"dim must be an int >= 1, got {dim!r}")
     text = text.strip()
     try:
-        tree = ast.parse(text, mode="eval")
+        with warnings.catch_warnings():  # e.g. "invalid decimal literal": the error below says it
+            warnings.simplefilter("ignore")
+            tree = ast.parse(text, mode="eval")
         if dim is None:  # first pass only infers the dimension from the coordinates used
             probe = _Compiler(text, None)
             probe.compile(tree.body)
@@ -156,17 +213,19 @@ def _compile_text(text: str, dim: int | None) -> tuple[Closure, int]:
             if dim > 1 and probe.bare_x:
                 raise ValueError(f"bare x is ambiguous when other coordinates are used in {text!r}; "
                                  "use x1..xd or x[i]")
-        return _Compiler(text, dim).compile(tree.body), dim
+        closure = _Compiler(text, dim).compile(tree.body)
+        return closure, dim, _live_arrays(tree.body)[0]
     except SyntaxError as exc:
-        raise ValueError(
-            f"syntax error in {text!r} at column {exc.offset}: {exc.msg}; allowed: {ALLOWED}") from None
+        raise ValueError(f"syntax error in {_shown(text)} at column {exc.offset}: {exc.msg}; "
+                         f"allowed: {ALLOWED}") from None
     except (RecursionError, MemoryError):
-        raise ValueError(f"expression of length {len(text)} is nested too deeply to parse") from None
+        raise ValueError(f"expression of length {len(text)} is nested too deeply to parse (at most "
+                         f"{MAX_DEPTH} levels)") from None
 
 
 def validate_expression(text: str, dim: int | None = None) -> None:
     """Raise ``ValueError`` (naming the offending token and its 1-based column) if ``text`` is not
-    an allowed potential expression; return ``None`` otherwise."""
+    an allowed potential expression; return ``None`` otherwise. Nothing else is ever raised."""
     _compile_text(text, dim)
 
 
@@ -179,12 +238,16 @@ class Potential:
 
     text: str
     dim: int | None = None
+    live_arrays: int = field(init=False, compare=False)
+    """Most new arrays (each the size of the input) alive at once while V is evaluated, the returned
+    one included (the grid memory model of :class:`~qfp_circuits.problem.FPProblem` uses it)."""
     _fn: Closure = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
-        fn, dim = _compile_text(self.text, self.dim)
+        fn, dim, live = _compile_text(self.text, self.dim)
         object.__setattr__(self, "text", self.text.strip())
         object.__setattr__(self, "dim", dim)
+        object.__setattr__(self, "live_arrays", live + 1)  # __call__ returns a fresh copy
         object.__setattr__(self, "_fn", fn)
 
     def __call__(self, x) -> np.ndarray:

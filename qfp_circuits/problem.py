@@ -21,10 +21,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from statevector.memory import check_allocation, format_count
+
 from .expr import Potential, parse_potential
 
 __all__ = [
     "FPProblem", "PAPER_D", "PAPER_DOMAIN", "PAPER_NUM_INDEX_QUBITS", "PAPER_POTENTIAL", "MAX_GRID_POINTS",
+    "grid_peak_bytes",
 ]
 
 PAPER_POTENTIAL = "0.5*(x**2-2)**2 + 0.3*sin(3*x)"
@@ -36,17 +39,21 @@ PAPER_DOMAIN = (-3.0, 3.0)
 PAPER_NUM_INDEX_QUBITS = 7
 """QAE qubits n (hyperparameter table)."""
 MAX_GRID_POINTS = 2**30
+#: Peak bytes per grid point of building a problem, measured (tests/qfp_circuits/test_problem_memory.py):
+#: the stored axis/points/values/log-weights/p arrays with the grid's index and mask temporaries take
+#: ``48 + 8 d``; while V runs, the index and point arrays (``16 d``) and V's live temporaries (8 bytes
+#: each, :attr:`Potential.live_arrays`) are alive. A callable that is not an expression is assumed to
+#: hold at most :data:`CALLABLE_LIVE_ARRAYS` arrays of the grid's size at once. Besides, a fixed
+#: :data:`GRID_FIXED_BYTES` (Python objects, the allocator's first pages).
+GRID_BUILD_BYTES = 48
+CALLABLE_LIVE_ARRAYS = 4
+GRID_FIXED_BYTES = 1 << 20
 
 
-def _mem_available_bytes() -> int | None:
-    try:
-        with open("/proc/meminfo") as f:
-            for line in f:
-                if line.startswith("MemAvailable:"):
-                    return int(line.split()[1]) * 1024
-    except OSError:
-        return None
-    return None
+def grid_peak_bytes(num_points: int, dim: int, live_arrays: int) -> int:
+    """Peak bytes of building a grid of ``num_points`` points in ``dim`` dimensions whose potential
+    holds ``live_arrays`` arrays of the grid's size at once (the measured model above)."""
+    return num_points * max(GRID_BUILD_BYTES + 8 * dim, 8 * (2 * dim + live_arrays)) + GRID_FIXED_BYTES
 
 
 @dataclass(frozen=True)
@@ -81,6 +88,10 @@ class FPProblem:
         object.__setattr__(self, "potential", potential)
         object.__setattr__(self, "domain", (float(self.domain[0]), float(self.domain[1])))
         object.__setattr__(self, "D", float(self.D))
+        n, dim = self.num_index_qubits, self.dim
+        live = potential.live_arrays if isinstance(potential, Potential) else CALLABLE_LIVE_ARRAYS
+        check_allocation(grid_peak_bytes(2 ** (n * dim), dim, live),
+                         f"a grid of N = 2**{n * dim} points (num_index_qubits={n}, dim={dim})")
         self._build_grid()
 
     @classmethod
@@ -119,15 +130,8 @@ class FPProblem:
         exponent = n * dim
         if exponent > 30:
             raise ValueError(
-                f"grid of N = 2**{exponent} points (num_index_qubits={n}, dim={dim}) needs about "
-                f"{dim * 32} * 2**{exponent} bytes; at most N = 2**30 points are supported"
-            )
-        need = 2**exponent * dim * 8 * 4  # grid points, values, log weights and p in float64
-        available = _mem_available_bytes()
-        if available is not None and need > available:
-            raise ValueError(
-                f"grid of N = 2**{exponent} points (num_index_qubits={n}, dim={dim}) needs about "
-                f"{need} bytes but MemAvailable is {available} bytes; use fewer qubits"
+                f"grid of N = 2**{format_count(exponent)} points (num_index_qubits={format_count(n)}, "
+                f"dim={format_count(dim)}) refused: at most N = 2**30 points are supported"
             )
 
     def _build_grid(self) -> None:

@@ -25,8 +25,14 @@ from .gates import (
     UnitaryGate,
     check_angle,
 )
+from .memory import check_allocation, format_count
 
-__all__ = ["QuantumRegister", "Qubit", "Instruction", "QuantumCircuit"]
+__all__ = ["QuantumRegister", "Qubit", "Instruction", "QuantumCircuit", "QUBIT_BOOKKEEPING_BYTES"]
+
+#: Peak bytes per qubit of the largest per-qubit structure a circuit's methods build (``qubits``,
+#: ``barrier()``: one Qubit object and one list slot per qubit; 128 measured, see
+#: tests/statevector/test_memory.py). A circuit whose qubits this machine could not list is refused.
+QUBIT_BOOKKEEPING_BYTES = 144
 
 _NAME_RE = re.compile(r"^[a-z][A-Za-z0-9_]*$")
 _LABEL_RE = re.compile(r"^[A-Za-z][A-Za-z0-9_^]*$")
@@ -112,6 +118,9 @@ class QuantumCircuit:
     def add_register(self, reg: QuantumRegister) -> None:
         if any(r.name == reg.name for r in self.qregs):
             raise ValueError(f"the circuit already has a register named {reg.name!r}")
+        total = self.num_qubits + reg.size
+        check_allocation(total * QUBIT_BOOKKEEPING_BYTES,
+                         f"a circuit of {format_count(total)} qubits (its per-qubit lists)")
         self.qregs.append(reg)
         self._offsets[id(reg)] = self.num_qubits
         self.num_qubits += reg.size

@@ -5,11 +5,14 @@ from __future__ import annotations
 import numpy as np
 
 from .gates import Barrier, CircuitGate, ControlledGate, Gate, PowerGate
+from .memory import check_amplitudes
 
 __all__ = ["Operator", "reference_matrix"]
 
 #: Operators are built for at most this many qubits (a 2^n x 2^n complex matrix).
 MAX_OPERATOR_QUBITS = 13
+#: Peak of building an Operator, in copies of its 4^n complex128 entries (tests/statevector/test_memory.py).
+OPERATOR_PEAK_COPIES = 3.0
 
 
 def _as_circuit(obj):
@@ -28,12 +31,14 @@ def _push_basis(circuit, method: str = "fast") -> np.ndarray:
     """All 2^n basis states at once: the columns of I are a 2n-qubit state whose high n qubits
     (the column index) the circuit never touches."""
     from .simulate import run_circuit
-    from .state import require_memory
+    from .state import KERNEL_OVERHEAD
 
     n = circuit.num_qubits
     if n > MAX_OPERATOR_QUBITS:
         raise ValueError(f"Operator of {n} qubits refused: at most {MAX_OPERATOR_QUBITS} qubits")
-    require_memory(2 * n, copies=3)
+    # the 2n-qubit state and a dense kernel's two temporaries; then the state and its transpose
+    check_amplitudes(2 * n, OPERATOR_PEAK_COPIES, f"Operator of a {n}-qubit circuit",
+                     overhead=KERNEL_OVERHEAD)
     dim = 1 << n
     psi = np.eye(dim, dtype=complex).ravel()  # symmetric, so index = col * dim + row
     run_circuit(circuit, psi, method=method)
@@ -45,15 +50,14 @@ class Operator:
 
     def __init__(self, obj, method: str = "fast"):
         if isinstance(obj, Operator):
-            data = obj.data
+            data = np.array(obj.data)
         elif isinstance(obj, np.ndarray) or isinstance(obj, (list, tuple)):
             data = np.array(obj, dtype=complex)
             dim = data.shape[0] if data.ndim == 2 else 0
             if data.ndim != 2 or data.shape[1] != dim or dim < 1 or dim & (dim - 1):
                 raise ValueError(f"Operator matrix must be square, power-of-2 sized; got {data.shape}")
         else:
-            data = _push_basis(_as_circuit(obj), method)
-        data = np.array(data, dtype=complex)
+            data = _push_basis(_as_circuit(obj), method)  # a fresh array, owned here (no third copy)
         data.setflags(write=False)
         self._data = data
 

@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["Statevector", "require_memory", "available_memory_bytes", "as_generator"]
+from .memory import check_amplitudes, format_count
+
+__all__ = ["Statevector", "as_generator", "PEAK_MODEL"]
 
 _LABEL_STATES = {
     "0": (1.0, 0.0),
@@ -16,29 +18,22 @@ _LABEL_STATES = {
 }
 
 
-def available_memory_bytes() -> int:
-    """Memory this process may still use: ``MemAvailable`` of /proc/meminfo (or physical memory)."""
-    try:
-        with open("/proc/meminfo") as fh:
-            for line in fh:
-                if line.startswith("MemAvailable:"):
-                    return int(line.split()[1]) * 1024
-    except OSError:
-        pass
-    import os
-
-    return os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+#: Peak of each guarded constructor beyond what exists already, as (copies of its 2^n complex128 vector,
+#: fixed bytes), measured in tests/statevector/test_memory.py: from_label builds the product state by
+#: outer products (the last holds the half-size and the full vector, plus numpy's 256 KiB iteration
+#: buffer), from_int one zeroed vector (and its Python objects), from_instruction / evolve the state
+#: plus the two temporaries of a dense kernel (tensordot's transposed input and its output) and the
+#: kernels' per-thread scratch.
+PEAK_MODEL = {"from_label": (1.5, 1 << 20), "from_int": (1.0, 1 << 16),
+              "from_instruction": (3.0, 4 << 20), "evolve": (3.0, 4 << 20)}
+#: Fixed bytes of a circuit run besides its copies: the kernels' scratch blocks and small tables.
+KERNEL_OVERHEAD = PEAK_MODEL["from_instruction"][1]
 
 
-def require_memory(num_qubits: int, copies: int = 3) -> None:
-    """Refuse, before allocating, a state that this machine cannot hold (``copies`` working vectors)."""
-    need = 16 * (1 << num_qubits) * copies
-    have = available_memory_bytes()
-    if need > have:
-        raise MemoryError(
-            f"a {num_qubits}-qubit state needs {need:,} bytes ({copies} working copies of 2^{num_qubits} "
-            f"complex128 amplitudes, {need / 2**30:.1f} GiB); this machine has {have:,} bytes available"
-        )
+def _check_state(num_qubits: int, path: str) -> None:
+    copies, overhead = PEAK_MODEL[path]
+    check_amplitudes(num_qubits, copies, f"Statevector.{path} of a {format_count(num_qubits)}-qubit state",
+                     overhead=overhead)
 
 
 def as_generator(seed) -> np.random.Generator:
@@ -82,25 +77,28 @@ class Statevector:
         bad = sorted(set(label) - set(_LABEL_STATES))
         if bad:
             raise ValueError(f"label {label!r} has characters {bad}; allowed are {''.join(_LABEL_STATES)}")
-        require_memory(len(label), copies=1)
+        _check_state(len(label), "from_label")
         vec = np.ones(1, dtype=complex)
-        for ch in label:  # leftmost = most significant
-            vec = np.kron(vec, np.array(_LABEL_STATES[ch], dtype=complex))
-        return cls(vec)
+        for ch in label:  # leftmost = most significant; the outer product is a fresh contiguous array
+            vec = np.multiply.outer(vec, np.array(_LABEL_STATES[ch], dtype=complex)).ravel()
+        return cls._from_owned(vec)
 
     @classmethod
     def from_int(cls, i: int, dims: int) -> Statevector:
         """Basis state |i> of dimension ``dims`` (a power of 2), as Qiskit's ``from_int``."""
-        if isinstance(dims, (int, np.integer)) and dims >= 1 and not dims & (dims - 1):
+        if isinstance(dims, (int, np.integer)) and not isinstance(dims, bool) and dims >= 1 and \
+                not dims & (dims - 1):
             dim = int(dims)
         else:
-            raise ValueError(f"dims must be a power of 2, got {dims!r}")
-        if not isinstance(i, (int, np.integer)) or not 0 <= i < dim:
-            raise ValueError(f"basis index {i!r} out of range 0..{dim - 1}")
-        require_memory(dim.bit_length() - 1, copies=1)
+            shown = format_count(dims) if isinstance(dims, (int, np.integer)) else repr(dims)
+            raise ValueError(f"dims must be a power of 2, got {shown}")
+        if isinstance(i, bool) or not isinstance(i, (int, np.integer)) or not 0 <= i < dim:
+            shown = format_count(i) if isinstance(i, (int, np.integer)) else repr(i)
+            raise ValueError(f"basis index {shown} out of range 0..{format_count(dim - 1)}")
+        _check_state(dim.bit_length() - 1, "from_int")
         vec = np.zeros(dim, dtype=complex)
         vec[i] = 1.0
-        return cls(vec)
+        return cls._from_owned(vec)
 
     @classmethod
     def from_instruction(cls, instruction, method: str = "fast") -> Statevector:
@@ -108,7 +106,7 @@ class Statevector:
         from .operator import _as_circuit
 
         circ = _as_circuit(instruction)
-        require_memory(circ.num_qubits)
+        _check_state(circ.num_qubits, "from_instruction")
         psi = np.zeros(1 << circ.num_qubits, dtype=complex)
         psi[0] = 1.0
         return cls._from_owned(_run(circ, psi, method))
@@ -151,6 +149,7 @@ class Statevector:
         from .operator import Operator, _as_circuit
 
         n = self.num_qubits
+        _check_state(n, "evolve")
         psi = self._data.copy()
         if isinstance(other, Operator) or isinstance(other, np.ndarray):
             from .apply import apply_dense
@@ -171,7 +170,6 @@ class Statevector:
         if len(qargs) != circ.num_qubits or len(set(qargs)) != len(qargs) or \
                 any(not 0 <= q < n for q in qargs):
             raise ValueError(f"qargs {qargs} must be {circ.num_qubits} distinct qubits of 0..{n - 1}")
-        require_memory(n, copies=2)
         return Statevector._from_owned(_run(circ, psi, method, qargs))
 
     # ---- measurement statistics -----------------------------------------------------------------

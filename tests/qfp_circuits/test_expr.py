@@ -54,7 +54,7 @@ def test_wrong_arity_and_deep_nesting():
     with pytest.raises(ValueError, match="minimum takes 2"):
         parse_potential("minimum(x)")
     with pytest.raises(ValueError, match="nested too deeply"):
-        parse_potential("-" * 100_000 + "x")
+        parse_potential("-" * 5_000 + "x")
 
 
 def test_constants_and_functions():

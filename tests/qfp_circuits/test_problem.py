@@ -6,7 +6,6 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-import qfp_circuits.problem as problem_module
 from qfp_circuits.expr import parse_potential
 from qfp_circuits.problem import PAPER_POTENTIAL, FPProblem
 
@@ -107,7 +106,7 @@ def test_callable_potential_and_potential_redim():
         ({"num_index_qubits": 0}, "num_index_qubits .* got 0"),
         ({"num_index_qubits": 2.5}, "num_index_qubits .* got 2.5"),
         ({"dim": 0}, "dim must be .* got 0"),
-        ({"num_index_qubits": 31}, r"2\*\*31 points .* bytes"),
+        ({"num_index_qubits": 31}, r"2\*\*31 points .* at most N = 2\*\*30"),
         ({"potential": "log(x)"}, r"potential is -inf at grid point x=\[0.0\]"),
         ({"potential": "sqrt(x - 0.5)"}, r"potential is nan at grid point x=\[0.0\]"),
         ({"potential": lambda x: x[:2]}, r"must return shape \(8,\)"),
@@ -119,12 +118,6 @@ def test_bad_inputs_name_the_value(kwargs, match):
     args.update(kwargs)
     with pytest.raises(ValueError, match=match):
         FPProblem(**args)
-
-
-def test_memory_guard(monkeypatch):
-    monkeypatch.setattr(problem_module, "_mem_available_bytes", lambda: 1000)
-    with pytest.raises(ValueError, match="needs about 32768 bytes but MemAvailable is 1000"):
-        FPProblem("x**2", 1.0, (0, 1), 10)
 
 
 def test_frozen_and_arrays_read_only():

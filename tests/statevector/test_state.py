@@ -1,11 +1,12 @@
-"""Statevector: constructors, value semantics, marginals, sampling, expectation values, memory refusal."""
+"""Statevector: constructors, value semantics, marginals, sampling, expectation values.
+
+Memory refusal is tested in test_memory.py."""
 
 import numpy as np
 import pytest
 import qiskit.quantum_info as qi
 from scipy import stats
 
-import statevector.state as st
 from statevector import Operator, QuantumCircuit, Statevector
 from tests.statevector.random_circuits import build_ours, build_qiskit, random_specs, random_state
 
@@ -197,21 +198,3 @@ def test_inner_equiv_fidelity():
     assert Statevector(a).fidelity(a) == pytest.approx(1.0)
     with pytest.raises(ValueError, match="8 vs 4"):
         Statevector(a).inner(random_state(rng, 2))
-
-
-def test_memory_refused_before_allocating(monkeypatch):
-    with pytest.raises(MemoryError, match=r"40-qubit state needs [\d,]+ bytes"):
-        Statevector.from_instruction(QuantumCircuit(40))
-    monkeypatch.setattr(st, "available_memory_bytes", lambda: 1_000_000)
-    allocated = []
-    real_zeros = np.zeros
-    monkeypatch.setattr(np, "zeros", lambda *a, **kw: allocated.append(a) or real_zeros(*a, **kw))
-    need = 16 * (1 << 20) * 3
-    with pytest.raises(MemoryError, match=f"{need:,} bytes.*1,000,000 bytes available"):
-        Statevector.from_instruction(QuantumCircuit(20))
-    with pytest.raises(MemoryError, match="20-qubit"):
-        Statevector.from_label("0" * 20)
-    with pytest.raises(MemoryError, match="20-qubit"):
-        Statevector.from_int(0, 1 << 20)
-    assert allocated == []  # refused before any state vector was allocated
-    Statevector.from_instruction(QuantumCircuit(10))  # 10 qubits fit in 1 MB

@@ -1,0 +1,54 @@
+"""Measured peaks for the memory-model tests: each case runs in a fresh subprocess, measured by the
+allocator (tracemalloc: numpy reports its buffers) or by the kernel (peak RSS, VmHWM, reset first)."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+__all__ = ["measure_peaks", "CAN_MEASURE_RSS"]
+
+ROOT = Path(__file__).resolve().parents[1]
+CAN_MEASURE_RSS = os.access("/proc/self/clear_refs", os.W_OK)
+
+_DRIVER = r"""
+import json, sys, tracemalloc
+setup, mode, cases = sys.argv[1], sys.argv[2], json.loads(sys.argv[3])
+ns = {}
+exec(setup, ns)
+def status(key):  # bytes of a kB figure of /proc/self/status
+    with open("/proc/self/status") as fh:
+        return next(int(line.split()[1]) * 1024 for line in fh if line.startswith(key + ":"))
+def measure(prep, expr):
+    ns["args"] = eval(prep, ns)  # what the measured expression needs, built before measuring
+    if mode == "traced":
+        tracemalloc.start()
+        before = tracemalloc.get_traced_memory()[0]
+        out = eval(expr, ns)
+        peak = tracemalloc.get_traced_memory()[1] - before
+        tracemalloc.stop()
+    else:
+        with open("/proc/self/clear_refs", "w") as fh:  # the peak RSS restarts from the RSS now
+            fh.write("5")
+        rss0 = status("VmRSS")
+        out = eval(expr, ns)
+        peak = status("VmHWM") - rss0
+    del out
+    ns.pop("args")
+    return peak
+print(json.dumps({name: measure(*case) for name, case in cases.items()}))
+"""
+
+
+def measure_peaks(setup: str, cases: dict[str, tuple[str, str]], mode: str) -> dict[str, int]:
+    """Peak bytes of each case ``name: (prep, expr)``: ``prep`` is evaluated first (unmeasured) into
+    ``args``, then ``expr`` is measured; ``mode`` is ``"traced"`` or ``"rss"``. Cases run in order
+    in one fresh interpreter (each frees what it built before the next)."""
+    env = dict(os.environ, PYTHONPATH=str(ROOT), OMP_NUM_THREADS="1", OPENBLAS_NUM_THREADS="1")
+    done = subprocess.run([sys.executable, "-c", _DRIVER, setup, mode, json.dumps(cases)],
+                          capture_output=True, text=True, cwd=ROOT, env=env, timeout=300)
+    assert done.returncode == 0, done.stderr
+    return json.loads(done.stdout)
