@@ -63,6 +63,7 @@ from __future__ import annotations
 import json
 import math
 import time
+import zipfile
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -73,6 +74,7 @@ from agent import env as env_mod
 from agent.config import QuantFPFlowConfig
 from agent.metrics import EpisodeMetrics
 from qfp_circuits.backends import DensityBackend, make_backend
+from qfp_circuits.files import input_file, read_json
 from qfp_circuits.problem import PAPER_POTENTIAL, FPProblem
 
 __all__ = ["QuantFPFlow", "TrainingStopped", "actor_gradient", "fp_consistency_step", "fp_potential",
@@ -468,10 +470,14 @@ class QuantFPFlow:
         """A new agent on ``env`` from a file written by ``save`` (never unpickles)."""
         path = Path(path)
         if path.suffix == ".npz":
-            with np.load(path, allow_pickle=False) as f:
-                state = json.loads(str(f["state_json"]))
+            try:
+                with np.load(input_file(path, "agent file"), allow_pickle=False) as f:
+                    state = json.loads(str(f["state_json"]))
+            except (OSError, EOFError, KeyError, zipfile.BadZipFile, json.JSONDecodeError) as exc:
+                raise ValueError(f"agent file {str(path)!r}: cannot be read ({type(exc).__name__}: "
+                                 f"{exc}); the file may be truncated or corrupt") from None
         else:
-            state = json.loads(path.read_text())
+            state = read_json(path)
         agent = cls(env, QuantFPFlowConfig.from_dict(state["config"]), seed=state["seed"], backend=backend)
         agent.load_state_dict(state)
         return agent

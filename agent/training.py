@@ -70,6 +70,7 @@ from agent.env import ENV_ID, register_env
 from agent.metrics import ROW_KEYS, aggregate_seeds, table1_metrics
 from agent.quantfpflow import EXTRA_KEYS, QuantFPFlow, TrainingStopped
 from qfp_circuits.backends import make_backend
+from qfp_circuits.files import output_dir, read_json
 
 __all__ = ["AGENTS", "CSV_COLUMNS", "VISITATION", "VISITATION_COLUMNS", "make_agent", "make_env",
            "read_episodes", "read_visitation", "train", "train_seed", "visitation_counts"]
@@ -343,8 +344,7 @@ def train(agent_name: str, config: QuantFPFlowConfig, seeds, episodes: int | Non
     if episodes is not None:
         config = dataclasses.replace(config, episodes=episodes)
     agent_kwargs = dict(agent_kwargs or {})
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
+    out = output_dir(out_dir)
     (out / "checkpoints").mkdir(exist_ok=True)
     run = {"agent": agent_name, "seeds": seeds, "config": config.to_dict(),
            "agent_hyperparameters": _agent_hyperparameters(agent_name, config, agent_kwargs),
@@ -353,7 +353,7 @@ def train(agent_name: str, config: QuantFPFlowConfig, seeds, episodes: int | Non
            "visitation": dict(VISITATION)}
     cfg_path, csv_path, vis_path = out / "config.json", out / "episodes.csv", out / "visitation.csv"
     if cfg_path.exists():
-        old = json.loads(cfg_path.read_text())
+        old = read_json(cfg_path)  # a truncated file is named, not a bare JSONDecodeError
         old.pop("versions", None)
         if not resume:
             raise ValueError(f"{out} already holds a run (config.json); pass resume=True (--resume) to "
@@ -375,7 +375,7 @@ def train(agent_name: str, config: QuantFPFlowConfig, seeds, episodes: int | Non
     done: dict[int, int] = {}
     for seed in seeds:
         ck_path = out / "checkpoints" / f"seed_{seed}.json"
-        ck = json.loads(ck_path.read_text()) if (resume and ck_path.exists()) else None
+        ck = read_json(ck_path) if (resume and ck_path.exists()) else None
         if ck is None:
             done[seed] = 0
         elif ck["status"] in ("finished", "stopped") or agent_name in RESUMABLE:

@@ -27,7 +27,7 @@ import numpy as np
 from .annealed import run_annealed
 from .estimators.canonical import CanonicalQAE
 from .problem import FPProblem
-from .results import Cost
+from .results import Cost, exp_or_none
 
 __all__ = ["DensityEstimate", "DensityBackend", "CircuitBackend", "AnalyticBackend", "AnnealedBackend",
            "ExactBackend", "BACKENDS", "make_backend"]
@@ -39,6 +39,7 @@ class DensityEstimate:
 
     rho: np.ndarray
     Z_estimate: float | None
+    """Z_N-hat, or None when the backend gives none or it is outside float64's range."""
     cost: Cost
     backend: str
 
@@ -111,7 +112,7 @@ class ExactBackend:
 
     def density(self, problem: FPProblem, seed=None) -> DensityEstimate:
         cost = Cost(oracle_queries=0, grover_applications=0, shots=0, potential_evaluations=problem.N)
-        return DensityEstimate(problem.rho_exact, problem.Z_exact, cost, self.name)
+        return DensityEstimate(problem.rho_exact, exp_or_none(problem.log_Z_exact)[0], cost, self.name)
 
 
 BACKENDS = {"circuit": CircuitBackend, "analytic": AnalyticBackend, "annealed": AnnealedBackend,

@@ -63,7 +63,7 @@ class MonteCarlo:
             half = _Z95 * float(draws.std(ddof=1)) / math.sqrt(self.samples)
             ci = (mean - half, mean + half)
         return AmplitudeResult("monte_carlo", mean, ci, _classical_cost(self.samples),
-                               problem.Z_from_amplitude(mean), {"samples": self.samples})
+                               problem.log_Z_from_amplitude(mean), {"samples": self.samples})
 
 
 @dataclass(frozen=True)
@@ -111,7 +111,7 @@ class QuasiMonteCarlo:
             ci = (mean - half, mean + half)
         evaluations = self.samples * self.replicates
         return AmplitudeResult("quasi_monte_carlo", mean, ci, _classical_cost(evaluations),
-                               problem.Z_from_amplitude(mean),
+                               problem.log_Z_from_amplitude(mean),
                                {"samples": self.samples, "replicates": self.replicates,
                                 "replicate_means": tuple(means)})
 
@@ -160,7 +160,7 @@ class Quadrature:
         est = min(float(weights @ problem.p[_flat_index(grid_index, n1)]), 1.0)
         evaluations = self.points**problem.dim
         return AmplitudeResult("quadrature", est, None, _classical_cost(evaluations),
-                               problem.Z_from_amplitude(est), {"points": self.points})
+                               problem.log_Z_from_amplitude(est), {"points": self.points})
 
 
 @dataclass(frozen=True)
@@ -171,4 +171,4 @@ class ExactSum:
         """``seed`` is accepted for a uniform interface and ignored (deterministic)."""
         est = float(problem.p.mean())
         return AmplitudeResult("exact_sum", est, None, _classical_cost(problem.N),
-                               problem.Z_from_amplitude(est), {})
+                               problem.log_Z_from_amplitude(est), {})

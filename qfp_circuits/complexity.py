@@ -49,6 +49,7 @@ from scipy import stats
 from .classical import MonteCarlo, Quadrature, QuasiMonteCarlo
 from .estimators import CanonicalQAE, IterativeQAE, MaximumLikelihoodQAE
 from .execution import AmplitudeCircuits
+from .files import output_dir
 from .problem import FPProblem
 from .theory import bhmt_error_bound
 
@@ -269,7 +270,7 @@ class _RowWriter:
     """Appends each row to the CSV and to the JSON list (kept valid after every row), flushing both."""
 
     def __init__(self, out: Path, rows: list[dict]):
-        out.mkdir(parents=True, exist_ok=True)
+        output_dir(out)
         self.csv_path, self.json_path = out / "complexity_trials.csv", out / "complexity_trials.json"
         for path, text in ((self.csv_path, self._csv_text(rows)), (self.json_path, self._json_text(rows))):
             tmp = path.with_suffix(path.suffix + ".tmp")

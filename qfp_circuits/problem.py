@@ -24,6 +24,7 @@ import numpy as np
 from statevector.memory import check_allocation, format_count
 
 from .expr import Potential, parse_potential
+from .results import exp_or_none
 
 __all__ = [
     "FPProblem", "PAPER_D", "PAPER_DOMAIN", "PAPER_NUM_INDEX_QUBITS", "PAPER_POTENTIAL", "MAX_GRID_POINTS",
@@ -120,6 +121,9 @@ class FPProblem:
             raise ValueError(f"domain must be finite, got {domain!r}")
         if not a < b:
             raise ValueError(f"domain (a, b) needs a < b, got {domain!r}")
+        if not math.isfinite(b - a):
+            raise ValueError(f"domain {domain!r}: b - a = {b} - ({a}) overflows float64; the width of the "
+                             f"box must be at most {np.finfo(float).max:.6g}")
         if isinstance(n, bool) or not isinstance(n, numbers.Integral) or n < 1:
             raise ValueError(f"num_index_qubits must be an int >= 1, got {n!r}")
         if isinstance(dim, bool) or not isinstance(dim, numbers.Integral) or dim < 1:
@@ -138,6 +142,13 @@ class FPProblem:
         n1 = 2**self.num_index_qubits
         a, b = self.domain
         axis = np.linspace(a, b, n1)
+        h = (b - a) / (n1 - 1)
+        if not h > 0 or not np.all(np.diff(axis) > 0):
+            n = self.num_index_qubits
+            raise ValueError(
+                f"domain ({a!r}, {b!r}) is too narrow for 2**{n} grid points: the spacing "
+                f"h = (b - a) / (2**{n} - 1) = {h!r} does not separate them in float64; "
+                "widen the domain or use fewer index qubits")
         # column k varies with stride N1**k: dimension 0 is the least significant (little-endian)
         idx = np.indices((n1,) * self.dim).reshape(self.dim, -1)[::-1].T
         points = axis[idx]
@@ -159,7 +170,6 @@ class FPProblem:
                 f"-V/D overflows at grid point x={points[i].tolist()} (V={values[i]}, D={self.D})")
         log_M = float(log_weights.max())
         p = np.exp(log_weights - log_M)
-        h = (b - a) / (n1 - 1)
         log_Z = self.dim * math.log(h) + log_M + math.log(float(p.sum()))
         for name, value in dict(axis=axis, grid_points=points, values=values, log_weights=log_weights,
                                 p=p).items():
@@ -262,11 +272,7 @@ class FPProblem:
 
 
 def _exp_or_raise(log_value: float, name: str) -> float:
-    try:
-        value = math.exp(log_value)
-    except OverflowError:
-        raise OverflowError(
-            f"{name} = exp({log_value}) overflows float64; use the log-domain value") from None
-    if value == 0.0 and log_value > -math.inf:
-        raise OverflowError(f"{name} = exp({log_value}) underflows float64 to 0; use the log-domain value")
+    value, why = exp_or_none(log_value, name)
+    if why is not None:
+        raise OverflowError(why)
     return value

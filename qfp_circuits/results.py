@@ -7,12 +7,30 @@ Cost unit (thm:complexity): one *oracle query* is one application of ``A`` or ``
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Any
 
-__all__ = ["AmplitudeResult", "Cost"]
+__all__ = ["AmplitudeResult", "Cost", "exp_or_none"]
+
+
+def exp_or_none(log_value: float, name: str = "Z") -> tuple[float | None, str | None]:
+    """``(exp(log_value), None)`` when that is a float64, else ``(None, reason)``: quantities that
+    overflow float live in the log domain, and their linear value is reported only when it exists."""
+    if math.isnan(log_value):
+        return None, f"log {name} is nan"
+    if log_value == -math.inf:
+        return 0.0, None
+    use = f"use the log-domain value log_{name}"
+    try:
+        value = math.exp(log_value)
+    except OverflowError:
+        return None, f"{name} = exp({log_value:.6g}) overflows float64; {use}"
+    if value == 0.0:
+        return None, f"{name} = exp({log_value:.6g}) underflows float64 to 0; {use}"
+    return value, None
 
 
 @dataclass(frozen=True)
@@ -47,11 +65,21 @@ class AmplitudeResult:
     """Confidence interval for a (95 % unless the method says otherwise), or None."""
     cost: Cost
     """Resources spent."""
-    Z_estimate: float
-    """Z_N = N M h^d a evaluated at ``estimate`` (eq:good_amplitude)."""
+    log_Z_estimate: float
+    """log Z_N = log(N M h^d a) evaluated at ``estimate`` (eq:good_amplitude); -inf when a = 0."""
     details: Mapping[str, Any] = field(default_factory=lambda: MappingProxyType({}))
     """Method-specific extras (read-only mapping)."""
 
     def __post_init__(self):
         if not isinstance(self.details, MappingProxyType):
             object.__setattr__(self, "details", MappingProxyType(dict(self.details)))
+
+    @property
+    def Z_estimate(self) -> float | None:
+        """``exp(log_Z_estimate)``, or None when it over- or underflows float64 (see Z_note)."""
+        return exp_or_none(self.log_Z_estimate)[0]
+
+    @property
+    def Z_note(self) -> str | None:
+        """Why Z_estimate is None (it overflows or underflows float64), else None."""
+        return exp_or_none(self.log_Z_estimate)[1]

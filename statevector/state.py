@@ -64,8 +64,7 @@ class Statevector:
             raise ValueError(f"a statevector needs a power-of-2 number of amplitudes, got {dim}")
         if not np.all(np.isfinite(arr)):
             raise ValueError("statevector data contains NaN or infinite amplitudes")
-        arr = np.array(arr, dtype=complex)
-        arr.setflags(write=False)
+        arr.setflags(write=False)  # a fresh copy, or another state's read-only data: no second copy
         self._data = arr
 
     # ---- constructors ------------------------------------------------------------------------------

@@ -47,7 +47,10 @@ def measure_peaks(setup: str, cases: dict[str, tuple[str, str]], mode: str) -> d
     """Peak bytes of each case ``name: (prep, expr)``: ``prep`` is evaluated first (unmeasured) into
     ``args``, then ``expr`` is measured; ``mode`` is ``"traced"`` or ``"rss"``. Cases run in order
     in one fresh interpreter (each frees what it built before the next)."""
-    env = dict(os.environ, PYTHONPATH=str(ROOT), OMP_NUM_THREADS="1", OPENBLAS_NUM_THREADS="1")
+    # a fixed mmap threshold: glibc then maps every large buffer and unmaps it when freed, so one case's
+    # freed memory does not stay resident and hide the next case's peak from the RSS measurement
+    env = dict(os.environ, PYTHONPATH=str(ROOT), OMP_NUM_THREADS="1", OPENBLAS_NUM_THREADS="1",
+               MALLOC_MMAP_THRESHOLD_="131072")
     done = subprocess.run([sys.executable, "-c", _DRIVER, setup, mode, json.dumps(cases)],
                           capture_output=True, text=True, cwd=ROOT, env=env, timeout=300)
     assert done.returncode == 0, done.stderr

@@ -30,6 +30,7 @@ def test_qae_canonical_json(capsys):
     problem = FPProblem("0.5*x**2", 0.5, (-4, 4), 4)
     assert out["a_exact"] == pytest.approx(problem.amplitude)
     assert out["Z_exact"] == pytest.approx(problem.Z_exact)
+    assert out["log_Z_exact"] == pytest.approx(problem.log_Z_exact) and "Z_note" not in out
     dist = np.array(out["distribution"])
     assert dist.shape == (32,)
     np.testing.assert_allclose(dist, qae_outcome_distribution(problem.amplitude, 5), atol=1e-10)
@@ -48,8 +49,22 @@ def test_qae_sampled_is_seeded(capsys):
 
 @pytest.mark.parametrize("method", ["iqae", "mlae", "mc", "qmc", "quadrature", "exact"])
 def test_qae_other_methods(capsys, method):
+    """Each estimator held to what it guarantees at this budget (N = 16 points, eps = 0.01, defaults)."""
     out = run_json(capsys, ["qae", "--index-qubits", "4", "--method", method, "--epsilon", "0.01", "--json"])
-    assert abs(out["a_estimate"] - out["a_exact"]) < 0.05
+    a, err, ci = out["a_exact"], abs(out["a_estimate"] - out["a_exact"]), out["confidence_interval"]
+    p = FPProblem.paper(4).p
+    if method == "iqae":  # |a_hat - a| <= epsilon with probability >= 1 - alpha, and its interval holds a
+        assert err <= 0.01 and ci[0] <= a <= ci[1] and ci[1] - ci[0] <= 2 * 0.01
+    elif method == "mlae":  # the 95 % Fisher interval of 100 shots per power holds a
+        assert ci[0] <= a <= ci[1] and err <= ci[1] - ci[0]
+    elif method == "mc":  # the 95 % CLT interval of 1000 samples holds a; half-width <= 1.96 * 0.5/sqrt(1000)
+        assert ci[0] <= a <= ci[1] and (ci[1] - ci[0]) / 2 <= 1.96 * 0.5 / 1000 ** 0.5
+    elif method == "qmc":
+        # 1000 = 992 + 8 points of a (0,1)-sequence in base 2: the dyadic blocks of 512 ... 32 points put
+        # equal counts in each of the 16 cells (exact), only the last 8 points err
+        assert err <= (1000 % 16) / 1000 * float(np.max(np.abs(p - a))) + 1e-15
+    else:  # quadrature with points = N1 and the exact sum reproduce a to rounding
+        assert err <= 1e-14
     assert out["oracle_queries"] > 0 or out["potential_evaluations"] > 0
 
 

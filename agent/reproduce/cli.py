@@ -73,8 +73,9 @@ def run(args: argparse.Namespace) -> int:
         from agent.reproduce.table1 import run_table1
 
         try:
-            md = run_table1(args.out or "results/reproduce/table1", seeds=args.seeds or 3,
-                            episodes=args.episodes, jobs=args.jobs or 1,
+            md = run_table1(args.out or "results/reproduce/table1",  # None is the default; 0 is an error
+                            seeds=3 if args.seeds is None else args.seeds,
+                            episodes=args.episodes, jobs=1 if args.jobs is None else args.jobs,
                             progress=not getattr(args, "no_progress", False))
         except ValueError as exc:
             print(f"qfpflow reproduce table1: error: {exc}", file=sys.stderr)
@@ -85,8 +86,8 @@ def run(args: argparse.Namespace) -> int:
     flag = {"quick": "--quick", "full": "--full", "tiny": "--tiny"}[args.scale]
     cmd = " ".join(
         ["qfpflow reproduce", flag, f"--out {out}"]
-        + ([f"--seeds {args.seeds}"] if args.seeds else [])
-        + ([f"--jobs {args.jobs}"] if args.jobs else [])
+        + ([f"--seeds {args.seeds}"] if args.seeds is not None else [])
+        + ([f"--jobs {args.jobs}"] if args.jobs is not None else [])
         + ([f"--ray {args.ray_address}"] if args.ray_address else [])
         + ([f"--agents {' '.join(args.agents)}"] if getattr(args, "agents", None) else [])
     )

@@ -32,6 +32,8 @@ from typing import Any
 import numpy as np
 from tqdm.auto import tqdm
 
+from qfp_circuits.files import output_dir, read_json
+
 __all__ = ["SCALES", "Scale", "TrainRun", "machine_info", "run_pipeline", "train_runs"]
 
 
@@ -264,7 +266,7 @@ class _Stages:
 
     def __init__(self, out: Path):
         self.path = out / "stages.json"
-        self.data = json.loads(self.path.read_text()) if self.path.exists() else {}
+        self.data = read_json(self.path) if self.path.exists() else {}
 
     def done(self, name: str, *files: Path) -> bool:
         return self.data.get(name, {}).get("status") == "done" and all(Path(f).exists() for f in files)
@@ -536,11 +538,10 @@ def run_pipeline(
     jobs = min(2, os.cpu_count() or 1) if jobs is None else int(jobs)
     if jobs < 1:
         raise ValueError(f"--jobs must be >= 1, but is {jobs}")
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    out = output_dir(out)
     stages = _Stages(out)
     meta_path = out / "run_meta.json"
-    old_meta = json.loads(meta_path.read_text()) if meta_path.exists() else {}
+    old_meta = read_json(meta_path) if meta_path.exists() else {}
     if old_meta and old_meta.get("scale") != sc.name:
         raise ValueError(f"{out} holds a {old_meta.get('scale')!r} run; use another --out for {sc.name!r}")
     meta = {

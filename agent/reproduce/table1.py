@@ -43,6 +43,8 @@ def run_table1(out, seeds: int = 3, episodes: int = 400, start: str = "origin", 
         raise ValueError(f"seeds must be an integer >= 1, but is {seeds!r}")
     if isinstance(episodes, bool) or not isinstance(episodes, int) or episodes < 1:
         raise ValueError(f"episodes must be an integer >= 1, but is {episodes!r}")
+    if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
+        raise ValueError(f"jobs must be an integer >= 1, but is {jobs!r}")
     out = Path(out)
     config = QuantFPFlowConfig(backend=backend, start=start)
     for agent in AGENTS:

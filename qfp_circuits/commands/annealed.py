@@ -13,6 +13,7 @@ import csv
 import json
 
 from ..annealed import annealed_knob_study
+from ..files import output_file
 from .problem_args import add_problem_args, problem_from_args
 
 __all__ = ["add_parser", "run"]
@@ -37,6 +38,8 @@ def run(args) -> int:
         bad = [v for v in values if v < (0 if name == "--grover" else 1)]
         if bad:
             raise ValueError(f"{name} values must be >= {0 if name == '--grover' else 1}, got {bad}")
+    if args.out:
+        output_file(args.out)  # before the study runs: a bad path is refused at once
     problem = problem_from_args(args)
     rows = annealed_knob_study(problem, args.grover, args.anneal)
     if args.out:

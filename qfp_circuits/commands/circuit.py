@@ -9,6 +9,7 @@ import sys
 from statevector import QuantumCircuit, qasm2
 
 from ..execution import AmplitudeCircuits
+from ..files import input_file
 from ..oracle import stationary_state_circuit
 from ..qpe import qft
 from .problem_args import add_problem_args, problem_from_args
@@ -30,6 +31,8 @@ BASES = {"cx,u": ("cx", "u"), "cx,ry,rz,h,x": ("cx", "ry", "rz", "h", "x")}
 
 
 def build_named(name: str, args) -> QuantumCircuit:
+    if name in ("ghz", "qft") and (isinstance(args.qubits, bool) or args.qubits < 1):
+        raise ValueError(f"--qubits must be an integer >= 1 for {name}, got {args.qubits}")
     if name == "bell":
         qc = QuantumCircuit(2, name="bell")
         qc.h(0)
@@ -99,7 +102,8 @@ def _summary(qc: QuantumCircuit, basis: tuple[str, ...]) -> dict:
 def run(args) -> int:
     if (args.name is None) == (args.qasm_file is None):
         raise ValueError("give either a circuit name or --qasm-file (exactly one)")
-    qc = qasm2.load(args.qasm_file) if args.qasm_file else build_named(args.name, args)
+    qc = qasm2.load(input_file(args.qasm_file, "--qasm-file")) if args.qasm_file else \
+        build_named(args.name, args)
     basis = BASES[args.basis]
     if args.qasm:
         text = qasm2.dumps(qc)

@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 import json
+import math
 
 from ..classical import ExactSum, MonteCarlo, Quadrature, QuasiMonteCarlo
 from ..estimators import CanonicalQAE, IterativeQAE, MaximumLikelihoodQAE
+from ..results import exp_or_none
 from .problem_args import add_problem_args, problem_from_args
 
 __all__ = ["add_parser", "run", "METHODS"]
@@ -37,21 +39,35 @@ def add_parser(subparsers):
     return p
 
 
+def _count(value, default: int, flag: str = "--shots") -> int:
+    """A count from the command line: None (not given) is ``default``; 0 or negative is an error, never
+    silently replaced by the default."""
+    if value is None:
+        return default
+    if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+        raise ValueError(f"{flag} must be a positive integer, got {value!r}")
+    return value
+
+
 def _estimator(args):
     m = args.method
     if m == "canonical":
-        return CanonicalQAE(args.eval_qubits, shots=args.shots, refine=args.refine, source=args.source)
+        shots = None if args.shots is None else _count(args.shots, 0)  # None: the exact distribution
+        return CanonicalQAE(args.eval_qubits, shots=shots, refine=args.refine, source=args.source)
     if m == "iqae":
-        return IterativeQAE(args.epsilon, alpha=args.alpha, shots=args.shots or 100, source=args.source)
+        return IterativeQAE(args.epsilon, alpha=args.alpha, shots=_count(args.shots, 100), source=args.source)
     if m == "mlae":
-        return MaximumLikelihoodQAE(args.eval_qubits, shots=args.shots or 100, alpha=args.alpha,
+        return MaximumLikelihoodQAE(args.eval_qubits, shots=_count(args.shots, 100), alpha=args.alpha,
                                     source=args.source)
     if m == "mc":
-        return MonteCarlo(args.shots or 1000)
+        return MonteCarlo(_count(args.shots, 1000))
     if m == "qmc":
-        return QuasiMonteCarlo(args.shots or 1000)
+        return QuasiMonteCarlo(_count(args.shots, 1000))
     if m == "quadrature":
-        return Quadrature(args.shots or 2 ** args.index_qubits)
+        return Quadrature(_count(args.shots, 2 ** args.index_qubits))
+    if args.shots is not None:
+        raise ValueError(f"--shots does not apply to --method exact (it sums every grid point), "
+                         f"got {args.shots}")
     return ExactSum()
 
 
@@ -65,7 +81,9 @@ def run(args) -> int:
         "a_estimate": res.estimate,
         "abs_error": abs(res.estimate - problem.amplitude),
         "confidence_interval": None if res.confidence_interval is None else list(res.confidence_interval),
-        "Z_exact": problem.Z_exact,
+        "log_Z_exact": problem.log_Z_exact,
+        "Z_exact": exp_or_none(problem.log_Z_exact)[0],
+        "log_Z_estimate": res.log_Z_estimate,
         "Z_estimate": res.Z_estimate,
         "oracle_queries": res.cost.oracle_queries,
         "grover_applications": res.cost.grover_applications,
@@ -73,13 +91,20 @@ def run(args) -> int:
         "potential_evaluations": res.cost.potential_evaluations,
         "grid_points": problem.N,
     }
+    if res.log_Z_estimate == -math.inf:  # a_estimate = 0: valid JSON has no -Infinity
+        out["log_Z_estimate"] = None
+    notes = [why for why in (exp_or_none(problem.log_Z_exact, "Z_exact")[1], res.Z_note) if why]
+    if out["log_Z_estimate"] is None:
+        notes.append("a_estimate is 0, so log Z_estimate is -inf")
+    if notes:  # Z is null where it leaves float64's range; log_Z is always given
+        out["Z_note"] = "; ".join(notes)
     if args.method == "canonical":
         probs, _, _ = est.distribution(problem)
         out["eval_qubits"] = args.eval_qubits
         out["distribution"] = [float(x) for x in probs]
         out["most_likely_y"] = res.details["y"]
     if args.json:
-        print(json.dumps(out))
+        print(json.dumps(out, allow_nan=False))
     else:
         for k, v in out.items():
             if k != "distribution":

@@ -98,7 +98,7 @@ class CanonicalQAE:
             confidence_interval=(max(0.0, a_hat - half), min(1.0, a_hat + half)),
             cost=Cost(oracle_queries=runs * n_a, grover_applications=runs * n_q,
                       shots=0 if self.shots is None else self.shots, potential_evaluations=0),
-            Z_estimate=problem.Z_from_amplitude(a_hat),
+            log_Z_estimate=problem.log_Z_from_amplitude(a_hat),
             details={"m": self.m, "y": y_best, "grid_estimate": a_grid, "mle_estimate": a_mle,
                      "source": self.source, "exact_distribution": self.shots is None,
                      "confidence_level": 8 / math.pi ** 2},

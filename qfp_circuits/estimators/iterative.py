@@ -135,7 +135,7 @@ class IterativeQAE:
             confidence_interval=(lo, hi),
             cost=Cost(oracle_queries=n_a, grover_applications=n_q, shots=total_shots,
                       potential_evaluations=0),
-            Z_estimate=problem.Z_from_amplitude(a_hat),
+            log_Z_estimate=problem.log_Z_from_amplitude(a_hat),
             details={"epsilon": eps, "alpha": self.alpha, "rounds": len(history),
                      "powers": tuple(h[0] for h in history), "shots_per_round": tuple(h[1] for h in history),
                      "source": self.source, "confidence_level": 1 - self.alpha},

@@ -99,7 +99,7 @@ class MaximumLikelihoodQAE:
             confidence_interval=ci,
             cost=Cost(oracle_queries=n_a, grover_applications=n_q, shots=self.shots * len(self.powers),
                       potential_evaluations=0),
-            Z_estimate=problem.Z_from_amplitude(a_hat),
+            log_Z_estimate=problem.log_Z_from_amplitude(a_hat),
             details={"powers": self.powers, "ones": tuple(ones), "shots_per_circuit": self.shots,
                      "theta": theta, "interval": self.interval, "source": self.source,
                      "confidence_level": 1 - self.alpha},

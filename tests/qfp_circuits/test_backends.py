@@ -5,6 +5,7 @@ import pytest
 
 from qfp_circuits import FPProblem
 from qfp_circuits.backends import BACKENDS, DensityBackend, make_backend
+from qfp_circuits.theory import bhmt_error_bound
 
 
 @pytest.fixture(scope="module")
@@ -24,8 +25,17 @@ def test_every_backend_follows_the_protocol(problem, name):
 
 def test_exact_backend_is_the_boltzmann_density(problem):
     est = make_backend("exact").density(problem)
-    np.testing.assert_allclose(est.rho, problem.rho_exact)
+    boltzmann = np.exp(-problem.values / problem.D)
+    np.testing.assert_allclose(est.rho, boltzmann / (problem.h * boltzmann.sum()), rtol=1e-12)
+    assert problem.h * est.rho.sum() == pytest.approx(1.0, rel=1e-12)
+    assert est.Z_estimate == pytest.approx(problem.h * boltzmann.sum(), rel=1e-12)
     assert est.cost.potential_evaluations == problem.N
+
+
+def test_exact_backend_beyond_float_range_keeps_the_density():
+    problem = FPProblem("-1000*x**2", 0.01, (-3, 3), 5)  # log Z ~ 9e5: Z overflows float64
+    est = make_backend("exact").density(problem)
+    assert est.Z_estimate is None and problem.h * est.rho.sum() == pytest.approx(1.0, rel=1e-12)
 
 
 @pytest.mark.parametrize("name", ["circuit", "analytic"])
@@ -35,6 +45,14 @@ def test_qae_backends_differ_from_exact_by_a_constant_in_log(problem, name):
     shift = np.log(est.rho) - np.log(problem.rho_exact)
     assert np.ptp(shift) < 1e-10
     assert shift[0] == pytest.approx(np.log(problem.Z_exact / est.Z_estimate), abs=1e-10)
+    # the value, not only the shape: Z-hat = N M h a-hat with |a-hat - a| within the canonical QAE bound
+    # (2 pi sqrt(a(1-a))/M + pi^2/M^2 with probability >= 8/pi^2 per shot; 8 shots, MLE read-out), so
+    # h sum(rho-hat) = Z/Z-hat = a/a-hat is 1 within bound/a-hat
+    a = problem.amplitude
+    a_hat = a * problem.Z_exact / est.Z_estimate
+    bound = bhmt_error_bound(a, 64)
+    assert abs(a_hat - a) <= bound
+    assert abs(problem.h * est.rho.sum() - 1.0) <= bound / a_hat
     assert est.cost.shots == 8 and est.cost.oracle_queries == 8 * (1 + 2 * 63)
 
 

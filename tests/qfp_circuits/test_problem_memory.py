@@ -9,23 +9,34 @@ from qfp_circuits.expr import parse_potential
 from qfp_circuits.problem import GRID_FIXED_BYTES, PAPER_POTENTIAL, FPProblem, grid_peak_bytes
 from tests.memory_probe import CAN_MEASURE_RSS, measure_peaks
 
-_DEEP = "x"
+DEEP = "x"
 for _ in range(10):
-    _DEEP = f"(x+1)*(1+{_DEEP})"  # holds 10 arrays of the grid's size at once while V runs
-_PROBLEMS = {"paper": (PAPER_POTENTIAL, 1), "bowl2d": ("x1**2 + x2**2", 2), "deep": (_DEEP, 1)}
-_SIZES = [{"paper": 16, "bowl2d": 8, "deep": 16}, {"paper": 19, "bowl2d": 10, "deep": 19}]
+    DEEP = f"(x+1)*(1+{DEEP})"  # holds 10 arrays of the grid's size at once while V runs
+PROBLEMS = {"paper": (PAPER_POTENTIAL, 1), "bowl2d": ("x1**2 + x2**2", 2), "deep": (DEEP, 1)}
+GRID_SIZES = [{"paper": 16, "bowl2d": 8, "deep": 16}, {"paper": 19, "bowl2d": 10, "deep": 19}]
+
+
+GRID_SETUP = "from qfp_circuits.problem import FPProblem"
+
+
+def grid_cases(sizes):
+    """(prep, measured expression) of each problem at its size, for tests.memory_probe.measure_peaks."""
+    return {name: (repr(text), f"FPProblem(args, 1e300, (-0.1, 0.1), {sizes[name]}, {dim})")
+            for name, (text, dim) in PROBLEMS.items()}
+
+
+def grid_model(name, n):
+    text, dim = PROBLEMS[name]
+    return grid_peak_bytes(2 ** (n * dim), dim, parse_potential(text, dim).live_arrays)
 
 
 @pytest.mark.skipif(not CAN_MEASURE_RSS, reason="needs Linux's /proc/self/clear_refs")
-@pytest.mark.parametrize("sizes", _SIZES, ids=["small", "large"])
+@pytest.mark.parametrize("sizes", GRID_SIZES, ids=["small", "large"])
 def test_grid_model_covers_the_measured_peak_and_is_not_loose(sizes):
-    setup = "from qfp_circuits.problem import FPProblem"
-    cases = {name: (repr(text), f"FPProblem(args, 1e300, (-0.1, 0.1), {sizes[name]}, {dim})")
-             for name, (text, dim) in _PROBLEMS.items()}
-    traced, rss = measure_peaks(setup, cases, "traced"), measure_peaks(setup, cases, "rss")
+    cases = grid_cases(sizes)
+    traced, rss = measure_peaks(GRID_SETUP, cases, "traced"), measure_peaks(GRID_SETUP, cases, "rss")
     for name, n in sizes.items():
-        text, dim = _PROBLEMS[name]
-        model = grid_peak_bytes(2 ** (n * dim), dim, parse_potential(text, dim).live_arrays)
+        model = grid_model(name, n)
         assert traced[name] <= model and rss[name] <= model, (name, traced[name], rss[name], model)
         assert model - GRID_FIXED_BYTES <= 1.15 * traced[name], (name, traced[name], model)  # not loose
 

@@ -125,7 +125,7 @@ def test_paths_refuse_before_allocating(monkeypatch):
 
 
 # ---- measured peaks ---------------------------------------------------------------------------------
-_SETUP = """
+SETUP = """
 import numpy as np
 from statevector import Operator, QuantumCircuit, Statevector
 def worst_circuit(k):  # every qubit touched, then the worst kernel found: a dense 2-qubit gate whose
@@ -136,7 +136,7 @@ def worst_circuit(k):  # every qubit touched, then the worst kernel found: a den
     qc.unitary(np.kron([[0, 1], [1, 0]], [[1, 0], [0, 1j]]), [1, 0])
     return qc
 """
-_CASES = {"from_label": ("'+' * {n}", "Statevector.from_label(args)"),
+CASES = {"from_label": ("'+' * {n}", "Statevector.from_label(args)"),
           "from_int": ("1 << {n}", "Statevector.from_int(5, args)"),
           "from_instruction": ("worst_circuit({n})", "Statevector.from_instruction(args)"),
           "evolve": ("(Statevector.from_int(0, 1 << {n}), worst_circuit({n}))", "args[0].evolve(args[1])"),
@@ -149,7 +149,12 @@ SIZES = [{"from_label": 17, "from_int": 17, "from_instruction": 17, "evolve": 17
           "circuit": 400_000}]
 
 
-def _model(path, n):
+def state_cases(sizes):
+    """(prep, measured expression) of each path at its size, for tests.memory_probe.measure_peaks."""
+    return {path: tuple(part.format(n=n) for part in CASES[path]) for path, n in sizes.items()}
+
+
+def peak_model(path, n):
     if path == "circuit":
         return n * QUBIT_BOOKKEEPING_BYTES, 0
     if path == "operator":
@@ -161,10 +166,10 @@ def _model(path, n):
 @pytest.mark.skipif(not CAN_MEASURE_RSS, reason="needs Linux's /proc/self/clear_refs")
 @pytest.mark.parametrize("sizes", SIZES, ids=["small", "large"])
 def test_peak_model_covers_the_measured_peak_and_is_not_loose(sizes):
-    cases = {path: tuple(part.format(n=n) for part in _CASES[path]) for path, n in sizes.items()}
-    traced, rss = measure_peaks(_SETUP, cases, "traced"), measure_peaks(_SETUP, cases, "rss")
+    cases = state_cases(sizes)
+    traced, rss = measure_peaks(SETUP, cases, "traced"), measure_peaks(SETUP, cases, "rss")
     for path, n in sizes.items():
-        model, fixed = _model(path, n)
+        model, fixed = peak_model(path, n)
         # the model covers the peak seen by the allocator (tracemalloc) and by the kernel (peak RSS) ...
         assert traced[path] <= model and rss[path] <= model, (path, n, traced[path], rss[path], model)
         # ... and is no loose guess: without its fixed allowance it is within 15 % of the traced peak
