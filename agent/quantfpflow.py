@@ -74,7 +74,7 @@ from agent import env as env_mod
 from agent.config import QuantFPFlowConfig
 from agent.metrics import EpisodeMetrics
 from qfp_circuits.backends import DensityBackend, make_backend
-from qfp_circuits.files import input_file, read_json
+from qfp_circuits.paths import input_file, read_json
 from qfp_circuits.problem import PAPER_POTENTIAL, FPProblem
 
 __all__ = ["QuantFPFlow", "TrainingStopped", "actor_gradient", "fp_consistency_step", "fp_potential",

@@ -70,7 +70,7 @@ from agent.env import ENV_ID, register_env
 from agent.metrics import ROW_KEYS, aggregate_seeds, table1_metrics
 from agent.quantfpflow import EXTRA_KEYS, QuantFPFlow, TrainingStopped
 from qfp_circuits.backends import make_backend
-from qfp_circuits.files import output_dir, read_json
+from qfp_circuits.paths import output_dir, read_json
 
 __all__ = ["AGENTS", "CSV_COLUMNS", "VISITATION", "VISITATION_COLUMNS", "make_agent", "make_env",
            "read_episodes", "read_visitation", "train", "train_seed", "visitation_counts"]

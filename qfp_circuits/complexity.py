@@ -49,7 +49,7 @@ from scipy import stats
 from .classical import MonteCarlo, Quadrature, QuasiMonteCarlo
 from .estimators import CanonicalQAE, IterativeQAE, MaximumLikelihoodQAE
 from .execution import AmplitudeCircuits
-from .files import output_dir
+from .paths import output_dir
 from .problem import FPProblem
 from .theory import bhmt_error_bound
 

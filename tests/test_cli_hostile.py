@@ -11,7 +11,7 @@ import pytest
 
 from qfp_circuits import FPProblem
 from qfp_circuits.cli import main
-from qfp_circuits.files import input_file, output_dir, output_file, read_json
+from qfp_circuits.paths import input_file, output_dir, output_file, read_json
 from qfp_circuits.results import exp_or_none
 
 

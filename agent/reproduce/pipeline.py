@@ -32,7 +32,7 @@ from typing import Any
 import numpy as np
 from tqdm.auto import tqdm
 
-from qfp_circuits.files import output_dir, read_json
+from qfp_circuits.paths import output_dir, read_json
 
 __all__ = ["SCALES", "Scale", "TrainRun", "machine_info", "run_pipeline", "train_runs"]
 

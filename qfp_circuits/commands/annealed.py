@@ -13,7 +13,7 @@ import csv
 import json
 
 from ..annealed import annealed_knob_study
-from ..files import output_file
+from ..paths import output_file
 from .problem_args import add_problem_args, problem_from_args
 
 __all__ = ["add_parser", "run"]

@@ -9,8 +9,8 @@ import sys
 from statevector import QuantumCircuit, qasm2
 
 from ..execution import AmplitudeCircuits
-from ..files import input_file
 from ..oracle import stationary_state_circuit
+from ..paths import input_file
 from ..qpe import qft
 from .problem_args import add_problem_args, problem_from_args
 
