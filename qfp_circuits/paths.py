@@ -69,10 +69,10 @@ def read_json(path) -> Any:
     try:
         text = p.read_text()
     except (OSError, UnicodeDecodeError) as exc:
-        raise ValueError(f"{str(p)!r}: cannot be read ({exc})") from None
+        raise ValueError(f"cannot read {p}: {exc}") from None
     try:
         return json.loads(text)
     except json.JSONDecodeError as exc:
         hint = "; the file is empty" if not text.strip() else "; the file may be truncated or corrupt"
-        raise ValueError(f"{str(p)!r}: not valid JSON ({exc.msg} at line {exc.lineno}, column "
+        raise ValueError(f"cannot read {p}: not valid JSON ({exc.msg} at line {exc.lineno}, column "
                          f"{exc.colno}){hint}") from None

@@ -120,7 +120,7 @@ def test_out_that_is_a_regular_file(capsys, tmp_path):
     _error(capsys, ["annealed", "--out", str(afile / "x.csv")], "its folder", "is an existing file")
     _error(capsys, ["annealed", "--out", str(tmp_path)], "is a directory, not a file")
     _error(capsys, ["train", "--agent", "random", "--episodes", "1", "--seeds", "0", "--out", str(afile),
-                    "--no-progress"], "is an existing file, not a directory")
+                    "--no-progress"], f"output directory {afile} is a file")
     assert afile.read_text() == "keep me"
 
 
@@ -144,12 +144,12 @@ def test_truncated_config_and_checkpoint_name_the_file(capsys, tmp_path):
     assert _run(capsys, argv)[0] == 0
     ck = run / "checkpoints" / "seed_0.json"
     ck.write_text(ck.read_text()[:7])
-    _error(capsys, [*argv, "--resume"], f"{str(ck)!r}: not valid JSON", "truncated")
+    _error(capsys, [*argv, "--resume"], f"cannot read {ck}: not valid JSON", "truncated")
     cfg = run / "config.json"
     cfg.write_text(cfg.read_text()[:40])
-    _error(capsys, [*argv, "--resume"], f"{str(cfg)!r}: not valid JSON", "truncated")
+    _error(capsys, [*argv, "--resume"], f"cannot read {cfg}: not valid JSON", "truncated")
     cfg.write_text("")
-    _error(capsys, [*argv, "--resume"], f"{str(cfg)!r}: not valid JSON", "the file is empty")
+    _error(capsys, [*argv, "--resume"], f"cannot read {cfg}: not valid JSON", "the file is empty")
 
 
 def test_truncated_agent_file_names_the_file(tmp_path):
@@ -174,5 +174,8 @@ def test_file_helpers(tmp_path):
     with pytest.raises(ValueError, match="JSON file .*: is a directory"):
         read_json(tmp_path)
     np.save(tmp_path / "b.npy", np.arange(3))
-    with pytest.raises(ValueError, match="b.npy'.*not valid JSON|cannot be read"):
+    with pytest.raises(ValueError, match=r"cannot read .*b\.npy: "):
         read_json(tmp_path / "b.npy")
+    with pytest.raises(ValueError, match="cannot read .*f.json: not valid JSON .*truncated"):
+        (tmp_path / "f.json").write_text('{"a": [1,')
+        read_json(tmp_path / "f.json")
