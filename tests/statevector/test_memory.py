@@ -91,7 +91,7 @@ def test_absurd_qubit_counts_are_refused_at_once_with_a_message():
         Statevector.from_int(0, 2**100_000)
     with pytest.raises(ValueError, match=r"basis index -1 out of range 0..about 10\^30103.0"):
         Statevector.from_int(-1, 2**100_000)
-    with pytest.raises(MemoryError, match=r"a circuit of 1,000,000,000,000,000,000 qubits \(its per-qubit "
+    with pytest.raises(MemoryError, match=r"a circuit of 1,000,000,000,000,000,000 qubits \(its per-bit "
                                           r"lists\) needs 144,000,000,000,000,000,000 bytes \(124.9 EiB\)"):
         QuantumCircuit(10**18)
     with pytest.raises(MemoryError, match=r"needs 3 x 16 bytes x 2\^1,000,000,000,000,000,000 at its peak"):
