@@ -39,7 +39,7 @@ def rows() -> list[dict]:
 
 
 def expression_refusal_seconds() -> float:
-    from qfp_circuits.expr import parse_potential
+    from qfp_circuits.physics.expr import parse_potential
 
     text = "x+" * (5 * 10**6) + "x"
     start = time.perf_counter()

@@ -12,7 +12,7 @@ import pytest
 from qfp_circuits import FPProblem
 from qfp_circuits.cli import main
 from qfp_circuits.paths import input_file, output_dir, output_file, read_json
-from qfp_circuits.results import exp_or_none
+from qfp_circuits.physics.problem import exp_or_none
 
 
 def _run(capsys, argv):
@@ -153,7 +153,8 @@ def test_truncated_config_and_checkpoint_name_the_file(capsys, tmp_path):
 
 
 def test_truncated_agent_file_names_the_file(tmp_path):
-    from agent.env import MultimodalRewardEnv
+    from agent.common.env import MultimodalRewardEnv
+
     from agent.quantfpflow import QuantFPFlow
 
     ag = QuantFPFlow(MultimodalRewardEnv(), seed=0)

@@ -11,8 +11,8 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from qfp_circuits.expr import MAX_DEPTH, MAX_EXPRESSION_LENGTH, parse_potential, validate_expression
-from qfp_circuits.problem import PAPER_POTENTIAL
+from qfp_circuits.physics.expr import MAX_DEPTH, MAX_EXPRESSION_LENGTH, parse_potential, validate_expression
+from qfp_circuits.physics.problem import PAPER_POTENTIAL
 
 
 def test_length_is_checked_before_parsing():

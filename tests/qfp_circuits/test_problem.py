@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from qfp_circuits.expr import parse_potential
-from qfp_circuits.problem import PAPER_POTENTIAL, FPProblem
+from qfp_circuits.physics.expr import parse_potential
+from qfp_circuits.physics.problem import PAPER_POTENTIAL, FPProblem
 
 
 def paper_V(x):

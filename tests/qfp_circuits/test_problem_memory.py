@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 
 import statevector.memory as mem
-from qfp_circuits.expr import parse_potential
-from qfp_circuits.problem import GRID_FIXED_BYTES, PAPER_POTENTIAL, FPProblem, grid_peak_bytes
+from qfp_circuits.physics.expr import parse_potential
+from qfp_circuits.physics.problem import GRID_FIXED_BYTES, PAPER_POTENTIAL, FPProblem, grid_peak_bytes
 from tests.memory_probe import CAN_MEASURE_RSS, measure_peaks
 
 DEEP = "x"
@@ -16,7 +16,7 @@ PROBLEMS = {"paper": (PAPER_POTENTIAL, 1), "bowl2d": ("x1**2 + x2**2", 2), "deep
 GRID_SIZES = [{"paper": 16, "bowl2d": 8, "deep": 16}, {"paper": 19, "bowl2d": 10, "deep": 19}]
 
 
-GRID_SETUP = "from qfp_circuits.problem import FPProblem"
+GRID_SETUP = "from qfp_circuits.physics.problem import FPProblem"
 
 
 def grid_cases(sizes):

@@ -21,24 +21,18 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from qfp_circuits.paper import DOMAIN as PAPER_DOMAIN
+from qfp_circuits.paper import NUM_INDEX_QUBITS as PAPER_NUM_INDEX_QUBITS
+from qfp_circuits.paper import POTENTIAL as PAPER_POTENTIAL
+from qfp_circuits.paper import D as PAPER_D
+from qfp_circuits.physics.expr import Potential, parse_potential
 from statevector.memory import check_allocation, format_count
-
-from .expr import Potential, parse_potential
-from .results import exp_or_none
 
 __all__ = [
     "FPProblem", "PAPER_D", "PAPER_DOMAIN", "PAPER_NUM_INDEX_QUBITS", "PAPER_POTENTIAL", "MAX_GRID_POINTS",
-    "grid_peak_bytes",
+    "grid_peak_bytes", "exp_or_none",
 ]
 
-PAPER_POTENTIAL = "0.5*(x**2-2)**2 + 0.3*sin(3*x)"
-"""V(x) of the paper's Fokker--Planck experiment (Section 5.4)."""
-PAPER_D = 0.3
-"""Diffusion D (hyperparameter table)."""
-PAPER_DOMAIN = (-3.0, 3.0)
-"""Our choice: the paper does not state the range [a, b] of Algorithm 1."""
-PAPER_NUM_INDEX_QUBITS = 7
-"""QAE qubits n (hyperparameter table)."""
 MAX_GRID_POINTS = 2**30
 #: Peak bytes per grid point of building a problem, measured (tests/qfp_circuits/test_problem_memory.py):
 #: the stored axis/points/values/log-weights/p arrays with the grid's index and mask temporaries take
@@ -61,7 +55,7 @@ def grid_peak_bytes(num_points: int, dim: int, live_arrays: int) -> int:
 class FPProblem:
     """Boltzmann target ``rho*(x) = exp(-V(x)/D) / Z`` (eq:stationary) on a uniform box grid.
 
-    ``potential`` is a callable or an expression string (see :mod:`qfp_circuits.expr`).  A callable
+    ``potential`` is a callable or an expression string (see :mod:`qfp_circuits.physics.expr`).  A callable
     receives the 1-D axis values, shape ``(N,)``, when ``dim == 1`` and the grid points, shape
     ``(N, dim)``, otherwise; it must return shape ``(N,)``.
     """
@@ -269,6 +263,23 @@ class FPProblem:
     def Z_from_amplitude(self, a_hat: float) -> float:
         """``Z_N = N M h^d a_hat`` (eq:good_amplitude); OverflowError if it over- or underflows float64."""
         return _exp_or_raise(self.log_Z_from_amplitude(a_hat), "Z")
+
+
+def exp_or_none(log_value: float, name: str = "Z") -> tuple[float | None, str | None]:
+    """``(exp(log_value), None)`` when that is a float64, else ``(None, reason)``: quantities that
+    overflow float live in the log domain, and their linear value is reported only when it exists."""
+    if math.isnan(log_value):
+        return None, f"log {name} is nan"
+    if log_value == -math.inf:
+        return 0.0, None
+    use = f"use the log-domain value log_{name}"
+    try:
+        value = math.exp(log_value)
+    except OverflowError:
+        return None, f"{name} = exp({log_value:.6g}) overflows float64; {use}"
+    if value == 0.0:
+        return None, f"{name} = exp({log_value:.6g}) underflows float64 to 0; {use}"
+    return value, None
 
 
 def _exp_or_raise(log_value: float, name: str) -> float:

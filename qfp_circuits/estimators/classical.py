@@ -16,9 +16,9 @@ import numpy as np
 from scipy import stats
 from scipy.stats import qmc
 
-from .problem import FPProblem
-from .results import AmplitudeResult, Cost
-from .rng import as_generator
+from qfp_circuits.estimators.results import AmplitudeResult, Cost
+from qfp_circuits.physics.problem import FPProblem
+from qfp_circuits.rng import as_generator
 
 __all__ = ["AdaptiveQuadrature", "ExactSum", "MonteCarlo", "QuasiMonteCarlo", "Quadrature"]
 
@@ -195,7 +195,7 @@ class AdaptiveQuadrature:
                 break
             previous, j = est, j + 1
         return AmplitudeResult("quadrature_adaptive", est, None, _classical_cost(len(seen)),
-                               problem.Z_from_amplitude(est), {"points": points, "levels": j})
+                               problem.log_Z_from_amplitude(est), {"points": points, "levels": j})
 
 
 @dataclass(frozen=True)

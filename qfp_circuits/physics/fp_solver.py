@@ -62,7 +62,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from scipy import integrate
 
-from .problem import FPProblem
+from qfp_circuits.physics.problem import FPProblem
 
 __all__ = ["FPSolution", "WALLS", "bernoulli", "cell_volumes", "continuum_density", "continuum_order",
            "crank_nicolson_max_dt",

@@ -7,30 +7,16 @@ Cost unit (thm:complexity): one *oracle query* is one application of ``A`` or ``
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Any
 
-__all__ = ["AmplitudeResult", "Cost", "exp_or_none"]
+from qfp_circuits.physics.problem import exp_or_none
+
+__all__ = ["AmplitudeResult", "Cost", "exp_or_none"]  # exp_or_none re-exported from physics.problem
 
 
-def exp_or_none(log_value: float, name: str = "Z") -> tuple[float | None, str | None]:
-    """``(exp(log_value), None)`` when that is a float64, else ``(None, reason)``: quantities that
-    overflow float live in the log domain, and their linear value is reported only when it exists."""
-    if math.isnan(log_value):
-        return None, f"log {name} is nan"
-    if log_value == -math.inf:
-        return 0.0, None
-    use = f"use the log-domain value log_{name}"
-    try:
-        value = math.exp(log_value)
-    except OverflowError:
-        return None, f"{name} = exp({log_value:.6g}) overflows float64; {use}"
-    if value == 0.0:
-        return None, f"{name} = exp({log_value:.6g}) underflows float64 to 0; {use}"
-    return value, None
 
 
 @dataclass(frozen=True)
