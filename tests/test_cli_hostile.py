@@ -154,7 +154,6 @@ def test_truncated_config_and_checkpoint_name_the_file(capsys, tmp_path):
 
 def test_truncated_agent_file_names_the_file(tmp_path):
     from agent.common.env import MultimodalRewardEnv
-
     from agent.quantfpflow import QuantFPFlow
 
     ag = QuantFPFlow(MultimodalRewardEnv(), seed=0)
