@@ -1,18 +1,22 @@
 """report.md: header (scale, machine, date, commit, command), the claims table, the verdict rules, the
-readings taken where the paper is ambiguous (pulled from the docstrings of the code that runs), the
-figures and the stage timings."""
+readings taken where the paper is ambiguous, the figures and the stage timings, every section rendered
+from data (:mod:`agent.reproduce.rules`, :mod:`agent.reproduce.readings`, the claims rows, run_meta.json).
+"""
 
 from __future__ import annotations
 
-import ast
-import inspect
 import time
 from collections import Counter
 from pathlib import Path
 
-__all__ = ["ambiguity_readings", "write_report"]
+from agent.reproduce.audit import AUDIT
+from agent.reproduce.io import write_text
+from agent.reproduce.readings import READINGS
+from agent.reproduce.rules import PAPER_SCALE_RULE, RULES, RULES_DOC, VERDICTS
 
-FIGURES = {
+__all__ = ["FIGURE_CAPTIONS", "write_report"]
+
+FIGURE_CAPTIONS = {
     "landscape": "Fig. landscape: eq. (reward) along x1 (formula plot, as the paper's).",
     "learning": "Fig. learning: smoothed env return (window 25, +-1 s.d. over seeds), global-optimum rate, "
     "final-80 mean +- s.d.; one row per env start.",
@@ -24,60 +28,12 @@ FIGURES = {
     "complexity": "Fig. complexity: error vs oracle queries (complexity study), per-step reward in the "
     "first 100 "
     "episodes, entropy vs update steps.",
-    "scaling": "Fig. scaling: wall time vs d with fitted exponents (95 % CI); rho* MSE vs index qubits.",
+    "scaling": "Fig. scaling: wall time vs d with exponents fitted on the per-d medians (95 % CI); rho* MSE "
+    "vs index qubits.",
     "phase": "Fig. phase: drift -grad V coloured by |drift|, 2-D stationary density with contours.",
     "mode_collapse": "Fig. mode_collapse: visitation vs rho* (beta = 1.5, 60 bins), KL over training, "
     "coverage.",
 }
-
-
-def _section(doc: str, start: str, stop: str | None = None) -> str:
-    i = doc.find(start)
-    if i < 0:
-        return ""
-    j = doc.find(stop, i) if stop else -1
-    return doc[i + len(start) : j if j >= 0 else None].strip()
-
-
-def _config_field_docs() -> list[str]:
-    """The docstrings of QuantFPFlowConfig's own fields (after action_dim): our readings."""
-    from agent.quantfpflow import config
-
-    tree = ast.parse(inspect.getsource(config))
-    cls = next(n for n in tree.body if isinstance(n, ast.ClassDef) and n.name == "QuantFPFlowConfig")
-    out, ours, body = [], False, cls.body
-    for a, b in zip(body, body[1:]):
-        if isinstance(a, ast.AnnAssign) and isinstance(a.target, ast.Name):
-            name = a.target.id
-            if ours and isinstance(b, ast.Expr) and isinstance(b.value, ast.Constant):
-                out.append(f"`{name}`: " + " ".join(str(b.value.value).split()))
-            if name == "action_dim":
-                ours = True
-    return out
-
-
-def ambiguity_readings() -> dict[str, str]:
-    """Where the paper is ambiguous, the reading the code takes (from the modules' own docstrings)."""
-    from agent.common import env
-    from agent.quantfpflow import agent as quantfpflow
-    from agent.quantfpflow import config
-    from qfp_circuits.physics import problem
-
-    fields = "\n".join(f"- {line}" for line in _config_field_docs())
-    return {
-        "agent/config.py (temperatures)": " ".join(_section(config.__doc__, "Temperatures:").split()),
-        "agent/config.py (fields the paper leaves open)": fields,
-        "agent/env.py": _section(
-            env.__doc__,
-            "Readings of what the paper leaves open (each is a constructor option; defaults are ours):",
-        ),
-        "agent/quantfpflow.py": _section(
-            quantfpflow.__doc__, "Readings of what the paper leaves open:", "The step loop"
-        ),
-        "qfp_circuits/problem.py": " ".join(problem.__doc__.split("\n\n")[1].split())
-        + f" Domain: {problem.PAPER_DOMAIN} (our choice: the paper does not state the range [a, b] "
-        "of Algorithm 1).",
-    }
 
 
 def _cell(s: str) -> str:
@@ -85,8 +41,7 @@ def _cell(s: str) -> str:
 
 
 def write_report(out, rows, scale, meta: dict) -> Path:
-    from agent.reproduce.claims import __doc__ as rules_doc
-
+    """Write ``out/report.md`` from the claim rows, the scale and run_meta; returns its path."""
     out = Path(out)
     m = meta.get("machine", {})
     counts = Counter(r.verdict for r in rows)
@@ -110,19 +65,30 @@ def write_report(out, rows, scale, meta: dict) -> Path:
         "- **Invocations into this directory:** "
         + ("; ".join(f"{i['started']}: {i['seconds']} s" for i in meta.get("invocations", [])) or "this one"),
         f"- **Verdicts:** {counts.get('holds', 0)} hold, {counts.get('does not hold', 0)} do not hold, "
-        f"{counts.get('cannot be measured', 0)} cannot be measured (of {len(rows)} claims)",
+        f"{counts.get('inconclusive', 0)} inconclusive, {counts.get('cannot be measured', 0)} cannot be "
+        f"measured (of {len(rows)} claims)",
         "",
         "## Claims",
         "",
-        "| id | where | claim | paper | ours | verdict | why | file |",
-        "|---|---|---|---|---|---|---|---|",
+        "| id | where | claim | paper | ours | verdict | rule | why | file |",
+        "|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         lines.append(
             "| "
             + " | ".join(
                 _cell(x)
-                for x in (r.id, r.where, r.claim, r.paper, r.ours, f"**{r.verdict}**", r.why, f"`{r.file}`")
+                for x in (
+                    r.id,
+                    r.where,
+                    r.claim,
+                    r.paper,
+                    r.ours,
+                    f"**{r.verdict}**",
+                    f"`{r.rule}`",
+                    r.why,
+                    f"`{r.file}`",
+                )
             )
             + " |"
         )
@@ -133,17 +99,22 @@ def write_report(out, rows, scale, meta: dict) -> Path:
         "",
         "## Verdict rules",
         "",
-        _section(rules_doc, "Verdicts are one of ``VERDICTS``. Rules (stated again in report.md):").replace(
-            "``", "`"
-        ),
+        f"Verdicts: {', '.join(VERDICTS)}. {' '.join(RULES_DOC.split())}",
+        "",
+        f"* Scale: {PAPER_SCALE_RULE}.",
+        *(f"* `{r.name}`: {r.text}." for r in RULES.values()),
+        "",
+        "## Audit findings and what changed",
+        "",
+        *(f"- **{finding}** {answer}" for finding, answer in AUDIT),
         "",
         "## Readings taken where the paper is ambiguous",
         "",
     ]
-    for where, text in ambiguity_readings().items():
-        lines += [f"### {where}", "", text, ""]
+    for where, items in READINGS:
+        lines += [f"### {where}", "", *(f"- {text}" for text in items), ""]
     lines += ["## Figures", ""]
-    for name, text in FIGURES.items():
+    for name, text in FIGURE_CAPTIONS.items():
         mark = "" if (out / f"{name}.png").exists() else " (missing)"
         lines.append(f"- `{name}.png`{mark}: {text} Data: `data/fig_{name}.json`.")
     lines += ["", "## Stages (seconds)", ""]
@@ -152,6 +123,4 @@ def write_report(out, rows, scale, meta: dict) -> Path:
         if name == "train" and st.get("runs"):
             extra = "; " + ", ".join(f"{k} {v}" for k, v in st["runs"].items())
         lines.append(f"- {name}: {st.get('seconds')}{extra}")
-    path = out / "report.md"
-    path.write_text("\n".join(lines) + "\n")
-    return path
+    return write_text(out / "report.md", "\n".join(lines) + "\n")

@@ -53,22 +53,63 @@ class RecordingEnv(MultimodalRewardEnv):
 
 def test_config_defaults_are_the_paper_table():
     c = QuantFPFlowConfig()
-    table = dict(alpha=0.5, beta=1.5, D=0.3, actor_lr=5e-3, critic_lr=1e-2, gamma=0.99, momentum=0.9,
-                 ent_coef=0.15, index_qubits=7, refresh_every=10, grover_iterations=5, annealing_steps=6,
-                 episodes=400, horizon=200, state_dim=4, action_dim=2)
+    table = dict(
+        alpha=0.5,
+        beta=1.5,
+        D=0.3,
+        actor_lr=5e-3,
+        critic_lr=1e-2,
+        gamma=0.99,
+        momentum=0.9,
+        ent_coef=0.15,
+        index_qubits=7,
+        refresh_every=10,
+        grover_iterations=5,
+        annealing_steps=6,
+        episodes=400,
+        horizon=200,
+        state_dim=4,
+        action_dim=2,
+    )
     assert {k: getattr(c, k) for k in table} == table
     assert (c.backend, c.eval_qubits, c.shots, c.variant, c.fp_potential, c.fp_domain, c.start) == (
-        "circuit", 8, 16, "corrected", "double_well", (-3.0, 3.0), "origin")
+        "circuit",
+        8,
+        16,
+        "corrected",
+        "double_well",
+        (-3.0, 3.0),
+        "origin",
+    )
 
 
-@pytest.mark.parametrize("field, value", [
-    ("alpha", -0.1), ("beta", 0.0), ("D", -1.0), ("actor_lr", 0.0), ("gamma", 1.5), ("momentum", 1.0),
-    ("index_qubits", 0), ("index_qubits", 2.5), ("refresh_every", 0), ("episodes", True), ("shots", 0),
-    ("eval_qubits", 25), ("variant", "other"), ("fp_potential", "quartic"), ("backend", "gpu"),
-    ("start", "left"), ("fp_domain", (1.0, -1.0)), ("fp_domain", (0.0, math.inf)),
-    ("init_log_sigma", math.nan),
-    ("action_dim", 5), ("bonus_at", "later"), ("sigma_entropy_bonus", 1),
-])
+@pytest.mark.parametrize(
+    "field, value",
+    [
+        ("alpha", -0.1),
+        ("beta", 0.0),
+        ("D", -1.0),
+        ("actor_lr", 0.0),
+        ("gamma", 1.5),
+        ("momentum", 1.0),
+        ("index_qubits", 0),
+        ("index_qubits", 2.5),
+        ("refresh_every", 0),
+        ("episodes", True),
+        ("shots", 0),
+        ("eval_qubits", 25),
+        ("variant", "other"),
+        ("fp_potential", "quartic"),
+        ("backend", "gpu"),
+        ("start", "left"),
+        ("fp_domain", (1.0, -1.0)),
+        ("fp_domain", (0.0, math.inf)),
+        ("init_log_sigma", math.nan),
+        ("action_dim", 5),
+        ("bonus_at", "later"),
+        ("sigma_entropy_bonus", 1),
+    ],
+)
 def test_config_rejects_bad_values_naming_field_and_value(field, value):
     with pytest.raises(ValueError, match=field) as info:
         QuantFPFlowConfig(**{field: value})
@@ -119,10 +160,12 @@ def test_actor_gradient_is_the_gaussian_score_times_delta():
         e[idx] = 1e-6
         num[idx] = (log_pi(mu + e) - log_pi(mu - e)) / 2e-6
     mean = s_hat @ mu
-    np.testing.assert_allclose(actor_gradient(2.0, s_hat, a, mean, sigma, 0.0, "corrected"), 2.0 * num,
-                               rtol=1e-6, atol=1e-8)
-    np.testing.assert_allclose(actor_gradient(2.0, s_hat, a, mean, sigma, 0.5, "paper"), -1.0 * num,
-                               rtol=1e-6, atol=1e-8)
+    np.testing.assert_allclose(
+        actor_gradient(2.0, s_hat, a, mean, sigma, 0.0, "corrected"), 2.0 * num, rtol=1e-6, atol=1e-8
+    )
+    np.testing.assert_allclose(
+        actor_gradient(2.0, s_hat, a, mean, sigma, 0.5, "paper"), -1.0 * num, rtol=1e-6, atol=1e-8
+    )
 
 
 @pytest.mark.parametrize("name", ["double_well", "negative_reward", "critic"])
@@ -142,7 +185,7 @@ def test_one_step_matches_algorithm_2_by_hand(variant):
     env = RecordingEnv()
     ag = QuantFPFlow(env, cfg, seed=5)
     ag.learn(1)
-    (s, a, r, s1), = env.log
+    ((s, a, r, s1),) = env.log
     s = s.astype(np.float32).astype(np.float64)  # the agent sees float32 observations
     grid = ag.bonus_grid
     idx = int(round((s[0] + 3.0) / (6.0 / 127)))
@@ -298,8 +341,10 @@ def test_other_fp_potentials_train(potential):
 
 
 def test_seeded_determinism():
-    a, b, c = (_collect(_agent(seed=s, variant="corrected", backend="circuit", shots=4, eval_qubits=5), 3)
-               for s in (1, 1, 2))
+    a, b, c = (
+        _collect(_agent(seed=s, variant="corrected", backend="circuit", shots=4, eval_qubits=5), 3)
+        for s in (1, 1, 2)
+    )
     assert a == b
     assert a != c
 
@@ -343,7 +388,7 @@ def test_policy_bias_one_step_matches_the_constant_feature_by_hand():
     env = RecordingEnv()
     ag = QuantFPFlow(env, cfg, seed=5)
     ag.learn(1)
-    (s, a, r, _), = env.log
+    ((s, a, r, _),) = env.log
     s = s.astype(np.float32).astype(np.float64)
     idx = int(round((s[0] + 3.0) / (6.0 / 127)))
     delta = r + ag.bonus_grid[idx]  # phi, mu and b start at 0, sigma = 1
