@@ -80,6 +80,7 @@ from agent.runner import AGENTS, SeedTask, make_agent, make_env, train_seed
 from qfp_circuits import paper
 from qfp_circuits.backends import make_backend
 from qfp_circuits.files import atomic_write_text
+from qfp_circuits.paths import output_dir
 
 __all__ = ["AGENTS", "CSV_COLUMNS", "VISITATION", "VISITATION_COLUMNS", "make_agent", "make_env",
            "read_episodes", "read_visitation", "resume_mismatch", "run_record", "train", "train_seed",
@@ -235,7 +236,7 @@ def train(agent_name: str, config: QuantFPFlowConfig, seeds, episodes: int | Non
         _check_buildable(agent_name, config, seeds[0], agent_kwargs)
     fresh = not cfg_path.exists()
     try:
-        out.mkdir(parents=True, exist_ok=True)
+        output_dir(out)  # a folder that cannot be created or written is named, not a bare OSError
         (out / "checkpoints").mkdir(exist_ok=True)
         atomic_write_text(cfg_path, json.dumps({**run, "versions": _versions()}, indent=2))
         return _train_into(out, agent_name, config, seeds, resume, progress, agent_kwargs, jobs, ray_address)

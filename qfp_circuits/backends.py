@@ -28,7 +28,7 @@ from qfp_circuits.estimators.canonical import CanonicalQAE
 from qfp_circuits.estimators.engines import make_engine
 from qfp_circuits.estimators.results import Cost
 from qfp_circuits.physics.annealed import run_annealed
-from qfp_circuits.physics.problem import FPProblem
+from qfp_circuits.physics.problem import FPProblem, exp_or_none
 
 __all__ = ["DensityEstimate", "DensityBackend", "CircuitBackend", "AnalyticBackend", "AnnealedBackend",
            "ExactBackend", "BACKENDS", "make_backend"]
@@ -40,6 +40,7 @@ class DensityEstimate:
 
     rho: np.ndarray
     Z_estimate: float | None
+    """Z_N-hat, or None when the backend gives none or it is outside float64's range."""
     cost: Cost
     backend: str
 
@@ -111,7 +112,7 @@ class ExactBackend:
 
     def density(self, problem: FPProblem, seed=None) -> DensityEstimate:
         cost = Cost(oracle_queries=0, grover_applications=0, shots=0, potential_evaluations=problem.N)
-        return DensityEstimate(problem.rho_exact, problem.Z_exact, cost, self.name)
+        return DensityEstimate(problem.rho_exact, exp_or_none(problem.log_Z_exact)[0], cost, self.name)
 
 
 BACKENDS = {"circuit": CircuitBackend, "analytic": AnalyticBackend, "annealed": AnnealedBackend,

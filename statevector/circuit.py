@@ -37,8 +37,15 @@ from .gates import (
     UnitaryGate,
     check_angle,
 )
+from .memory import check_allocation, format_count
 
-__all__ = ["QuantumRegister", "Qubit", "Instruction", "InstructionSet", "QuantumCircuit"]
+__all__ = ["QuantumRegister", "Qubit", "Instruction", "InstructionSet", "QuantumCircuit",
+           "QUBIT_BOOKKEEPING_BYTES"]
+
+#: Peak bytes per qubit of the largest per-qubit structure a circuit's methods build (``qubits``,
+#: ``barrier()``: one Qubit object and one list slot per qubit; 128 measured, see
+#: tests/statevector/test_memory.py). A circuit whose bits this machine could not list is refused.
+QUBIT_BOOKKEEPING_BYTES = 144
 
 _NAME_RE = re.compile(r"^[a-z][A-Za-z0-9_]*$")
 _LABEL_RE = re.compile(r"^[A-Za-z][A-Za-z0-9_^]*$")
@@ -145,6 +152,10 @@ class QuantumCircuit(ClassicalMethods):
     def add_register(self, reg) -> None:
         if any(r.name == reg.name for r in self.qregs + self.cregs):
             raise ValueError(f"the circuit already has a register named {reg.name!r}")
+        kind = "clbits" if isinstance(reg, ClassicalRegister) else "qubits"
+        total = (self.num_clbits if kind == "clbits" else self.num_qubits) + reg.size
+        check_allocation(total * QUBIT_BOOKKEEPING_BYTES,
+                         f"a circuit of {format_count(total)} {kind} (its per-bit lists)")
         if isinstance(reg, ClassicalRegister):
             self.cregs.append(reg)
             self._offsets[id(reg)] = self.num_clbits

@@ -29,23 +29,18 @@ from .gates import (
     UCRYGate,
     UnitaryGate,
 )
+from .memory import check_amplitudes, format_count
 from .simulate import apply_operation
-from .state import Statevector, as_generator, available_memory_bytes
+from .state import Statevector, as_generator
 
 __all__ = ["DensityMatrix", "require_density_memory", "conjugate_gate", "marginal_probabilities"]
 
 
 def require_density_memory(num_qubits: int, copies: int = 3) -> None:
     """Refuse, before allocating, a density matrix this machine cannot hold (``copies`` working arrays
-    of 4^n complex128 entries)."""
-    need = 16 * (1 << 2 * num_qubits) * copies
-    have = available_memory_bytes()
-    if need > have:
-        raise MemoryError(
-            f"a {num_qubits}-qubit density matrix needs {need:,} bytes ({copies} working copies of "
-            f"4^{num_qubits} complex128 entries, {need / 2**30:.1f} GiB); this machine has {have:,} bytes "
-            "available"
-        )
+    of 4^n complex128 entries; not a measured model yet), through :mod:`statevector.memory`."""
+    check_amplitudes(2 * num_qubits, copies,
+                     f"a {format_count(num_qubits)}-qubit density matrix ({copies} working copies)")
 
 
 _conj_cache: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()

@@ -106,11 +106,14 @@ def sample_clbits(circuit, shots: int, rng: np.random.Generator, method: str = "
                   channels=None) -> np.ndarray:
     """The clbits of ``shots`` shots of ``circuit`` from |0...0>: a ``(shots, num_clbits)`` uint8 array
     (column j is clbit j)."""
-    from .state import Statevector, require_memory
+    from .memory import check_amplitudes, format_count
+    from .state import KERNEL_OVERHEAD, Statevector
 
     n = circuit.num_qubits
     steps, terminal = plan(circuit, channels)
-    require_memory(n, copies=3)
+    # the state and a dense kernel's two temporaries, as Statevector.from_instruction; the copies a
+    # mid-circuit measurement leaves on the branch stack are not in this model (not measured yet)
+    check_amplitudes(n, 3, f"sampling a {format_count(n)}-qubit circuit", overhead=KERNEL_OVERHEAD)
     psi = np.zeros(1 << n, dtype=complex)
     psi[0] = 1.0
     rows: list[np.ndarray] = []

@@ -18,7 +18,6 @@ import json
 import os
 import shutil
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 
@@ -26,6 +25,7 @@ from agent.common.metrics import ROW_KEYS, EpisodeMetrics
 from agent.common.protocol import EXTRA_KEYS
 from qfp_circuits import paper
 from qfp_circuits.files import atomic_write_text
+from qfp_circuits.paths import read_json  # one JSON reader: a truncated file is named
 
 __all__ = ["CSV_COLUMNS", "STAGING", "VISITATION", "VISITATION_COLUMNS", "EpisodeWriter", "csv_text",
            "format_value", "merge_rows", "ordered_rows", "read_csv", "read_episodes", "read_json",
@@ -47,15 +47,6 @@ def format_value(value) -> str:
     if isinstance(value, (int, np.integer)):
         return str(int(value))
     return repr(float(value))
-
-
-def read_json(path) -> Any:
-    """A JSON file of a run directory; ValueError naming the file if it is unreadable or not JSON."""
-    path = Path(path)
-    try:
-        return json.loads(path.read_text())
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
-        raise ValueError(f"cannot read {path}: {exc}") from exc
 
 
 def read_episodes(path) -> list[dict[str, str]]:

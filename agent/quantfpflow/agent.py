@@ -63,6 +63,7 @@ from __future__ import annotations
 import json
 import math
 import time
+import zipfile
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -76,6 +77,7 @@ from agent.common.seeding import SeedStreams
 from agent.quantfpflow.config import QuantFPFlowConfig
 from qfp_circuits import paper
 from qfp_circuits.backends import DensityBackend, make_backend
+from qfp_circuits.paths import input_file, read_json
 from qfp_circuits.physics.problem import PAPER_POTENTIAL, FPProblem
 
 __all__ = ["QuantFPFlow", "actor_gradient", "fp_consistency_step", "fp_potential", "fp_problem"]
@@ -446,10 +448,14 @@ class QuantFPFlow:
         """A new agent on ``env`` from a file written by ``save`` (never unpickles)."""
         path = Path(path)
         if path.suffix == ".npz":
-            with np.load(path, allow_pickle=False) as f:
-                state = json.loads(str(f["state_json"]))
+            try:
+                with np.load(input_file(path, "agent file"), allow_pickle=False) as f:
+                    state = json.loads(str(f["state_json"]))
+            except (OSError, EOFError, KeyError, zipfile.BadZipFile, json.JSONDecodeError) as exc:
+                raise ValueError(f"agent file {str(path)!r}: cannot be read ({type(exc).__name__}: "
+                                 f"{exc}); the file may be truncated or corrupt") from None
         else:
-            state = json.loads(path.read_text())
+            state = read_json(path)
         agent = cls(env, QuantFPFlowConfig.from_dict(state["config"]), seed=state["seed"], backend=backend)
         agent.load_state_dict(state)
         return agent

@@ -4,12 +4,11 @@
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import Any
 
 from agent.common.rundir import read_csv
-from qfp_circuits import files
+from qfp_circuits import files, paths
 
 __all__ = ["read_csv", "read_json", "write_json", "write_text"]
 
@@ -27,6 +26,6 @@ def write_json(path, obj: Any) -> Path:
 
 
 def read_json(path) -> Any:
-    """The JSON at ``path``, or None when the file does not exist."""
+    """The JSON at ``path``, or None when the file does not exist (a truncated one is named)."""
     path = Path(path)
-    return json.loads(path.read_text()) if path.exists() else None
+    return paths.read_json(path) if path.exists() else None

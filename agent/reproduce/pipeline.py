@@ -35,6 +35,7 @@ from agent.reproduce.provenance import git_commit, machine_info
 from agent.reproduce.registry import RUNS, expand
 from agent.reproduce.report import write_report
 from agent.reproduce.scales import SCALES, Scale
+from qfp_circuits.paths import output_dir
 
 __all__ = ["SCALES", "Scale", "TrainRun", "run_pipeline", "train_runs"]
 
@@ -341,8 +342,7 @@ def run_pipeline(
     jobs = min(2, os.cpu_count() or 1) if jobs is None else int(jobs)
     if jobs < 1:
         raise ValueError(f"--jobs must be >= 1, but is {jobs}")
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    out = output_dir(out)
     stages = _Stages(out)
     meta_path = out / "run_meta.json"
     old_meta = read_json(meta_path) or {}

@@ -10,6 +10,7 @@ from qfp_circuits.circuits.execution import AmplitudeCircuits
 from qfp_circuits.circuits.oracle import stationary_state_circuit
 from qfp_circuits.circuits.qpe import qft
 from qfp_circuits.commands.problem_args import add_problem_args, problem_from_args
+from qfp_circuits.paths import input_file
 from statevector import QuantumCircuit, Sampler, qasm2
 
 __all__ = ["add_parser", "run", "DEMOS", "build_named"]
@@ -29,6 +30,8 @@ BASES = {"cx,u": ("cx", "u"), "cx,ry,rz,h,x": ("cx", "ry", "rz", "h", "x")}
 
 
 def build_named(name: str, args) -> QuantumCircuit:
+    if name in ("ghz", "qft") and (isinstance(args.qubits, bool) or args.qubits < 1):
+        raise ValueError(f"--qubits must be an integer >= 1 for {name}, got {args.qubits}")
     if name == "bell":
         qc = QuantumCircuit(2, name="bell")
         qc.h(0)
@@ -102,7 +105,8 @@ def _summary(qc: QuantumCircuit, basis: tuple[str, ...]) -> dict:
 def run(args) -> int:
     if (args.name is None) == (args.qasm_file is None):
         raise ValueError("give either a circuit name or --qasm-file (exactly one)")
-    qc = qasm2.load(args.qasm_file) if args.qasm_file else build_named(args.name, args)
+    qc = qasm2.load(input_file(args.qasm_file, "--qasm-file")) if args.qasm_file else \
+        build_named(args.name, args)
     basis = BASES[args.basis]
     if args.qasm:
         text = qasm2.dumps(qc)

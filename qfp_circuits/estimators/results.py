@@ -12,7 +12,11 @@ from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Any
 
-__all__ = ["AmplitudeResult", "Cost"]
+from qfp_circuits.physics.problem import exp_or_none
+
+__all__ = ["AmplitudeResult", "Cost", "exp_or_none"]  # exp_or_none re-exported from physics.problem
+
+
 
 
 @dataclass(frozen=True)
@@ -47,11 +51,21 @@ class AmplitudeResult:
     """Confidence interval for a (95 % unless the method says otherwise), or None."""
     cost: Cost
     """Resources spent."""
-    Z_estimate: float
-    """Z_N = N M h^d a evaluated at ``estimate`` (eq:good_amplitude)."""
+    log_Z_estimate: float
+    """log Z_N = log(N M h^d a) evaluated at ``estimate`` (eq:good_amplitude); -inf when a = 0."""
     details: Mapping[str, Any] = field(default_factory=lambda: MappingProxyType({}))
     """Method-specific extras (read-only mapping)."""
 
     def __post_init__(self):
         if not isinstance(self.details, MappingProxyType):
             object.__setattr__(self, "details", MappingProxyType(dict(self.details)))
+
+    @property
+    def Z_estimate(self) -> float | None:
+        """``exp(log_Z_estimate)``, or None when it over- or underflows float64 (see Z_note)."""
+        return exp_or_none(self.log_Z_estimate)[0]
+
+    @property
+    def Z_note(self) -> str | None:
+        """Why Z_estimate is None (it overflows or underflows float64), else None."""
+        return exp_or_none(self.log_Z_estimate)[1]

@@ -26,23 +26,29 @@ from qfp_circuits.paper import NUM_INDEX_QUBITS as PAPER_NUM_INDEX_QUBITS
 from qfp_circuits.paper import POTENTIAL as PAPER_POTENTIAL
 from qfp_circuits.paper import D as PAPER_D
 from qfp_circuits.physics.expr import Potential, parse_potential
+from statevector.memory import check_allocation, format_count
 
 __all__ = [
     "FPProblem", "PAPER_D", "PAPER_DOMAIN", "PAPER_NUM_INDEX_QUBITS", "PAPER_POTENTIAL", "MAX_GRID_POINTS",
+    "grid_peak_bytes", "exp_or_none",
 ]
 
 MAX_GRID_POINTS = 2**30
+#: Peak bytes per grid point of building a problem, measured (tests/qfp_circuits/test_problem_memory.py):
+#: the stored axis/points/values/log-weights/p arrays with the grid's index and mask temporaries take
+#: ``48 + 8 d``; while V runs, the index and point arrays (``16 d``) and V's live temporaries (8 bytes
+#: each, :attr:`Potential.live_arrays`) are alive. A callable that is not an expression is assumed to
+#: hold at most :data:`CALLABLE_LIVE_ARRAYS` arrays of the grid's size at once. Besides, a fixed
+#: :data:`GRID_FIXED_BYTES` (Python objects, the allocator's first pages).
+GRID_BUILD_BYTES = 48
+CALLABLE_LIVE_ARRAYS = 4
+GRID_FIXED_BYTES = 1 << 20
 
 
-def _mem_available_bytes() -> int | None:
-    try:
-        with open("/proc/meminfo") as f:
-            for line in f:
-                if line.startswith("MemAvailable:"):
-                    return int(line.split()[1]) * 1024
-    except OSError:
-        return None
-    return None
+def grid_peak_bytes(num_points: int, dim: int, live_arrays: int) -> int:
+    """Peak bytes of building a grid of ``num_points`` points in ``dim`` dimensions whose potential
+    holds ``live_arrays`` arrays of the grid's size at once (the measured model above)."""
+    return num_points * max(GRID_BUILD_BYTES + 8 * dim, 8 * (2 * dim + live_arrays)) + GRID_FIXED_BYTES
 
 
 @dataclass(frozen=True)
@@ -77,6 +83,10 @@ class FPProblem:
         object.__setattr__(self, "potential", potential)
         object.__setattr__(self, "domain", (float(self.domain[0]), float(self.domain[1])))
         object.__setattr__(self, "D", float(self.D))
+        n, dim = self.num_index_qubits, self.dim
+        live = potential.live_arrays if isinstance(potential, Potential) else CALLABLE_LIVE_ARRAYS
+        check_allocation(grid_peak_bytes(2 ** (n * dim), dim, live),
+                         f"a grid of N = 2**{n * dim} points (num_index_qubits={n}, dim={dim})")
         self._build_grid()
 
     @classmethod
@@ -105,6 +115,9 @@ class FPProblem:
             raise ValueError(f"domain must be finite, got {domain!r}")
         if not a < b:
             raise ValueError(f"domain (a, b) needs a < b, got {domain!r}")
+        if not math.isfinite(b - a):
+            raise ValueError(f"domain {domain!r}: b - a = {b} - ({a}) overflows float64; the width of the "
+                             f"box must be at most {np.finfo(float).max:.6g}")
         if isinstance(n, bool) or not isinstance(n, numbers.Integral) or n < 1:
             raise ValueError(f"num_index_qubits must be an int >= 1, got {n!r}")
         if isinstance(dim, bool) or not isinstance(dim, numbers.Integral) or dim < 1:
@@ -115,21 +128,21 @@ class FPProblem:
         exponent = n * dim
         if exponent > 30:
             raise ValueError(
-                f"grid of N = 2**{exponent} points (num_index_qubits={n}, dim={dim}) needs about "
-                f"{dim * 32} * 2**{exponent} bytes; at most N = 2**30 points are supported"
-            )
-        need = 2**exponent * dim * 8 * 4  # grid points, values, log weights and p in float64
-        available = _mem_available_bytes()
-        if available is not None and need > available:
-            raise ValueError(
-                f"grid of N = 2**{exponent} points (num_index_qubits={n}, dim={dim}) needs about "
-                f"{need} bytes but MemAvailable is {available} bytes; use fewer qubits"
+                f"grid of N = 2**{format_count(exponent)} points (num_index_qubits={format_count(n)}, "
+                f"dim={format_count(dim)}) refused: at most N = 2**30 points are supported"
             )
 
     def _build_grid(self) -> None:
         n1 = 2**self.num_index_qubits
         a, b = self.domain
         axis = np.linspace(a, b, n1)
+        h = (b - a) / (n1 - 1)
+        if not h > 0 or not np.all(np.diff(axis) > 0):
+            n = self.num_index_qubits
+            raise ValueError(
+                f"domain ({a!r}, {b!r}) is too narrow for 2**{n} grid points: the spacing "
+                f"h = (b - a) / (2**{n} - 1) = {h!r} does not separate them in float64; "
+                "widen the domain or use fewer index qubits")
         # column k varies with stride N1**k: dimension 0 is the least significant (little-endian)
         idx = np.indices((n1,) * self.dim).reshape(self.dim, -1)[::-1].T
         points = axis[idx]
@@ -151,7 +164,6 @@ class FPProblem:
                 f"-V/D overflows at grid point x={points[i].tolist()} (V={values[i]}, D={self.D})")
         log_M = float(log_weights.max())
         p = np.exp(log_weights - log_M)
-        h = (b - a) / (n1 - 1)
         log_Z = self.dim * math.log(h) + log_M + math.log(float(p.sum()))
         for name, value in dict(axis=axis, grid_points=points, values=values, log_weights=log_weights,
                                 p=p).items():
@@ -253,12 +265,25 @@ class FPProblem:
         return _exp_or_raise(self.log_Z_from_amplitude(a_hat), "Z")
 
 
-def _exp_or_raise(log_value: float, name: str) -> float:
+def exp_or_none(log_value: float, name: str = "Z") -> tuple[float | None, str | None]:
+    """``(exp(log_value), None)`` when that is a float64, else ``(None, reason)``: quantities that
+    overflow float live in the log domain, and their linear value is reported only when it exists."""
+    if math.isnan(log_value):
+        return None, f"log {name} is nan"
+    if log_value == -math.inf:
+        return 0.0, None
+    use = f"use the log-domain value log_{name}"
     try:
         value = math.exp(log_value)
     except OverflowError:
-        raise OverflowError(
-            f"{name} = exp({log_value}) overflows float64; use the log-domain value") from None
-    if value == 0.0 and log_value > -math.inf:
-        raise OverflowError(f"{name} = exp({log_value}) underflows float64 to 0; use the log-domain value")
+        return None, f"{name} = exp({log_value:.6g}) overflows float64; {use}"
+    if value == 0.0:
+        return None, f"{name} = exp({log_value:.6g}) underflows float64 to 0; {use}"
+    return value, None
+
+
+def _exp_or_raise(log_value: float, name: str) -> float:
+    value, why = exp_or_none(log_value, name)
+    if why is not None:
+        raise OverflowError(why)
     return value

@@ -58,6 +58,7 @@ from qfp_circuits.estimators import CanonicalQAE, IterativeQAE, MaximumLikelihoo
 from qfp_circuits.estimators.classical import AdaptiveQuadrature, MonteCarlo, Quadrature, QuasiMonteCarlo
 from qfp_circuits.estimators.engines import ENGINES, AnalyticEngine, make_engine
 from qfp_circuits.files import atomic_write_text, write_json
+from qfp_circuits.paths import output_dir, read_json
 from qfp_circuits.physics.problem import FPProblem
 from qfp_circuits.theory import bhmt_error_bound, median_repetitions
 
@@ -290,7 +291,7 @@ class _RowWriter:
     """Appends each row to the CSV and to the JSON list (kept valid after every row), flushing both."""
 
     def __init__(self, out: Path, rows: list[dict]):
-        out.mkdir(parents=True, exist_ok=True)
+        output_dir(out)
         self.csv_path, self.json_path = out / "complexity_trials.csv", out / "complexity_trials.json"
         for path, text in ((self.csv_path, self._csv_text(rows)), (self.json_path, self._json_text(rows))):
             atomic_write_text(path, text)
@@ -344,10 +345,7 @@ def _check_settings(out: Path, config: StudyConfig) -> None:
     old = None
     for source in (path, summary):
         if source.exists():
-            try:
-                data = json.loads(source.read_text())
-            except (OSError, ValueError) as exc:
-                raise ValueError(f"cannot read {source}: {exc}") from exc
+            data = read_json(source)  # a truncated file is named
             old = data if source == path else data.get("config")
             break
     if old is None and (out / "complexity_trials.csv").exists() and read_rows(out / "complexity_trials.csv"):
@@ -358,6 +356,7 @@ def _check_settings(out: Path, config: StudyConfig) -> None:
         if diff:
             raise ValueError(f"cannot resume {out}: its trials were run with other settings: "
                              f"{', '.join(diff)}; use another --out")
+    output_dir(out)
     write_json(path, wanted)
 
 

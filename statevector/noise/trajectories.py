@@ -24,8 +24,9 @@ import numpy as np
 
 from ..apply import apply_1q, apply_dense
 from ..density import marginal_probabilities
+from ..memory import available_bytes, check_amplitudes, format_count
 from ..simulate import apply_operation
-from ..state import as_generator, available_memory_bytes, require_memory
+from ..state import KERNEL_OVERHEAD, as_generator
 from .model import NoiseModel, noisy_steps
 
 __all__ = ["trajectory_samples", "trajectory_counts", "apply_readout", "raw_trajectory_samples"]
@@ -66,8 +67,9 @@ def raw_trajectory_samples(circuit, noise_model, shots: int, rng, qubits) -> tup
     were simulated to get them (1 for a noiseless circuit, at most ``shots``); ``rng`` a Generator."""
     steps = noisy_steps(circuit, noise_model)
     n = circuit.num_qubits
-    require_memory(n, copies=3)
-    max_states = max(2, available_memory_bytes() // (2 * 16 << n))
+    check_amplitudes(n, 3, f"noisy trajectories of a {format_count(n)}-qubit circuit",
+                     overhead=KERNEL_OVERHEAD)
+    max_states = max(2, (available_bytes() or 0) // (2 * 16 << n))
     psi = np.zeros(1 << n, dtype=complex)
     psi[0] = 1.0
     stack = [(psi, 0, (), shots)]  # (state, next step, pending (op, qubits) of a drawn term, shots)
