@@ -12,7 +12,7 @@ __all__ = ["Operator", "reference_matrix"]
 #: Operators are built for at most this many qubits (a 2^n x 2^n complex matrix).
 MAX_OPERATOR_QUBITS = 13
 #: Peak of building an Operator, in copies of its 4^n complex128 entries (tests/statevector/test_memory.py).
-OPERATOR_PEAK_COPIES = 3.0
+OPERATOR_PEAK_COPIES = 2.25  # measured 2.0-2.04 since the block-wise dense kernels (was 3)
 
 
 def _as_circuit(obj):

@@ -25,7 +25,10 @@ _LABEL_STATES = {
 #: plus the two temporaries of a dense kernel (tensordot's transposed input and its output) and the
 #: kernels' per-thread scratch.
 PEAK_MODEL = {"from_label": (1.5, 1 << 20), "from_int": (1.0, 1 << 16),
-              "from_instruction": (3.0, 4 << 20), "evolve": (3.0, 4 << 20)}
+              "from_instruction": (2.0, 4 << 20), "evolve": (2.0, 4 << 20)}
+#: Circuit runs: measured 1.00-1.26 copies since dense gates are applied block by block
+#: (``apply.apply_matrix``, no full-size temporary; before, tensordot's transposed input and output
+#: made 3); the model keeps one spare full-size temporary for kernels the probe does not exercise.
 #: Fixed bytes of a circuit run besides its copies: the kernels' scratch blocks and small tables.
 KERNEL_OVERHEAD = PEAK_MODEL["from_instruction"][1]
 
