@@ -7,7 +7,6 @@ from __future__ import annotations
 import csv
 import json
 import math
-import time
 from pathlib import Path
 
 import numpy as np
@@ -301,9 +300,11 @@ def test_micro_end_to_end_pipeline_and_rerun_skips(tmp_path):
     assert (out / "runs" / "sac-origin" / "episodes.csv").exists()
     stamp = (out / "complexity" / "complexity_summary.json").stat().st_mtime_ns
     episodes = (out / "runs" / "quantfpflow-corrected-circuit-origin" / "episodes.csv").read_text()
-    t0 = time.perf_counter()
+    trained = {p: p.stat().st_mtime_ns for p in (out / "runs").glob("*/episodes.csv")}
+    assert (out / "runs" / "sac-fp-deceptive" / "episodes.csv") in trained
     run_pipeline(out, "tiny", jobs=1, progress=False, command="test")
-    assert time.perf_counter() - t0 < 0.6 * res["seconds"] + 5
+    # the rerun trains nothing (no run's rows are rewritten) and recomputes no finished stage
+    assert {p: p.stat().st_mtime_ns for p in (out / "runs").glob("*/episodes.csv")} == trained
     assert (out / "complexity" / "complexity_summary.json").stat().st_mtime_ns == stamp
     assert (out / "runs" / "quantfpflow-corrected-circuit-origin" / "episodes.csv").read_text() == episodes
     stages = json.loads((out / "stages.json").read_text())
