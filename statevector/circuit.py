@@ -24,7 +24,9 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from .circuit_classical import ClassicalMethods, map_clbits
-from .classical import ClassicalRegister, Clbit, Measure, Register, Reset, kind_of
+from .classical import ClassicalRegister, Clbit, Measure, Register, Reset
+from .decompose import decompose as decompose_circuit
+from .draw import draw_text
 from .gates import (
     Barrier,
     CircuitGate,
@@ -36,10 +38,13 @@ from .gates import (
     UCRYGate,
     UnitaryGate,
     check_angle,
+    equiv_up_to_phase,
 )
+from .instruction import Instruction, InstructionSet
 from .memory import check_allocation, format_count
+from .simulate import unitary
 
-__all__ = ["QuantumRegister", "Qubit", "Instruction", "InstructionSet", "QuantumCircuit",
+__all__ = ["QuantumRegister", "Qubit", "Instruction", "InstructionSet", "QuantumCircuit", "as_circuit",
            "QUBIT_BOOKKEEPING_BYTES"]
 
 #: Peak bytes per qubit of the largest per-qubit structure a circuit's methods build (``qubits``,
@@ -66,57 +71,6 @@ class QuantumRegister(Register):
     bit_type = Qubit
     bit_word = "qubits"
     prefix = "q"
-
-
-@dataclass(frozen=True)
-class Instruction:
-    """An operation on qubits and clbits (integer indices into the circuit), maybe conditioned.
-
-    ``condition`` is ``None`` or ``(clbits, value)``: the operation acts only when the clbits (first
-    one least significant) read ``value``.
-    """
-
-    operation: Gate
-    qubits: tuple[int, ...]
-    clbits: tuple[int, ...] = ()
-    condition: tuple[tuple[int, ...], int] | None = None
-
-    @property
-    def name(self) -> str:
-        return self.operation.name
-
-    @property
-    def kind(self) -> str:
-        """``"gate"``, ``"barrier"``, ``"measure"`` or ``"reset"``."""
-        return kind_of(self.operation)
-
-    @property
-    def is_unitary(self) -> bool:
-        """True for an unconditioned gate; False for measure, reset, barrier and conditioned ops."""
-        return self.condition is None and self.kind == "gate"
-
-
-class InstructionSet:
-    """The instructions one call appended (what Qiskit's gate methods return); ``c_if`` conditions them."""
-
-    def __init__(self, circuit: QuantumCircuit, indices: list[int]):
-        self._circuit, self._indices = circuit, indices
-
-    def c_if(self, classical, val: int) -> InstructionSet:
-        """Apply these instructions only when ``classical`` (a register, a clbit or its index) reads ``val``."""
-        cond = self._circuit._condition(classical, val)
-        for i in self._indices:
-            inst = self._circuit.data[i]
-            if inst.condition is not None:
-                raise ValueError(f"instruction {inst.name!r} already has a condition")
-            self._circuit.data[i] = replace(inst, condition=cond)
-        return self
-
-    def __len__(self) -> int:
-        return len(self._indices)
-
-    def __getitem__(self, i: int) -> Instruction:
-        return self._circuit.data[self._indices[i]]
 
 
 class QuantumCircuit(ClassicalMethods):
@@ -338,9 +292,13 @@ class QuantumCircuit(ClassicalMethods):
 
     # ---- whole-circuit operations ------------------------------------------------------------------------
     def copy(self, name: str | None = None) -> QuantumCircuit:
-        out = QuantumCircuit(*self.qregs, *self.cregs, name=name or self.name)
+        out = self.copy_empty_like(name)
         out.data = list(self.data)
         return out
+
+    def copy_empty_like(self, name: str | None = None) -> QuantumCircuit:
+        """A circuit with the same registers and no instructions (Qiskit's ``copy_empty_like``)."""
+        return QuantumCircuit(*self.qregs, *self.cregs, name=name or self.name)
 
     def compose(self, other, qubits=None, clbits=None, inplace: bool = False):
         """Append ``other``'s instructions (mapped onto ``qubits`` and ``clbits``) to a copy (or to
@@ -435,25 +393,24 @@ class QuantumCircuit(ClassicalMethods):
         return self.num_qubits
 
     def draw(self, output: str = "text", **kwargs) -> str:
-        from .draw import draw_text
-
         if output != "text":
             raise ValueError(f"draw supports output='text' only, got {output!r}")
         return draw_text(self, **kwargs)
 
     def decompose(self, reps: int = 1) -> QuantumCircuit:
-        from .decompose import decompose
+        return decompose_circuit(self, reps=reps)
 
-        return decompose(self, reps=reps)
+    def to_matrix(self) -> np.ndarray:
+        """The circuit's unitary (``Operator(qc).data`` in Qiskit's spelling; ``CircuitGate.to_matrix``
+        is its definition's), computed by the simulator; refused for a non-unitary circuit."""
+        return unitary(self)
 
     def __eq__(self, other) -> bool:
         if not isinstance(other, QuantumCircuit) or other.num_qubits != self.num_qubits:
             return False
         if not (self.is_unitary() and other.is_unitary()):  # no unitary to compare: the same program
             return [r.size for r in self.cregs] == [r.size for r in other.cregs] and self.data == other.data
-        from .operator import Operator
-
-        return Operator(self).equiv(Operator(other))
+        return equiv_up_to_phase(unitary(self), unitary(other))
 
     __hash__ = None  # mutable
 
@@ -468,3 +425,15 @@ class QuantumCircuit(ClassicalMethods):
 def parameter(value, what="angle") -> float:
     """Validate an angle given by a user (finite real)."""
     return check_angle(value, what)
+
+
+def as_circuit(obj, accepted: str = "a QuantumCircuit or a gate") -> QuantumCircuit:
+    """``obj`` itself if it is a circuit, a gate as a circuit of its own width, else TypeError naming
+    what the caller ``accepted``."""
+    if isinstance(obj, QuantumCircuit):
+        return obj
+    if isinstance(obj, Gate):
+        qc = QuantumCircuit(obj.num_qubits)
+        qc.append(obj, range(obj.num_qubits))
+        return qc
+    raise TypeError(f"expected {accepted}, got {obj!r}")

@@ -7,22 +7,13 @@ from __future__ import annotations
 import contextlib
 import itertools
 from dataclasses import replace
-from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .classical import ClassicalRegister, Clbit, Measure, NonUnitaryError, Reset, final_measurements
-
-if TYPE_CHECKING:
-    from .circuit import Instruction, InstructionSet, QuantumCircuit
+from .instruction import Instruction, InstructionSet
 
 __all__ = ["ClassicalMethods", "map_clbits", "fresh_name"]
-
-
-def _instructions():
-    from .circuit import Instruction, InstructionSet  # circuit.py imports this module first
-
-    return Instruction, InstructionSet
 
 
 class ClassicalMethods:
@@ -55,7 +46,6 @@ class ClassicalMethods:
     # ---- measurement, reset and conditions ------------------------------------------------------------
     def measure(self, qubit, cbit) -> InstructionSet:
         """Measure ``qubit`` (s) into ``cbit`` (s), pairwise (Qiskit's broadcasting)."""
-        Instruction, InstructionSet = _instructions()
         qs, cs = self._resolve(qubit), self._resolve_clbits(cbit)
         if len(qs) != len(cs):
             raise ValueError(f"measure needs as many clbits as qubits, got {len(qs)} qubit(s) {qs} and "
@@ -64,7 +54,6 @@ class ClassicalMethods:
 
     def reset(self, qubit) -> InstructionSet:
         """Put ``qubit`` (s) in |0>."""
-        Instruction, InstructionSet = _instructions()
         return InstructionSet(self, [self._add(Instruction(Reset(), (q,))) for q in self._resolve(qubit)])
 
     def measure_all(self, inplace: bool = True, add_bits: bool = True):
@@ -144,7 +133,8 @@ class ClassicalMethods:
 
 
 
-def fresh_name(circuit: QuantumCircuit, base: str) -> str:
+def fresh_name(circuit, base: str) -> str:
+    """``base``, or ``base0``, ``base1``, ...: the first that no register of ``circuit`` is named."""
     names = {r.name for r in circuit.qregs + circuit.cregs}
     candidates = itertools.chain([base], (f"{base}{k}" for k in itertools.count()))
     return next(n for n in candidates if n not in names)

@@ -21,6 +21,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .gates import Barrier
+
 __all__ = ["Register", "ClassicalRegister", "Clbit", "Measure", "Reset", "NonUnitaryError", "kind_of"]
 
 _NAME_RE = re.compile(r"^[a-z][A-Za-z0-9_]*$")
@@ -127,8 +129,6 @@ class Reset(_NonUnitary):
 
 def kind_of(operation) -> str:
     """``"measure"``, ``"reset"``, ``"barrier"`` or ``"gate"``: what an instruction's operation is."""
-    from .gates import Barrier
-
     if isinstance(operation, Measure):
         return "measure"
     if isinstance(operation, Reset):

@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from .gates import CircuitGate, ControlledGate, Gate, PowerGate, StandardGate
+from .simulate import unitary
 
 __all__ = ["control_plan", "inverse_pair", "leaf_size"]
 
@@ -37,11 +38,9 @@ def inverse_pair(a, b, unitaries: dict) -> bool:
         return ga.inverse() == gb
     if isinstance(ga, StandardGate) or isinstance(gb, StandardGate) or ga.num_qubits > 10:
         return False
-    from .operator import Operator
-
     for g in (ga, gb):
         if id(g) not in unitaries:
-            unitaries[id(g)] = Operator(g).data
+            unitaries[id(g)] = unitary(g)
     prod = unitaries[id(gb)] @ unitaries[id(ga)]
     return bool(np.max(np.abs(prod - np.eye(prod.shape[0]))) <= 1e-10)
 

@@ -19,6 +19,7 @@ import weakref
 import numpy as np
 
 from .apply import apply_dense
+from .circuit import as_circuit
 from .gates import (
     Barrier,
     CircuitGate,
@@ -30,8 +31,11 @@ from .gates import (
     UnitaryGate,
 )
 from .memory import check_amplitudes, format_count
+from .noise.errors import QuantumError
+from .noise.model import noisy_steps
+from .operator import Operator
 from .simulate import apply_operation
-from .state import Statevector, as_generator
+from .state import Statevector, as_generator, marginal_probabilities
 
 __all__ = ["DensityMatrix", "require_density_memory", "conjugate_gate", "marginal_probabilities"]
 
@@ -42,6 +46,9 @@ def require_density_memory(num_qubits: int, copies: int = 3) -> None:
     check_amplitudes(2 * num_qubits, copies,
                      f"a {format_count(num_qubits)}-qubit density matrix ({copies} working copies)")
 
+
+#: What ``evolve`` and ``from_instruction`` accept, for the error that refuses anything else.
+_CIRCUIT_LIKE = "a QuantumCircuit, a gate, an Operator or a QuantumError"
 
 _conj_cache: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
@@ -172,19 +179,6 @@ def apply_channel(flat: np.ndarray, n: int, error, qubits, out=None) -> np.ndarr
     return apply_superop(flat, 2 * n, error.to_superop(), qubits + tuple(n + q for q in qubits), out)
 
 
-def marginal_probabilities(probs: np.ndarray, n: int, qargs) -> np.ndarray:
-    """Probabilities of the outcomes of ``qargs`` (qargs[0] the least significant bit)."""
-    if not n:
-        return probs
-    t = probs.reshape((2,) * n)
-    keep = [n - 1 - q for q in reversed(qargs)]
-    drop = tuple(a for a in range(n) if a not in keep)
-    if drop:
-        t = t.sum(axis=drop)
-    remaining = sorted(keep)
-    return np.transpose(t, [remaining.index(a) for a in keep]).ravel()
-
-
 class DensityMatrix:
     """A mixed state of n qubits; ``data[i, j] = <i| rho |j>`` (qubit 0 = bit 0 of i and j)."""
 
@@ -235,7 +229,7 @@ class DensityMatrix:
     def from_instruction(cls, instruction, noise_model=None) -> DensityMatrix:
         """The state ``instruction`` (circuit or gate) prepares from |0...0>, with the errors of
         ``noise_model`` (a :class:`~statevector.noise.NoiseModel`) after each instruction."""
-        circ = _circuit_of(instruction)
+        circ = as_circuit(instruction, _CIRCUIT_LIKE)
         n = circ.num_qubits
         require_density_memory(n)
         rho = np.zeros((1 << n, 1 << n), dtype=complex)
@@ -285,9 +279,6 @@ class DensityMatrix:
     def evolve(self, other, qargs=None, noise_model=None) -> DensityMatrix:
         """A new state: ``other`` applied to this one (a circuit or gate, optionally with the errors
         of ``noise_model``; an Operator or matrix; or a QuantumError as a channel); self is unchanged."""
-        from .noise.errors import QuantumError
-        from .operator import Operator
-
         n = self.num_qubits
         if isinstance(other, QuantumError):
             qubits = self._check_qargs(qargs, other.num_qubits)
@@ -303,7 +294,7 @@ class DensityMatrix:
             apply_dense(flat, 2 * n, mat, tuple(n + q for q in qubits))
             apply_dense(flat, 2 * n, mat.conj(), tuple(qubits))
             return DensityMatrix._from_owned(flat.reshape(self._data.shape))
-        circ = _circuit_of(other)
+        circ = as_circuit(other, _CIRCUIT_LIKE)
         qubits = self._check_qargs(qargs, circ.num_qubits)
         require_density_memory(n)
         return DensityMatrix._from_owned(_evolve(self._data.copy(), circ, qubits, noise_model))
@@ -354,25 +345,9 @@ class DensityMatrix:
         return Statevector(psi * (abs(psi[j]) / psi[j]))
 
 
-def _circuit_of(obj):
-    """``obj`` as a circuit: a QuantumCircuit itself, a gate on its own qubits."""
-    from .circuit import QuantumCircuit
-    from .gates import Gate
-
-    if isinstance(obj, QuantumCircuit):
-        return obj
-    if isinstance(obj, Gate):
-        qc = QuantumCircuit(obj.num_qubits)
-        qc.append(obj, range(obj.num_qubits))
-        return qc
-    raise TypeError(f"expected a QuantumCircuit, a gate, an Operator or a QuantumError, got {obj!r}")
-
-
 def _evolve(rho: np.ndarray, circ, qubits, noise_model) -> np.ndarray:
     """Run ``circ`` (with noise) on ``qubits`` of the owned array ``rho`` (overwritten); return the
     array that holds the result (rho itself or a second buffer of its size)."""
-    from .noise.model import noisy_steps
-
     n = rho.shape[0].bit_length() - 1
     flat, spare = rho.ravel(), None
     mapping = list(qubits)

@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .dispatch import apply_leaf, standard_matrix
 from .gates import (
     Barrier,
     CircuitGate,
@@ -40,6 +41,7 @@ from .gates import (
     UCRYGate,
     UnitaryGate,
 )
+from .instruction import Instruction
 
 __all__ = ["fuse", "is_fusable", "is_diagonal", "dense_cost", "gate_cost", "MAX_QUBITS",
            "MAX_DIAGONAL_QUBITS"]
@@ -105,8 +107,6 @@ class _Group:
 
 def _one_qubit_matrix(op):
     """The 2x2 matrix of an uncontrolled 1-qubit gate (cached for standard gates), else None."""
-    from .simulate import standard_matrix
-
     if isinstance(op, StandardGate) and op.num_qubits == 1:
         return standard_matrix(op.name, op.params)
     if isinstance(op, UnitaryGate) and op.num_qubits == 1:
@@ -119,14 +119,12 @@ def _fused_matrix(group: _Group, qubits: list[int]) -> np.ndarray:
 
     Runs of 1-qubit gates on one qubit are multiplied as 2x2 matrices first; each product and each
     other gate is then applied with the simulator's own kernels to the identity."""
-    from .simulate import apply_operation
-
     k = len(qubits)
     local = {q: j for j, q in enumerate(qubits)}
     if group.diagonal:
         vec = np.ones(1 << k, dtype=complex)
         for inst in group.insts:
-            apply_operation(vec, k, inst.operation, tuple(local[q] for q in inst.qubits), method="gates")
+            apply_leaf(vec, k, inst.operation, tuple(local[q] for q in inst.qubits))
         return vec
     # column j of U is U|j>: the 2^k columns side by side are one 2k-qubit "state" whose low k
     # qubits are the row index (flat index j * 2^k + i), so a kernel applies a gate to all columns
@@ -152,7 +150,7 @@ def _fused_matrix(group: _Group, qubits: list[int]) -> np.ndarray:
         for j in js:
             if j in pending:
                 apply_pending(j)
-        apply_operation(mat, 2 * k, inst.operation, js, method="gates")
+        apply_leaf(mat, 2 * k, inst.operation, js)
     for j in list(pending):
         apply_pending(j)
     return mat.reshape(dim, dim).T
@@ -168,8 +166,6 @@ def _emitted_cost(group: _Group, n: int) -> float:
 
 def _materialise(item, n: int, out: list) -> None:
     """Append an instruction, or a group as one fused gate (or as its gates where that is cheaper)."""
-    from .circuit import Instruction
-
     if not isinstance(item, _Group):
         out.append(item)
     elif len(item.insts) == 1 or _emitted_cost(item, n) >= item.cost:
@@ -184,8 +180,6 @@ def _materialise(item, n: int, out: list) -> None:
 def inline(data):
     """The instructions with every uncontrolled :class:`CircuitGate` replaced by its definition's
     instructions (recursively), mapped onto the outer qubits; everything else as it is."""
-    from .circuit import Instruction
-
     for inst in data:
         op = getattr(inst, "operation", None)
         if isinstance(op, CircuitGate) and getattr(inst, "is_unitary", True):  # not a conditioned one

@@ -26,6 +26,7 @@ __all__ = [
     "STANDARD_GATES",
     "check_angle",
     "is_unitary",
+    "equiv_up_to_phase",
 ]
 
 _SQ2 = 1.0 / math.sqrt(2.0)
@@ -48,6 +49,17 @@ def is_unitary(matrix: np.ndarray, atol: float = 1e-10) -> bool:
         return False
     dev = matrix.conj().T @ matrix - np.eye(matrix.shape[0])
     return bool(np.max(np.abs(dev), initial=0.0) <= atol)
+
+
+def equiv_up_to_phase(a: np.ndarray, b: np.ndarray, atol: float = 1e-10) -> bool:
+    """True when the matrices ``a`` and ``b`` are equal up to a global phase (max-abs, to ``atol``)."""
+    if a.shape != b.shape:
+        return False
+    k = np.argmax(np.abs(a))
+    if abs(b.flat[k]) < atol:
+        return False
+    phase = a.flat[k] / b.flat[k]
+    return bool(abs(abs(phase) - 1) < atol and np.allclose(a, phase * b, atol=atol, rtol=0))
 
 
 def _u(theta, phi, lam):
@@ -338,7 +350,7 @@ class UCRYGate(Gate):
 class CircuitGate(Gate):
     """A sub-circuit used as one gate (what ``QuantumCircuit.to_gate`` returns)."""
 
-    definition: object  # a QuantumCircuit; typed loosely to keep this module free of circuit imports
+    definition: object  # a QuantumCircuit (this module sits below circuit.py and does not import it)
     label: str | None = None
 
     @property
@@ -350,9 +362,8 @@ class CircuitGate(Gate):
         return self.definition.num_qubits
 
     def to_matrix(self) -> np.ndarray:
-        from .operator import Operator
-
-        return Operator(self.definition).data
+        """The definition's unitary (:meth:`QuantumCircuit.to_matrix`, computed by the simulator)."""
+        return self.definition.to_matrix()
 
     def inverse(self) -> CircuitGate:
         label = self.name[:-3] if self.name.endswith("_dg") else self.name + "_dg"

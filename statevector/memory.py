@@ -26,7 +26,7 @@ from dataclasses import dataclass
 
 __all__ = [
     "MemoryLimit", "memory_limit", "available_bytes", "check_allocation", "check_amplitudes",
-    "format_bytes", "format_count", "amplitude_bytes", "COMPLEX_BYTES", "SMALL_BYTES",
+    "format_bytes", "format_count", "amplitude_bytes", "COMPLEX_BYTES", "SMALL_BYTES", "KERNEL_OVERHEAD",
 ]
 
 COMPLEX_BYTES = 16
@@ -35,6 +35,9 @@ _UNLIMITED = 1 << 60
 """cgroup v1 reports "no limit" as a page-rounded 2^63 - 1; anything above this counts as unlimited."""
 SMALL_BYTES = 1 << 20
 """Allocations of at most this many bytes are not checked (reading the limits costs ~0.4 ms)."""
+KERNEL_OVERHEAD = 4 << 20
+"""Fixed bytes of a circuit run besides its copies of the state: the kernels' scratch blocks and small
+tables (``statevector.state.PEAK_MODEL``, measured in tests/statevector/test_memory.py)."""
 
 
 @dataclass(frozen=True)

@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .circuit import QuantumCircuit
 from .state import as_generator
 from .trajectory import sample_clbits
 
@@ -248,8 +249,6 @@ class Sampler:
 
     def run(self, pubs, *, shots: int | None = None) -> SamplerJob:
         """Sample each pub; ``shots`` (or the pub's own, or ``default_shots``) shots each."""
-        from .circuit import QuantumCircuit
-
         if isinstance(pubs, (QuantumCircuit, tuple)):
             raise TypeError("run takes a list of pubs (circuits or tuples), e.g. run([qc]); got a single one")
         rng = self.seed if isinstance(self.seed, np.random.Generator) else as_generator(self.seed)
@@ -268,8 +267,6 @@ class Sampler:
 
 
 def _coerce_pub(pub):
-    from .circuit import QuantumCircuit
-
     if isinstance(pub, QuantumCircuit):
         return pub, None
     if isinstance(pub, tuple) and 1 <= len(pub) <= 3 and isinstance(pub[0], QuantumCircuit):

@@ -12,35 +12,34 @@ Three methods, all exact and tested against each other:
   of U is not diagonal to 1e-12 or does not reproduce U to 1e-12);
 * ``"gates"``: the same kernels, every sub-circuit and power walked gate by gate;
 * ``"dense"``: the reference path, every top-level instruction through its full matrix (built by
-  :func:`statevector.operator.reference_matrix`, gate by gate) and :func:`apply_dense`.
+  :func:`statevector.dispatch.reference_matrix`, gate by gate) and :func:`apply_dense`.
 """
 
 from __future__ import annotations
 
 import contextlib
-import functools
 import weakref
+from typing import NamedTuple
 
 import numpy as np
 
-from .apply import apply_1q, apply_dense, apply_diagonal, apply_matrix, apply_swap, apply_ucry
+from .apply import apply_dense, apply_diagonal, apply_matrix
 from .blas import blas_threads
+from .dispatch import apply_leaf, reference_matrix, standard_matrix
 from .fusion import fuse
-from .gates import (
-    Barrier,
-    CircuitGate,
-    ControlledGate,
-    DiagonalGate,
-    Gate,
-    PowerGate,
-    StandardGate,
-    UCRYGate,
-    UnitaryGate,
-)
+from .gates import Barrier, CircuitGate, ControlledGate, Gate, PowerGate
+from .instruction import Instruction
+from .memory import KERNEL_OVERHEAD, check_amplitudes
 
-__all__ = ["METHODS", "run_circuit", "apply_operation", "flat_size", "standard_matrix"]
+__all__ = ["METHODS", "run_circuit", "apply_operation", "unitary", "flat_size", "standard_matrix",
+           "MAX_OPERATOR_QUBITS", "OPERATOR_PEAK_COPIES"]
 
 METHODS = ("fast", "gates", "dense")
+
+#: Unitaries (``Operator``, :func:`unitary`) are built for at most this many qubits (a 2^n x 2^n matrix).
+MAX_OPERATOR_QUBITS = 13
+#: Peak of building a unitary, in copies of its 4^n complex128 entries (tests/statevector/test_memory.py).
+OPERATOR_PEAK_COPIES = 2.25  # measured 2.0-2.04 since the block-wise dense kernels (was 3)
 
 #: A power of a sub-circuit acting on at most this many qubits may go through its matrix power.
 POWER_DENSE_MAX_QUBITS = 11
@@ -59,14 +58,6 @@ BLAS_PIN_MIN_QUBITS = 12
 EIGEN_TOL = 1e-12
 
 
-@functools.lru_cache(maxsize=4096)
-def standard_matrix(name: str, params: tuple) -> np.ndarray:
-    """A standard gate's matrix, built once per (name, parameters) and read-only."""
-    mat = StandardGate(name, params).to_matrix()
-    mat.setflags(write=False)
-    return mat
-
-
 def flat_size(op) -> int:
     """How many primitive gates walking ``op`` gate by gate applies."""
     if isinstance(op, ControlledGate):
@@ -81,11 +72,11 @@ def flat_size(op) -> int:
 
 
 def _unitary(op) -> np.ndarray:
-    """The unitary of a gate, computed once per gate object by the simulator itself."""
+    """The unitary of a gate, computed once per gate object by the simulator itself (read-only)."""
     if op not in _unitary_cache:
-        from .operator import Operator
-
-        _unitary_cache[op] = Operator(op).data
+        mat = unitary(op)
+        mat.setflags(write=False)
+        _unitary_cache[op] = mat
     return _unitary_cache[op]
 
 
@@ -226,28 +217,12 @@ def apply_operation(psi, n, op, qubits, controls=(), ctrl_state=0, method="fast"
     if isinstance(op, Barrier):
         return
     if method == "dense":
-        from .operator import reference_matrix
-
         apply_dense(psi, n, reference_matrix(op), qubits, controls, ctrl_state)
         return
     if isinstance(op, ControlledGate):
         k = op.num_ctrl_qubits
         apply_operation(psi, n, op.base, qubits[k:], tuple(controls) + tuple(qubits[:k]),
                         ctrl_state | (op.ctrl_state << len(controls)), method)
-    elif isinstance(op, StandardGate):
-        if op.name == "swap":
-            apply_swap(psi, n, qubits[0], qubits[1], controls, ctrl_state)
-        elif op.name != "id":
-            apply_1q(psi, n, standard_matrix(op.name, op.params), qubits[0], controls, ctrl_state)
-    elif isinstance(op, DiagonalGate):
-        apply_diagonal(psi, n, op.diag, qubits, controls, ctrl_state)
-    elif isinstance(op, UCRYGate):
-        apply_ucry(psi, n, op.angles, qubits[0], tuple(qubits[1:]), controls, ctrl_state)
-    elif isinstance(op, UnitaryGate):
-        if op.num_qubits == 1:
-            apply_1q(psi, n, op.matrix, qubits[0], controls, ctrl_state)
-        else:
-            apply_matrix(psi, n, op.matrix, qubits, controls, ctrl_state)
     elif isinstance(op, PowerGate):
         if method == "fast" and _use_matrix_power(op, 1 << (n - op.num_qubits - len(controls))):
             apply_matrix(psi, n, _power_matrix(op), qubits, controls, ctrl_state)
@@ -259,7 +234,7 @@ def apply_operation(psi, n, op, qubits, controls=(), ctrl_state=0, method="fast"
             apply_operation(psi, n, inst.operation, tuple(qubits[q] for q in inst.qubits),
                             controls, ctrl_state, method)
     else:
-        raise TypeError(f"the simulator does not know how to apply {op!r}")
+        apply_leaf(psi, n, op, qubits, controls, ctrl_state)
 
 
 def run_circuit(circuit, psi: np.ndarray, method: str = "fast", qubits=None, fusion=None) -> np.ndarray:
@@ -267,7 +242,8 @@ def run_circuit(circuit, psi: np.ndarray, method: str = "fast", qubits=None, fus
 
     ``fusion`` (default: on for ``"fast"``, off otherwise) first merges runs of small gates with
     :func:`statevector.fusion.fuse`. BLAS is held to one thread meanwhile (:mod:`statevector.blas`)
-    for states of at least :data:`BLAS_PIN_MIN_QUBITS` qubits."""
+    for states of at least :data:`BLAS_PIN_MIN_QUBITS` qubits. ``circuit`` is anything with ``data``
+    (a list of :class:`~statevector.instruction.Instruction`) and ``num_qubits``."""
     if method not in METHODS:
         raise ValueError(f"unknown simulation method {method!r}; choose one of {METHODS}")
     if fusion is None:
@@ -285,3 +261,31 @@ def run_circuit(circuit, psi: np.ndarray, method: str = "fast", qubits=None, fus
                 apply_operation(psi, n, inst.operation, tuple(mapping[q] for q in inst.qubits),
                                 method=method)
     return psi
+
+
+class _OneGate(NamedTuple):
+    """A gate on its own qubits, as the circuit that :func:`unitary` runs."""
+
+    data: list
+    num_qubits: int
+
+
+def unitary(obj, method: str = "fast") -> np.ndarray:
+    """The unitary matrix of a circuit or a gate (a fresh array), computed by pushing all 2^n basis
+    states through :func:`run_circuit` at once: the columns of I are a 2n-qubit state whose high n
+    qubits (the column index) the circuit never touches. What ``Operator(obj).data`` holds."""
+    if isinstance(obj, Gate):
+        circuit = _OneGate([Instruction(obj, tuple(range(obj.num_qubits)))], obj.num_qubits)
+    else:
+        obj.require_unitary("Operator")
+        circuit = obj
+    n = circuit.num_qubits
+    if n > MAX_OPERATOR_QUBITS:
+        raise ValueError(f"Operator of {n} qubits refused: at most {MAX_OPERATOR_QUBITS} qubits")
+    # the 2n-qubit state and a dense kernel's two temporaries; then the state and its transpose
+    check_amplitudes(2 * n, OPERATOR_PEAK_COPIES, f"Operator of a {n}-qubit circuit",
+                     overhead=KERNEL_OVERHEAD)
+    dim = 1 << n
+    psi = np.eye(dim, dtype=complex).ravel()  # symmetric, so index = col * dim + row
+    run_circuit(circuit, psi, method=method)
+    return psi.reshape(dim, dim).T.copy()

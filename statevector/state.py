@@ -4,9 +4,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from .memory import check_amplitudes, format_count
+from .apply import apply_dense
+from .circuit import QuantumCircuit, as_circuit
+from .memory import KERNEL_OVERHEAD, check_amplitudes, format_count
+from .operator import Operator
+from .simulate import run_circuit
 
-__all__ = ["Statevector", "as_generator", "PEAK_MODEL"]
+__all__ = ["Statevector", "as_generator", "marginal_probabilities", "PEAK_MODEL", "KERNEL_OVERHEAD"]
 
 _LABEL_STATES = {
     "0": (1.0, 0.0),
@@ -25,12 +29,11 @@ _LABEL_STATES = {
 #: plus the two temporaries of a dense kernel (tensordot's transposed input and its output) and the
 #: kernels' per-thread scratch.
 PEAK_MODEL = {"from_label": (1.5, 1 << 20), "from_int": (1.0, 1 << 16),
-              "from_instruction": (2.0, 4 << 20), "evolve": (2.0, 4 << 20)}
+              "from_instruction": (2.0, KERNEL_OVERHEAD), "evolve": (2.0, KERNEL_OVERHEAD)}
 #: Circuit runs: measured 1.00-1.26 copies since dense gates are applied block by block
 #: (``apply.apply_matrix``, no full-size temporary; before, tensordot's transposed input and output
 #: made 3); the model keeps one spare full-size temporary for kernels the probe does not exercise.
-#: Fixed bytes of a circuit run besides its copies: the kernels' scratch blocks and small tables.
-KERNEL_OVERHEAD = PEAK_MODEL["from_instruction"][1]
+#: Their fixed bytes besides the copies are :data:`statevector.memory.KERNEL_OVERHEAD`.
 
 
 def _check_state(num_qubits: int, path: str) -> None:
@@ -46,6 +49,20 @@ def as_generator(seed) -> np.random.Generator:
     if seed is None or (isinstance(seed, (int, np.integer)) and not isinstance(seed, bool) and seed >= 0):
         return np.random.default_rng(seed)
     raise ValueError(f"seed must be a non-negative integer, a numpy Generator or None, got {seed!r}")
+
+
+def marginal_probabilities(probs: np.ndarray, n: int, qargs) -> np.ndarray:
+    """The probabilities of the outcomes of ``qargs`` (qargs[0] the least significant bit) from those
+    of all 2^n basis states (a state's ``|psi|^2`` or a density matrix's diagonal)."""
+    if not n:
+        return probs
+    t = probs.reshape((2,) * n)
+    keep = [n - 1 - q for q in reversed(qargs)]  # most significant first
+    drop = tuple(a for a in range(n) if a not in keep)
+    if drop:
+        t = t.sum(axis=drop)
+    remaining = sorted(keep)
+    return np.transpose(t, [remaining.index(a) for a in keep]).ravel()
 
 
 def _bits(index: int, n: int) -> str:
@@ -109,9 +126,7 @@ class Statevector:
         A circuit with measurements, resets or classical conditions is refused (as Qiskit does), with
         an error that points at ``remove_final_measurements()`` and :class:`statevector.Sampler`.
         """
-        from .operator import _as_circuit
-
-        circ = _as_circuit(instruction)
+        circ = as_circuit(instruction)
         circ.require_unitary("Statevector.from_instruction")
         _check_state(circ.num_qubits, "from_instruction")
         psi = np.zeros(1 << circ.num_qubits, dtype=complex)
@@ -153,21 +168,17 @@ class Statevector:
     # ---- evolution ------------------------------------------------------------------------------
     def evolve(self, other, qargs=None, method: str = "fast") -> Statevector:
         """A new state: ``other`` (circuit, gate or Operator) applied to this one; self is unchanged."""
-        from .operator import Operator, _as_circuit
-
         n = self.num_qubits
         _check_state(n, "evolve")
         psi = self._data.copy()
         if isinstance(other, Operator) or isinstance(other, np.ndarray):
-            from .apply import apply_dense
-
             mat = Operator(other).data
             qubits = list(range(n)) if qargs is None else list(qargs)
             if mat.shape[0] != 1 << len(qubits):
                 raise ValueError(f"operator of {mat.shape[0]} rows does not fit {len(qubits)} qubits")
             apply_dense(psi, n, mat, qubits)
             return Statevector._from_owned(psi)
-        circ = _as_circuit(other)
+        circ = as_circuit(other)
         circ.require_unitary("Statevector.evolve")  # never apply a measured or conditioned circuit as gates
         if qargs is None:
             if circ.num_qubits != n:
@@ -194,14 +205,8 @@ class Statevector:
         """Probabilities of the outcomes of ``qargs`` (qargs[0] is the least significant bit)."""
         qargs = self._check_qargs(qargs)
         n = self.num_qubits
-        probs = (self._data.real ** 2 + self._data.imag ** 2).reshape((2,) * n) if n else \
-            np.abs(self._data) ** 2
-        if n:
-            keep_axes = [n - 1 - q for q in reversed(qargs)]  # most significant first
-            drop = tuple(a for a in range(n) if a not in keep_axes)
-            probs = probs.sum(axis=drop) if drop else probs
-            remaining = sorted(keep_axes)
-            probs = np.transpose(probs, [remaining.index(a) for a in keep_axes]).ravel()
+        probs = marginal_probabilities(self._data.real ** 2 + self._data.imag ** 2 if n else
+                                       np.abs(self._data) ** 2, n, qargs)
         return np.round(probs, decimals) if decimals is not None else probs
 
     def probabilities_dict(self, qargs=None, decimals: int | None = None) -> dict[str, float]:
@@ -231,8 +236,6 @@ class Statevector:
     def expectation_value(self, oper, qargs=None) -> complex:
         """<psi|O|psi> for a Pauli label (``"XZI"``: leftmost is the highest qubit), a diagonal
         observable (1-D array of its eigenvalues) or a matrix / Operator."""
-        from .operator import Operator
-
         qargs = self._check_qargs(qargs)
         if isinstance(oper, str):
             return _pauli_expectation(self, oper, qargs)
@@ -284,8 +287,6 @@ def _multinomial(probs: np.ndarray, shots: int, seed) -> np.ndarray:
 
 
 def _pauli_expectation(state: Statevector, label: str, qargs) -> complex:
-    from .circuit import QuantumCircuit
-
     label = label.upper()
     if set(label) - set("IXYZ"):
         raise ValueError(f"Pauli label {label!r} may only contain I, X, Y, Z")
@@ -299,6 +300,4 @@ def _pauli_expectation(state: Statevector, label: str, qargs) -> complex:
 
 
 def _run(circ, psi, method, qargs=None):
-    from .simulate import run_circuit
-
     return run_circuit(circ, psi, method=method, qubits=qargs)

@@ -30,7 +30,10 @@ from __future__ import annotations
 import numpy as np
 
 from .apply import apply_dense
+from .circuit import QuantumCircuit
+from .memory import KERNEL_OVERHEAD, check_amplitudes, format_count
 from .simulate import apply_operation, run_circuit
+from .state import Statevector
 
 __all__ = ["sample_clbits", "plan"]
 
@@ -64,8 +67,6 @@ def plan(circuit, channels=None):
 
 
 def _segment(circuit, instructions):
-    from .circuit import QuantumCircuit
-
     seg = QuantumCircuit(circuit.num_qubits, name=f"{circuit.name}-segment")
     seg.data = list(instructions)
     return seg
@@ -106,9 +107,6 @@ def sample_clbits(circuit, shots: int, rng: np.random.Generator, method: str = "
                   channels=None) -> np.ndarray:
     """The clbits of ``shots`` shots of ``circuit`` from |0...0>: a ``(shots, num_clbits)`` uint8 array
     (column j is clbit j)."""
-    from .memory import check_amplitudes, format_count
-    from .state import KERNEL_OVERHEAD, Statevector
-
     n = circuit.num_qubits
     steps, terminal = plan(circuit, channels)
     # the state and a dense kernel's two temporaries, as Statevector.from_instruction; the copies a

@@ -2,7 +2,11 @@
 
 Layers point one way: ``statevector`` <- ``qfp_circuits`` <- ``agent``; a lower package imports no upper
 one and does not even name one in a string (a module path such as ``agent.training``). No import
-cycle among the modules, and no ``from x import _private`` across modules.
+cycle among the modules (importing ``a.b.c`` counts as importing the packages ``a.b`` and ``a`` too,
+as Python runs their ``__init__`` first), and no ``from x import _private`` across modules. Inside
+statevector the layers are data (gates, classical, instruction, circuit), rewriting (fusion,
+conjugation, decompose, draw) and execution (dispatch, simulate, operator, state, ...), and its
+modules import each other at the top only, so a cycle cannot hide in a function.
 """
 
 from __future__ import annotations
@@ -16,8 +20,6 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 LAYERS = ("statevector", "qfp_circuits", "agent")
-CHECKED = ("qfp_circuits", "agent")
-"""Packages whose modules must be free of cycles and private cross-imports."""
 EXEMPT = ("agent.reproduce",)
 """agent/reproduce still has its known cycle and private imports (its rewrite into studies, analysis,
 figures and claims-as-data removes them); its layer rule is checked all the same."""
@@ -51,14 +53,23 @@ def imports(module: str) -> list[tuple[str, list[str], int]]:
     return out
 
 
+def _ancestors(module: str) -> list[str]:
+    parts = module.split(".")
+    return [".".join(parts[:i]) for i in range(1, len(parts))]
+
+
 def edges(module: str) -> set[str]:
-    """Our modules that ``module`` imports (``from pkg import sub`` counts as importing ``pkg.sub``)."""
+    """Our modules that ``module`` imports (``from pkg import sub`` counts as importing ``pkg.sub``),
+    and the packages above each of them that are not above ``module`` itself (their ``__init__`` runs
+    first: ``statevector.density`` importing ``statevector.noise.model`` runs ``statevector.noise``)."""
     out = set()
     for target, names, _ in imports(module):
         subs = [f"{target}.{n}" for n in names if f"{target}.{n}" in MODULES]
         out.update(subs)
         if target in MODULES and len(subs) < len(names) or (target in MODULES and not names):
             out.add(target)
+    mine = set(_ancestors(module)) | {module}
+    out |= {a for t in list(out) for a in _ancestors(t) if a in MODULES and a not in mine}
     out.discard(module)
     return out
 
@@ -70,6 +81,40 @@ def _layer(module: str) -> int:
 def test_the_walk_sees_imports_inside_functions():
     assert "agent.parallel" in {t for t, _, _ in imports("agent.training")}  # imported inside train()
     assert edges("qfp_circuits.cli") == set()  # the console script names no subcommand module
+
+
+def test_importing_a_submodule_counts_its_packages():
+    assert {"statevector.noise", "statevector.noise.model"} <= edges("statevector.density")
+    assert "statevector.noise" not in edges("statevector.noise.trajectories")  # its own package
+
+
+def _ours(node) -> bool:
+    if isinstance(node, ast.ImportFrom):
+        return bool(node.level) or (node.module or "").split(".")[0] in LAYERS
+    return isinstance(node, ast.Import) and any(a.name.split(".")[0] in LAYERS for a in node.names)
+
+
+def _function_imports(module: str) -> list[str]:
+    out = []
+    for fn in ast.walk(ast.parse(MODULES[module].read_text())):
+        if isinstance(fn, (ast.FunctionDef, ast.AsyncFunctionDef)):
+            out += [f"{module}:{node.lineno}: {ast.unparse(node)}" for node in ast.walk(fn) if _ours(node)]
+    return out
+
+
+def test_statevector_imports_its_modules_at_the_top_only():
+    bad = [line for m in MODULES if m.split(".")[0] == "statevector" for line in _function_imports(m)]
+    assert bad == []
+
+
+def test_the_function_import_finder_finds_one(tmp_path, monkeypatch):
+    path = tmp_path / "m.py"
+    path.write_text("import os\n\ndef f():\n    from .circuit import QuantumCircuit\n    import json\n"
+                    "    import statevector.gates\n")
+    monkeypatch.setitem(MODULES, "statevector.fake", path)
+    found = _function_imports("statevector.fake")
+    assert found == ["statevector.fake:4: from .circuit import QuantumCircuit",
+                     "statevector.fake:6: import statevector.gates"]
 
 
 def test_no_lower_package_imports_an_upper_one():
@@ -132,18 +177,13 @@ def _checked(package: str) -> list[str]:
 
 @pytest.mark.parametrize("package", LAYERS)
 def test_no_import_cycle(package):
-    cycles = _cycles(_checked(package))
-    if package not in CHECKED and cycles:
-        pytest.skip(f"{package} has import cycles: {cycles}")
-    assert cycles == []
+    assert _cycles(_checked(package)) == []
 
 
 @pytest.mark.parametrize("package", LAYERS)
 def test_no_private_name_imported_across_modules(package):
     bad = [f"{m}:{line}: from {t} import {n}" for m in _checked(package) for t, names, line in imports(m)
            for n in names if t.split(".")[0] in LAYERS and n.startswith("_") and not n.startswith("__")]
-    if package not in CHECKED and bad:
-        pytest.skip(f"{package} imports private names across modules: {bad}")
     assert bad == []
 
 

@@ -22,6 +22,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..gates import Gate
+
 __all__ = [
     "QuantumError",
     "ReadoutError",
@@ -285,8 +287,6 @@ class QuantumError:
 
 def _term(op) -> tuple:
     """One term given by a user: a Pauli label, a unitary, a gate, or a list of (matrix/Kraus, qubits)."""
-    from ..gates import Gate
-
     if isinstance(op, str):
         label = op.upper()
         if not label or set(label) - set(_PAULI):

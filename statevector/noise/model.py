@@ -21,6 +21,7 @@ import warnings as _warnings
 from typing import NamedTuple
 
 from ..circuit import Instruction, QuantumCircuit
+from ..decompose import transpile
 from ..gates import Barrier, ControlledGate, StandardGate
 from .errors import QuantumError, ReadoutError
 
@@ -222,8 +223,6 @@ def _u_as_zsx(theta: float, phi: float, lam: float, qubit: int) -> list[Instruct
 
 def to_basis(circuit: QuantumCircuit, basis_gates) -> QuantumCircuit:
     """``circuit`` in ``basis_gates`` (equal up to a global phase); itself when already there."""
-    from ..decompose import transpile
-
     basis = set(basis_gates)
     if all(_is_basis(inst.operation, basis) for inst in circuit.data):
         return circuit

@@ -23,10 +23,9 @@ from __future__ import annotations
 import numpy as np
 
 from ..apply import apply_1q, apply_dense
-from ..density import marginal_probabilities
 from ..memory import available_bytes, check_amplitudes, format_count
 from ..simulate import apply_operation
-from ..state import KERNEL_OVERHEAD, as_generator
+from ..state import KERNEL_OVERHEAD, as_generator, marginal_probabilities
 from .model import NoiseModel, noisy_steps
 
 __all__ = ["trajectory_samples", "trajectory_counts", "apply_readout", "raw_trajectory_samples"]

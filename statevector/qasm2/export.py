@@ -4,7 +4,7 @@
 from __future__ import annotations
 
 from ..circuit import QuantumCircuit
-from ..decompose import _Context, _flat, count_ops_transpiled
+from ..decompose import TranspileContext, count_ops_transpiled, flatten
 from ..gates import Barrier
 from .limits import Limits
 
@@ -66,7 +66,7 @@ def dumps(circuit: QuantumCircuit, extended: bool = False, limits: Limits | None
     for reg in circuit.cregs:
         lines.append(f"creg {reg.name}[{reg.size}];")
         bits.extend(f"{reg.name}[{i}]" for i in range(reg.size))
-    ctx = _Context(names)
+    ctx = TranspileContext(names)
     for inst in circuit.data:
         prefix = "" if inst.condition is None else _condition_text(circuit, inst.condition)
         if inst.kind == "measure":
@@ -75,7 +75,7 @@ def dumps(circuit: QuantumCircuit, extended: bool = False, limits: Limits | None
         if inst.kind == "reset":
             lines.append(f"{prefix}reset {wires[inst.qubits[0]]};")
             continue
-        leaves, _ = _flat(inst.operation, ctx)
+        leaves, _ = flatten(inst.operation, ctx)
         for op, local in leaves:
             args = ",".join(wires[inst.qubits[q]] for q in local)
             if isinstance(op, Barrier):

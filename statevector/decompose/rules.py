@@ -1,6 +1,4 @@
-"""Decomposition of circuits: one level at a time (:func:`decompose`) or down to a basis (:func:`transpile`).
-
-Everything is built on one rule table, :func:`expand`, which rewrites a gate as a short list of
+"""The decomposition rules: one table, :func:`expand`, which rewrites a gate as a short list of
 simpler gates **exactly**, returning the global phase ``phi`` with ``gate = e^{i phi} * product``.
 Phases are dropped only at the top level of a circuit (a :class:`QuantumCircuit` stores no global
 phase); inside a controlled block the phase of the base's expansion is a relative phase and is
@@ -30,24 +28,21 @@ The rules (with their references):
 * CircuitGate -> its definition; PowerGate -> its base ``exponent`` times; a controlled composite ->
   each of the base's sub-gates controlled (plus the base's phase on the controls).
 
-:func:`count_ops_transpiled` and :func:`depth_transpiled` give the counts and depth of the
-transpiled circuit without building it (memoised per gate, a power costing ``exponent x base``;
-the depth composes max-plus path matrices, powers by repeated squaring).
+The circuit-level passes over these rules (``decompose``, ``transpile``) are in
+:mod:`statevector.decompose.passes`, the counts and depth without building the circuit in
+:mod:`statevector.decompose.counts`.
 """
 
 from __future__ import annotations
 
 import cmath
 import math
-from collections import Counter
 
 import numpy as np
 import scipy.linalg
 
-from .circuit import Instruction, QuantumCircuit
-from .classical import Measure, Reset
-from .conjugation import control_plan
-from .gates import (
+from ..conjugation import control_plan
+from ..gates import (
     Barrier,
     CircuitGate,
     ControlledGate,
@@ -59,24 +54,12 @@ from .gates import (
     UnitaryGate,
 )
 
-__all__ = [
-    "UCRZGate",
-    "expand",
-    "decompose",
-    "transpile",
-    "transpile_exact",
-    "count_ops_transpiled",
-    "depth_transpiled",
-    "SUPPORTED_BASES",
-]
+__all__ = ["UCRZGate", "expand", "zyz_angles"]
 
 _PI = math.pi
 _X = StandardGate("x")
 _H = StandardGate("h")
 _CX = ControlledGate.of(_X, 1)
-
-#: Minimal bases :func:`transpile` supports; any superset of one of them is accepted too.
-SUPPORTED_BASES = (frozenset({"cx", "u"}), frozenset({"cx", "ry", "rz"}))
 
 
 class UCRZGate(DiagonalGate):
@@ -388,226 +371,3 @@ def expand(op: Gate, mode: str = "u"):
             return [(_CX, (0, 1)), (_CX, (1, 0)), (_CX, (0, 1))], 0.0
         return _one_qubit(op, mode)
     raise TypeError(f"do not know how to decompose {op!r}")
-
-
-# ---- one level: decompose ---------------------------------------------------------------------------
-
-def _kept_by_decompose(op: Gate) -> bool:
-    """Standard gates, singly controlled standard 1-qubit gates (cx cy cz ch cp crx cry crz ...) and
-    ccx stay as they are under :func:`decompose`."""
-    if isinstance(op, (StandardGate, Barrier, Measure, Reset)):
-        return True
-    if isinstance(op, ControlledGate) and isinstance(op.base, StandardGate) \
-            and op.ctrl_state == (1 << op.num_ctrl_qubits) - 1:
-        return (op.num_ctrl_qubits == 1 and op.base.num_qubits == 1) or op.name == "ccx"
-    return False
-
-
-def decompose(circuit: QuantumCircuit, reps: int = 1) -> QuantumCircuit:
-    """Expand every composite gate one level per rep (Qiskit's ``QuantumCircuit.decompose``).
-
-    CircuitGate -> its definition, PowerGate -> its base repeated, controlled composites -> the base's
-    gates controlled, mcx / mcphase / ucry / diagonal / unitary / open controls -> one step of the rules
-    of :func:`expand`. The gates of :func:`_kept_by_decompose` (standard gates, cx cy cz ch cp crx cry
-    crz, ccx) stay. The result equals the input up to a global phase.
-    """
-    if isinstance(reps, bool) or not isinstance(reps, int) or reps < 0:
-        raise ValueError(f"reps must be a non-negative integer, got {reps!r}")
-    out = circuit.copy()
-    for _ in range(reps):
-        data = []
-        for inst in out.data:
-            if _kept_by_decompose(inst.operation):
-                data.append(inst)
-                continue
-            subs, _ = expand(inst.operation, "u")
-            data.extend(Instruction(g, tuple(inst.qubits[q] for q in qs), (), inst.condition)
-                        for g, qs in subs)
-        out.data = data
-    return out
-
-
-# ---- full expansion: transpile -------------------------------------------------------------------------
-
-class _Context:
-    """A basis and the memo tables of one transpile / count / depth call."""
-
-    def __init__(self, basis_gates):
-        if isinstance(basis_gates, str):
-            basis_gates = (basis_gates,)
-        basis = frozenset(basis_gates)
-        if SUPPORTED_BASES[0] <= basis:
-            self.mode = "u"
-        elif SUPPORTED_BASES[1] <= basis:
-            self.mode = "rot"
-        else:
-            raise ValueError(
-                f"basis_gates {sorted(basis)} must contain {{'cx', 'u'}} or {{'cx', 'ry', 'rz'}} "
-                "(e.g. ('cx', 'u') or ('cx', 'ry', 'rz', 'h', 'x'))"
-            )
-        self.basis = basis
-        self.memo: dict = {}
-
-    def is_leaf(self, op: Gate) -> bool:
-        if isinstance(op, (Measure, Reset)):  # non-unitary: passed through as they are
-            return True
-        if isinstance(op, StandardGate):
-            return op.name in self.basis
-        if isinstance(op, ControlledGate) and isinstance(op.base, StandardGate):
-            return op.ctrl_state == (1 << op.num_ctrl_qubits) - 1 and op.name in self.basis
-        return False
-
-    def key(self, op: Gate):
-        if isinstance(op, StandardGate):
-            return ("s", op.name, op.params)
-        if isinstance(op, ControlledGate):
-            return ("c", self.key(op.base), op.num_ctrl_qubits, op.ctrl_state)
-        return ("o", id(op))
-
-    def cached(self, table: str, op: Gate, compute):
-        key = (table, self.key(op))
-        hit = self.memo.get(key)
-        if hit is None:
-            hit = self.memo[key] = (compute(), op)  # keep op alive so that its id stays unique
-        return hit[0]
-
-
-def _flat(op: Gate, ctx: _Context):
-    """``(leaves, phase)``: the basis gates of ``op`` on its local qubits, and the dropped phase."""
-    if isinstance(op, Barrier) or ctx.is_leaf(op):
-        return ((op, tuple(range(op.num_qubits))),), 0.0
-
-    def compute():
-        subs, phase = expand(op, ctx.mode)
-        leaves = []
-        for g, qs in subs:
-            sub_leaves, sub_phase = _flat(g, ctx)
-            phase += sub_phase
-            leaves.extend((leaf, tuple(qs[q] for q in lq)) for leaf, lq in sub_leaves)
-        return tuple(leaves), phase
-
-    return ctx.cached("flat", op, compute)
-
-
-def transpile_exact(circuit: QuantumCircuit, basis_gates=("cx", "u")) -> tuple[QuantumCircuit, float]:
-    """``(out, phase)`` with ``Operator(circuit) = e^{i phase} Operator(out)``; see transpile."""
-    ctx = _Context(basis_gates)
-    out = QuantumCircuit(*circuit.qregs, *circuit.cregs, name=circuit.name)
-    phase = 0.0
-    for inst in circuit.data:
-        leaves, ph = _flat(inst.operation, ctx)
-        phase += ph
-        out.data.extend(Instruction(g, tuple(inst.qubits[q] for q in lq), inst.clbits, inst.condition)
-                        for g, lq in leaves)
-    return out, phase
-
-
-def transpile(circuit: QuantumCircuit, basis_gates=("cx", "u")) -> QuantumCircuit:
-    """Expand ``circuit`` fully into ``basis_gates`` (a superset of {cx, u} or of {cx, ry, rz}).
-
-    Every output gate is a basis :class:`StandardGate`, a ``cx`` (or another controlled standard gate
-    named in the basis, e.g. "ccx"), or a barrier. The result equals the input up to a global phase
-    (:func:`transpile_exact` also returns that phase). Expansions are memoised per gate object, so a
-    power of a sub-circuit is expanded once and repeated.
-    """
-    return transpile_exact(circuit, basis_gates)[0]
-
-
-def _count(op: Gate, ctx: _Context) -> Counter:
-    if isinstance(op, Barrier) or ctx.is_leaf(op):
-        return Counter({op.name: 1})
-
-    def compute():
-        if isinstance(op, PowerGate):
-            return _scaled(_count(op.base, ctx), op.exponent)
-        if isinstance(op, ControlledGate) and isinstance(op.base, PowerGate) \
-                and op.ctrl_state == (1 << op.num_ctrl_qubits) - 1:
-            inner = ControlledGate.of(op.base.base, op.num_ctrl_qubits)
-            return _scaled(_count(inner, ctx), op.base.exponent)
-        total = Counter()
-        for g, _ in expand(op, ctx.mode)[0]:
-            total.update(_count(g, ctx))
-        return total
-
-    return ctx.cached("count", op, compute)
-
-
-def _scaled(counts: Counter, factor: int) -> Counter:
-    return Counter({name: factor * c for name, c in counts.items() if factor})
-
-
-def _sorted_counts(counts: Counter) -> dict[str, int]:
-    return dict(sorted(((k, v) for k, v in counts.items() if v), key=lambda kv: (-kv[1], kv[0])))
-
-
-def count_ops_transpiled(circuit: QuantumCircuit, basis_gates=("cx", "u")) -> dict[str, int]:
-    """``transpile(circuit, basis_gates).count_ops()`` without building the transpiled circuit.
-
-    Counts are memoised per gate (a ``PowerGate`` costs ``exponent x`` its base), so circuits holding
-    e.g. ``Q^(2^13)`` are counted in the time of one expansion of Q.
-    """
-    ctx = _Context(basis_gates)
-    total = Counter()
-    for inst in circuit.data:
-        total.update(_count(inst.operation, ctx))
-    return _sorted_counts(total)
-
-
-# ---- depth without materialising: max-plus path matrices ----------------------------------------------
-
-_NEG = -np.inf
-
-
-def _maxplus_identity(k: int) -> np.ndarray:
-    m = np.full((k, k), _NEG)
-    np.fill_diagonal(m, 0.0)
-    return m
-
-
-def _maxplus_apply(m: np.ndarray, g: np.ndarray, qs) -> None:
-    """Append a gate with path matrix ``g`` on wires ``qs`` to the path matrix ``m`` (in place)."""
-    cols = m[:, list(qs)]
-    m[:, list(qs)] = (cols[:, :, None] + g[None, :, :]).max(axis=1)
-
-
-def _maxplus_power(g: np.ndarray, e: int) -> np.ndarray:
-    result, base = _maxplus_identity(g.shape[0]), g
-    while e:
-        if e & 1:
-            result = (result[:, :, None] + base[None, :, :]).max(axis=1)
-        e >>= 1
-        if e:
-            base = (base[:, :, None] + base[None, :, :]).max(axis=1)
-    return result
-
-
-def _paths(op: Gate, ctx: _Context) -> np.ndarray:
-    """``P[i, j]``: the most basis gates on a path from input wire i to output wire j (-inf: none)."""
-    k = op.num_qubits
-    if isinstance(op, Barrier):
-        return _maxplus_identity(k)
-    if ctx.is_leaf(op):
-        return np.ones((k, k))
-
-    def compute():
-        if isinstance(op, PowerGate):
-            return _maxplus_power(_paths(op.base, ctx), op.exponent)
-        if isinstance(op, ControlledGate) and isinstance(op.base, PowerGate) \
-                and op.ctrl_state == (1 << op.num_ctrl_qubits) - 1:
-            inner = ControlledGate.of(op.base.base, op.num_ctrl_qubits)
-            return _maxplus_power(_paths(inner, ctx), op.base.exponent)
-        m = _maxplus_identity(k)
-        for g, qs in expand(op, ctx.mode)[0]:
-            _maxplus_apply(m, _paths(g, ctx), qs)
-        return m
-
-    return ctx.cached("paths", op, compute)
-
-
-def depth_transpiled(circuit: QuantumCircuit, basis_gates=("cx", "u")) -> int:
-    """``transpile(circuit, basis_gates).depth()`` without building the transpiled circuit."""
-    ctx = _Context(basis_gates)
-    level = np.zeros((1, circuit.num_qubits))
-    for inst in circuit.data:
-        _maxplus_apply(level, _paths(inst.operation, ctx), inst.qubits)
-    return int(level.max(initial=0.0))

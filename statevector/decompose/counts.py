@@ -1,0 +1,114 @@
+"""Gate counts and depth of the transpiled circuit without building it: memoised per gate (a power
+costs ``exponent x base``); the depth composes max-plus path matrices, powers by repeated squaring."""
+
+from __future__ import annotations
+
+from collections import Counter
+
+import numpy as np
+
+from ..gates import Barrier, ControlledGate, Gate, PowerGate
+from .passes import TranspileContext
+from .rules import expand
+
+__all__ = ["count_ops_transpiled", "depth_transpiled"]
+
+
+def _count(op: Gate, ctx: TranspileContext) -> Counter:
+    if isinstance(op, Barrier) or ctx.is_leaf(op):
+        return Counter({op.name: 1})
+
+    def compute():
+        if isinstance(op, PowerGate):
+            return _scaled(_count(op.base, ctx), op.exponent)
+        if isinstance(op, ControlledGate) and isinstance(op.base, PowerGate) \
+                and op.ctrl_state == (1 << op.num_ctrl_qubits) - 1:
+            inner = ControlledGate.of(op.base.base, op.num_ctrl_qubits)
+            return _scaled(_count(inner, ctx), op.base.exponent)
+        total = Counter()
+        for g, _ in expand(op, ctx.mode)[0]:
+            total.update(_count(g, ctx))
+        return total
+
+    return ctx.cached("count", op, compute)
+
+
+def _scaled(counts: Counter, factor: int) -> Counter:
+    return Counter({name: factor * c for name, c in counts.items() if factor})
+
+
+def _sorted_counts(counts: Counter) -> dict[str, int]:
+    return dict(sorted(((k, v) for k, v in counts.items() if v), key=lambda kv: (-kv[1], kv[0])))
+
+
+def count_ops_transpiled(circuit, basis_gates=("cx", "u")) -> dict[str, int]:
+    """``transpile(circuit, basis_gates).count_ops()`` without building the transpiled circuit.
+
+    Counts are memoised per gate (a ``PowerGate`` costs ``exponent x`` its base), so circuits holding
+    e.g. ``Q^(2^13)`` are counted in the time of one expansion of Q.
+    """
+    ctx = TranspileContext(basis_gates)
+    total = Counter()
+    for inst in circuit.data:
+        total.update(_count(inst.operation, ctx))
+    return _sorted_counts(total)
+
+
+# ---- depth without materialising: max-plus path matrices ----------------------------------------------
+
+_NEG = -np.inf
+
+
+def _maxplus_identity(k: int) -> np.ndarray:
+    m = np.full((k, k), _NEG)
+    np.fill_diagonal(m, 0.0)
+    return m
+
+
+def _maxplus_apply(m: np.ndarray, g: np.ndarray, qs) -> None:
+    """Append a gate with path matrix ``g`` on wires ``qs`` to the path matrix ``m`` (in place)."""
+    cols = m[:, list(qs)]
+    m[:, list(qs)] = (cols[:, :, None] + g[None, :, :]).max(axis=1)
+
+
+def _maxplus_power(g: np.ndarray, e: int) -> np.ndarray:
+    result, base = _maxplus_identity(g.shape[0]), g
+    while e:
+        if e & 1:
+            result = (result[:, :, None] + base[None, :, :]).max(axis=1)
+        e >>= 1
+        if e:
+            base = (base[:, :, None] + base[None, :, :]).max(axis=1)
+    return result
+
+
+def _paths(op: Gate, ctx: TranspileContext) -> np.ndarray:
+    """``P[i, j]``: the most basis gates on a path from input wire i to output wire j (-inf: none)."""
+    k = op.num_qubits
+    if isinstance(op, Barrier):
+        return _maxplus_identity(k)
+    if ctx.is_leaf(op):
+        return np.ones((k, k))
+
+    def compute():
+        if isinstance(op, PowerGate):
+            return _maxplus_power(_paths(op.base, ctx), op.exponent)
+        if isinstance(op, ControlledGate) and isinstance(op.base, PowerGate) \
+                and op.ctrl_state == (1 << op.num_ctrl_qubits) - 1:
+            inner = ControlledGate.of(op.base.base, op.num_ctrl_qubits)
+            return _maxplus_power(_paths(inner, ctx), op.base.exponent)
+        m = _maxplus_identity(k)
+        for g, qs in expand(op, ctx.mode)[0]:
+            _maxplus_apply(m, _paths(g, ctx), qs)
+        return m
+
+    return ctx.cached("paths", op, compute)
+
+
+def depth_transpiled(circuit, basis_gates=("cx", "u")) -> int:
+    """``transpile(circuit, basis_gates).depth()`` without building the transpiled circuit."""
+    ctx = TranspileContext(basis_gates)
+    level = np.zeros((1, circuit.num_qubits))
+    for inst in circuit.data:
+        _maxplus_apply(level, _paths(inst.operation, ctx), inst.qubits)
+    return int(level.max(initial=0.0))

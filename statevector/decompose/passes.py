@@ -1,0 +1,143 @@
+"""The circuit-level passes over the rules of :mod:`statevector.decompose.rules`: one level at a time
+(:func:`decompose`, Qiskit's ``QuantumCircuit.decompose``) or down to a basis (:func:`transpile`).
+
+:class:`TranspileContext` (a basis and the memo tables of one call) and :func:`flatten` (a gate's
+basis gates and dropped phase) are shared with the counts (:mod:`statevector.decompose.counts`) and
+the OpenQASM 2 exporter. Output circuits are built with the input's ``copy()`` /
+``copy_empty_like()``, so this package needs no circuit class.
+"""
+
+from __future__ import annotations
+
+from ..classical import Measure, Reset
+from ..gates import Barrier, ControlledGate, Gate, StandardGate
+from ..instruction import Instruction
+from .rules import expand
+
+__all__ = ["decompose", "transpile", "transpile_exact", "TranspileContext", "flatten", "SUPPORTED_BASES"]
+
+#: Minimal bases :func:`transpile` supports; any superset of one of them is accepted too.
+SUPPORTED_BASES = (frozenset({"cx", "u"}), frozenset({"cx", "ry", "rz"}))
+
+
+# ---- one level: decompose ---------------------------------------------------------------------------
+
+def _kept_by_decompose(op: Gate) -> bool:
+    """Standard gates, singly controlled standard 1-qubit gates (cx cy cz ch cp crx cry crz ...) and
+    ccx stay as they are under :func:`decompose`."""
+    if isinstance(op, (StandardGate, Barrier, Measure, Reset)):
+        return True
+    if isinstance(op, ControlledGate) and isinstance(op.base, StandardGate) \
+            and op.ctrl_state == (1 << op.num_ctrl_qubits) - 1:
+        return (op.num_ctrl_qubits == 1 and op.base.num_qubits == 1) or op.name == "ccx"
+    return False
+
+
+def decompose(circuit, reps: int = 1):
+    """Expand every composite gate one level per rep (Qiskit's ``QuantumCircuit.decompose``).
+
+    CircuitGate -> its definition, PowerGate -> its base repeated, controlled composites -> the base's
+    gates controlled, mcx / mcphase / ucry / diagonal / unitary / open controls -> one step of the rules
+    of :func:`expand`. The gates of :func:`_kept_by_decompose` (standard gates, cx cy cz ch cp crx cry
+    crz, ccx) stay. The result equals the input up to a global phase.
+    """
+    if isinstance(reps, bool) or not isinstance(reps, int) or reps < 0:
+        raise ValueError(f"reps must be a non-negative integer, got {reps!r}")
+    out = circuit.copy()
+    for _ in range(reps):
+        data = []
+        for inst in out.data:
+            if _kept_by_decompose(inst.operation):
+                data.append(inst)
+                continue
+            subs, _ = expand(inst.operation, "u")
+            data.extend(Instruction(g, tuple(inst.qubits[q] for q in qs), (), inst.condition)
+                        for g, qs in subs)
+        out.data = data
+    return out
+
+
+# ---- full expansion: transpile -------------------------------------------------------------------------
+
+class TranspileContext:
+    """A basis and the memo tables of one transpile / count / depth call (or of one export)."""
+
+    def __init__(self, basis_gates):
+        if isinstance(basis_gates, str):
+            basis_gates = (basis_gates,)
+        basis = frozenset(basis_gates)
+        if SUPPORTED_BASES[0] <= basis:
+            self.mode = "u"
+        elif SUPPORTED_BASES[1] <= basis:
+            self.mode = "rot"
+        else:
+            raise ValueError(
+                f"basis_gates {sorted(basis)} must contain {{'cx', 'u'}} or {{'cx', 'ry', 'rz'}} "
+                "(e.g. ('cx', 'u') or ('cx', 'ry', 'rz', 'h', 'x'))"
+            )
+        self.basis = basis
+        self.memo: dict = {}
+
+    def is_leaf(self, op: Gate) -> bool:
+        if isinstance(op, (Measure, Reset)):  # non-unitary: passed through as they are
+            return True
+        if isinstance(op, StandardGate):
+            return op.name in self.basis
+        if isinstance(op, ControlledGate) and isinstance(op.base, StandardGate):
+            return op.ctrl_state == (1 << op.num_ctrl_qubits) - 1 and op.name in self.basis
+        return False
+
+    def key(self, op: Gate):
+        if isinstance(op, StandardGate):
+            return ("s", op.name, op.params)
+        if isinstance(op, ControlledGate):
+            return ("c", self.key(op.base), op.num_ctrl_qubits, op.ctrl_state)
+        return ("o", id(op))
+
+    def cached(self, table: str, op: Gate, compute):
+        key = (table, self.key(op))
+        hit = self.memo.get(key)
+        if hit is None:
+            hit = self.memo[key] = (compute(), op)  # keep op alive so that its id stays unique
+        return hit[0]
+
+
+def flatten(op: Gate, ctx: TranspileContext):
+    """``(leaves, phase)``: the basis gates of ``op`` on its local qubits, and the dropped phase."""
+    if isinstance(op, Barrier) or ctx.is_leaf(op):
+        return ((op, tuple(range(op.num_qubits))),), 0.0
+
+    def compute():
+        subs, phase = expand(op, ctx.mode)
+        leaves = []
+        for g, qs in subs:
+            sub_leaves, sub_phase = flatten(g, ctx)
+            phase += sub_phase
+            leaves.extend((leaf, tuple(qs[q] for q in lq)) for leaf, lq in sub_leaves)
+        return tuple(leaves), phase
+
+    return ctx.cached("flat", op, compute)
+
+
+def transpile_exact(circuit, basis_gates=("cx", "u")) -> tuple:
+    """``(out, phase)`` with ``Operator(circuit) = e^{i phase} Operator(out)``; see transpile."""
+    ctx = TranspileContext(basis_gates)
+    out = circuit.copy_empty_like()
+    phase = 0.0
+    for inst in circuit.data:
+        leaves, ph = flatten(inst.operation, ctx)
+        phase += ph
+        out.data.extend(Instruction(g, tuple(inst.qubits[q] for q in lq), inst.clbits, inst.condition)
+                        for g, lq in leaves)
+    return out, phase
+
+
+def transpile(circuit, basis_gates=("cx", "u")):
+    """Expand ``circuit`` fully into ``basis_gates`` (a superset of {cx, u} or of {cx, ry, rz}).
+
+    Every output gate is a basis :class:`StandardGate`, a ``cx`` (or another controlled standard gate
+    named in the basis, e.g. "ccx"), or a barrier. The result equals the input up to a global phase
+    (:func:`transpile_exact` also returns that phase). Expansions are memoised per gate object, so a
+    power of a sub-circuit is expanded once and repeated.
+    """
+    return transpile_exact(circuit, basis_gates)[0]
