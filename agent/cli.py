@@ -1,12 +1,15 @@
 """``qfpflow train``: the CLI of agent.training.train (registered as an entry point in pyproject.toml).
 
     qfpflow train --agent {quantfpflow,sac,ddpg,random} [--backend NAME] [--variant paper|corrected]
-                  [--index-qubits n --eval-qubits m --shots K] [--start origin|deceptive]
+                  [--index-qubits n] [backend knobs: --eval-qubits m --shots K (circuit, analytic),
+                  --grover-iterations G --annealing-steps S (annealed)] [--start origin|deceptive]
                   [--fp-potential double_well|negative_reward|critic] --episodes N --seeds S... --out DIR
                   [--resume] [--no-progress] [--jobs N | --ray ADDRESS]
 
-Options left out keep QuantFPFlowConfig's defaults (the paper's values). Exit status: 0 when every seed
-finished, 1 when a seed was stopped (train prints its message to stderr; its finished episodes are kept).
+Options left out keep QuantFPFlowConfig's defaults (the paper's values); the backend knobs' options
+are made from the backend configs' fields (qfp_circuits.backends), one option per knob. Exit status:
+0 when every seed finished, 1 when a seed was stopped (train prints its message to stderr; its finished
+episodes are kept).
 ``--jobs N`` trains N seeds at once in local processes; ``--ray ADDRESS`` ("local", "auto",
 "ray://host:port") runs each seed as a Ray task (pip install quantfpflow[distributed]). Both write the
 same files as a serial run (wall_time aside).
@@ -20,12 +23,13 @@ import dataclasses
 from agent.common.env import START_NAMES
 from agent.quantfpflow.config import BACKEND_NAMES, FP_POTENTIALS, VARIANTS, QuantFPFlowConfig
 from agent.training import AGENTS, train
+from qfp_circuits.backends import BackendConfigs
 
 __all__ = ["add_train_parser", "config_from_args", "run_train"]
 
-_CONFIG_OPTIONS = {"backend": "backend", "variant": "variant", "index_qubits": "index_qubits",
-                   "eval_qubits": "eval_qubits", "shots": "shots", "start": "start",
-                   "fp_potential": "fp_potential", "policy_bias": "policy_bias", "alpha": "alpha"}
+_CONFIG_OPTIONS = ("backend", "variant", "index_qubits", "start", "fp_potential", "policy_bias", "alpha",
+                   *(k.name for k in BackendConfigs.knob_fields()))
+"""Attributes of the parsed options that set QuantFPFlowConfig's flat keys of the same name."""
 
 
 def add_train_parser(subparsers) -> argparse.ArgumentParser:
@@ -37,8 +41,11 @@ def add_train_parser(subparsers) -> argparse.ArgumentParser:
     p.add_argument("--backend", choices=BACKEND_NAMES, help=f"density backend (default {defaults.backend})")
     p.add_argument("--variant", choices=VARIANTS, help=f"QuantFPFlow update (default {defaults.variant})")
     p.add_argument("--index-qubits", type=int, help=f"QAE index qubits n (default {defaults.index_qubits})")
-    p.add_argument("--eval-qubits", type=int, help=f"QAE eval qubits m (default {defaults.eval_qubits})")
-    p.add_argument("--shots", type=int, help=f"QAE shots per refresh (default {defaults.shots})")
+    for name, cls in BackendConfigs.classes().items():
+        for k in dataclasses.fields(cls):
+            p.add_argument("--" + k.name.replace("_", "-"), type=int,
+                           help=f"{k.metadata['help']} ({', '.join(cls.backends)} backend; default "
+                                f"{getattr(getattr(defaults.backends, name), k.name)})")
     p.add_argument("--start", choices=START_NAMES, help=f"env start state (default {defaults.start})")
     p.add_argument("--fp-potential", choices=FP_POTENTIALS, help=f"V_FP (default {defaults.fp_potential})")
     p.add_argument("--policy-bias", action="store_true", default=None,
@@ -62,9 +69,8 @@ def add_train_parser(subparsers) -> argparse.ArgumentParser:
 
 def config_from_args(args: argparse.Namespace) -> QuantFPFlowConfig:
     """The config the options describe (ValueError from QuantFPFlowConfig for bad values)."""
-    given = {field: getattr(args, opt) for opt, field in _CONFIG_OPTIONS.items()
-             if getattr(args, opt, None) is not None}
-    return dataclasses.replace(QuantFPFlowConfig(), **given)
+    given = {name: getattr(args, name) for name in _CONFIG_OPTIONS if getattr(args, name, None) is not None}
+    return QuantFPFlowConfig().replace(**given)
 
 
 def run_train(args: argparse.Namespace) -> int:

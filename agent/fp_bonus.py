@@ -27,7 +27,7 @@ import numpy as np
 from agent.common.protocol import TrainingStopped
 from agent.quantfpflow import fp_problem
 from agent.quantfpflow.config import QuantFPFlowConfig
-from qfp_circuits.backends import DensityBackend, make_backend
+from qfp_circuits.backends import DensityBackend
 
 __all__ = ["FPBonus", "FPBonusReward", "bonus_by_backend"]
 
@@ -40,8 +40,7 @@ class FPBonus:
             raise ValueError("fp_potential 'critic' needs QuantFPFlow's critic; the bonus wrapper takes "
                              "'double_well' or 'negative_reward'")
         self.config, self.seed = config, int(seed)
-        self.backend = backend if backend is not None else make_backend(config.backend,
-                                                                          **config.backend_knobs())
+        self.backend = backend if backend is not None else config.make_backend()
         self.problem = fp_problem(config)
         self.axis = np.linspace(*config.fp_domain, 2**config.index_qubits)
         self.steps = 0

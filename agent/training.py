@@ -78,7 +78,6 @@ from agent.common.rundir import (
 from agent.quantfpflow import QuantFPFlowConfig
 from agent.runner import AGENTS, SeedTask, make_agent, make_env, train_seed
 from qfp_circuits import paper
-from qfp_circuits.backends import make_backend
 from qfp_circuits.files import atomic_write_text
 from qfp_circuits.paths import output_dir
 
@@ -323,7 +322,7 @@ def _train_into(out: Path, agent_name: str, config: QuantFPFlowConfig, seeds: li
         else:
             # one backend for all seeds: the circuit backend simulates each distinct circuit once and
             # re-samples its shots per call with the caller's seed, so sharing it changes no result
-            backend = (make_backend(config.backend, **config.backend_knobs())
+            backend = (config.make_backend()
                        if agent_name in ("quantfpflow", "sac-fp") and tasks else None)
             for task in tasks:
                 status[task.seed] = {"status": "running"}

@@ -18,9 +18,11 @@ change the agent only through a state-independent offset; ``annealed`` changes t
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
-from dataclasses import dataclass
-from typing import Protocol, runtime_checkable
+import numbers
+from dataclasses import dataclass, field
+from typing import Any, ClassVar, Protocol, runtime_checkable
 
 import numpy as np
 
@@ -31,7 +33,8 @@ from qfp_circuits.physics.annealed import run_annealed
 from qfp_circuits.physics.problem import FPProblem, exp_or_none
 
 __all__ = ["DensityEstimate", "DensityBackend", "CircuitBackend", "AnalyticBackend", "AnnealedBackend",
-           "ExactBackend", "BACKENDS", "make_backend"]
+           "ExactBackend", "BACKENDS", "make_backend", "BackendConfig", "QAEBackendConfig",
+           "AnnealedBackendConfig", "ExactBackendConfig", "BackendConfigs"]
 
 
 @dataclass(frozen=True)
@@ -124,3 +127,118 @@ def make_backend(name: str, **knobs) -> DensityBackend:
     if name not in BACKENDS:
         raise ValueError(f"unknown backend {name!r}; choose one of {sorted(BACKENDS)}")
     return BACKENDS[name](**knobs)
+
+
+# ---- the knobs each backend takes, as configs ---------------------------------------------------------
+
+def knob(default: int, help: str, low: int, high: int | None = None, arg: str | None = None):
+    """One integer knob of a backend config: its default, ``--help`` text, allowed range [low, high]
+    (high None: no upper bound) and the backend constructor's argument name (default: the field's)."""
+    return field(default=default, metadata={"help": help, "low": low, "high": high, "arg": arg})
+
+
+@dataclass(frozen=True)
+class BackendConfig:
+    """The knobs of one density backend (a frozen config). A subclass declares its knobs with
+    :func:`knob`; validation, the constructor arguments (:meth:`knobs`) and the agent's ``config.json``
+    keys and ``qfpflow train`` options all follow from those fields, so a new knob is one line."""
+
+    backends: ClassVar[tuple[str, ...]] = ()
+    """The backends (names in :data:`BACKENDS`) that take these knobs."""
+
+    def __post_init__(self) -> None:
+        for f in dataclasses.fields(self):
+            value, low, high = getattr(self, f.name), f.metadata["low"], f.metadata["high"]
+            if not isinstance(value, numbers.Integral) or isinstance(value, bool):
+                raise ValueError(f"{f.name} must be an int, but is {value!r}")
+            if value < low or (high is not None and value > high):
+                allowed = f"[{low}, {high}]" if high is not None else f">= {low}"
+                raise ValueError(f"{f.name} must be an int {allowed}, but is {value!r}")
+            object.__setattr__(self, f.name, int(value))
+
+    def knobs(self) -> dict[str, Any]:
+        """The backend constructor's keyword arguments."""
+        return {f.metadata["arg"] or f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
+
+    def make(self, name: str) -> DensityBackend:
+        """The backend ``name`` (one of :attr:`backends`) with these knobs."""
+        if name not in self.backends:
+            raise ValueError(f"{type(self).__name__} configures {list(self.backends)}, not {name!r}")
+        return make_backend(name, **self.knobs())
+
+
+@dataclass(frozen=True)
+class QAEBackendConfig(BackendConfig):
+    """Knobs of the ``circuit`` and ``analytic`` backends (canonical QAE)."""
+
+    backends: ClassVar[tuple[str, ...]] = ("circuit", "analytic")
+    # 8: theta/pi on a 2^-8 grid, the benchmark point we chose (the paper does not give this number)
+    eval_qubits: int = knob(8, "QAE evaluation qubits m (theta/pi read on a 2^-m grid)", 1, 24)
+    shots: int = knob(16, "QAE shots per density refresh; each refresh re-samples them", 1)
+
+
+@dataclass(frozen=True)
+class AnnealedBackendConfig(BackendConfig):
+    """Knobs of the ``annealed`` backend (the paper's Algorithm 1)."""
+
+    backends: ClassVar[tuple[str, ...]] = ("annealed",)
+    grover_iterations: int = knob(5, "Grover iterations of Algorithm 1 (inner loop, lines 5-8)", 0,
+                                  arg="n_grover")
+    annealing_steps: int = knob(6, "annealing steps of Algorithm 1 (schedule linspace(0.3 beta, beta, "
+                                   "steps))", 1, arg="n_anneal")
+
+
+@dataclass(frozen=True)
+class ExactBackendConfig(BackendConfig):
+    """The ``exact`` backend has no knobs."""
+
+    backends: ClassVar[tuple[str, ...]] = ("exact",)
+
+
+@dataclass(frozen=True)
+class BackendConfigs:
+    """One config per backend config class; what an agent's config holds. Its knobs are flat keys
+    (``to_flat`` / ``from_flat``: field names are unique across the classes), as ``config.json``
+    and ``qfpflow train`` have always spelled them."""
+
+    qae: QAEBackendConfig = QAEBackendConfig()
+    annealed: AnnealedBackendConfig = AnnealedBackendConfig()
+    exact: ExactBackendConfig = ExactBackendConfig()
+
+    def __post_init__(self) -> None:
+        for name, cls in self.classes().items():
+            if not isinstance(getattr(self, name), cls):
+                raise ValueError(f"{name} must be a {cls.__name__}, but is {getattr(self, name)!r}")
+
+    @classmethod
+    def classes(cls) -> dict[str, type]:
+        """Field name -> its config class (the class of its default)."""
+        return {f.name: type(f.default) for f in dataclasses.fields(cls)}
+
+    def for_backend(self, name: str) -> BackendConfig:
+        """The config of backend ``name``."""
+        for f in dataclasses.fields(self):
+            if name in getattr(self, f.name).backends:
+                return getattr(self, f.name)
+        raise ValueError(f"unknown backend {name!r}; choose one of {sorted(BACKENDS)}")
+
+    @classmethod
+    def knob_fields(cls) -> list[dataclasses.Field]:
+        """Every knob's field (its metadata holds the help text and range)."""
+        return [k for c in cls.classes().values() for k in dataclasses.fields(c)]
+
+    def to_flat(self) -> dict[str, int]:
+        """Every knob by its name."""
+        return {k: v for name in self.classes() for k, v in dataclasses.asdict(getattr(self, name)).items()}
+
+    @classmethod
+    def from_flat(cls, flat: dict[str, Any]) -> BackendConfigs:
+        """From flat knob values (missing ones take their defaults; unknown keys: ValueError)."""
+        parts: dict[str, dict] = {name: {} for name in cls.classes()}
+        owner = {k.name: name for name, c in cls.classes().items() for k in dataclasses.fields(c)}
+        unknown = sorted(set(flat) - set(owner))
+        if unknown:
+            raise ValueError(f"unknown backend knobs {unknown}; allowed: {sorted(owner)}")
+        for key, value in flat.items():
+            parts[owner[key]][key] = value
+        return cls(**{name: c(**parts[name]) for name, c in cls.classes().items()})

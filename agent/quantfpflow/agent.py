@@ -76,7 +76,7 @@ from agent.common.protocol import EpisodeCallback, TrainingStopped
 from agent.common.seeding import SeedStreams
 from agent.quantfpflow.config import QuantFPFlowConfig
 from qfp_circuits import paper
-from qfp_circuits.backends import DensityBackend, make_backend
+from qfp_circuits.backends import DensityBackend
 from qfp_circuits.paths import input_file, read_json
 from qfp_circuits.physics.problem import PAPER_POTENTIAL, FPProblem
 
@@ -175,7 +175,7 @@ class QuantFPFlow:
     """Algorithm 2 with an SB3-like API: ``QuantFPFlow(env, config, seed).learn(n).predict(obs)``.
 
     ``env`` is a MultimodalRewardEnv (bare or wrapped; the agent steps ``env.unwrapped``); its d, m and
-    start must match the config. ``backend`` defaults to ``make_backend(config.backend, ...)``.
+    start must match the config. ``backend`` defaults to ``config.make_backend()``.
     """
 
     def __init__(self, env, config: QuantFPFlowConfig | None = None, seed: int = 0,
@@ -198,7 +198,7 @@ class QuantFPFlow:
         if limit is not None and limit != cfg.horizon:
             raise ValueError(f"env's TimeLimit is {limit} steps but config.horizon is {cfg.horizon}")
         self._base = base
-        self.backend = backend if backend is not None else make_backend(cfg.backend, **cfg.backend_knobs())
+        self.backend = backend if backend is not None else cfg.make_backend()
         d, m = cfg.state_dim, cfg.action_dim
         self.mu = np.zeros((d, m))
         self.momentum = np.zeros((d, m))

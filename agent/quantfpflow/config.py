@@ -4,6 +4,13 @@ One frozen dataclass is the CLI, the logged config (``config.json``) and the doc
 defaults are the paper's values, each field's docstring names the paper's symbol. Fields after
 ``action_dim`` are ours: the paper leaves them open (the readings are in each docstring).
 
+The density backends' knobs are not fields here: each backend owns a small frozen config next to it
+(``qfp_circuits.backends``: ``QAEBackendConfig`` for circuit/analytic, ``AnnealedBackendConfig``,
+``ExactBackendConfig``), held in ``backends`` (a ``BackendConfigs``). ``to_dict`` / ``from_dict`` and
+``config.json`` keep the flat form, every knob a top-level key under its old name
+(``eval_qubits``, ``shots``, ``grover_iterations``, ``annealing_steps``), so run directories written
+before the split load and resume unchanged; :meth:`QuantFPFlowConfig.replace` takes flat names too.
+
 Temperatures: the paper has two. The density the bonus uses is ``QAE(V_FP, beta)`` (Algorithm 2,
 alg:training), so rho* = exp(-beta V_FP) / Z with beta = 1.5; D = 0.3 is the target of the FP
 consistency update (eq. fp_consistency), sigma^2 -> D. The paper never reconciles 1/beta = 0.67
@@ -19,6 +26,7 @@ from typing import Any
 
 from agent.common.env import START_NAMES
 from qfp_circuits import paper
+from qfp_circuits.backends import BackendConfig, BackendConfigs
 
 VARIANTS = ("paper", "corrected")
 FP_POTENTIALS = ("double_well", "negative_reward", "critic")
@@ -60,10 +68,6 @@ class QuantFPFlowConfig:
     """n: QAE (index) qubits, a grid of 2^n points on ``fp_domain`` (Algorithm 1, line 1)."""
     refresh_every: int = 10
     """QAE cache refresh: rho* is re-estimated every this many environment steps (Algorithm 2)."""
-    grover_iterations: int = 5
-    """Grover iterations of Algorithm 1 (inner loop, lines 5-8); used by the ``annealed`` backend."""
-    annealing_steps: int = 6
-    """Annealing steps of Algorithm 1 (schedule linspace(0.3 beta, beta, 6)); ``annealed`` backend."""
     episodes: int = paper.EPISODES
     """T: training episodes (Section "Baselines": all agents train for 400 episodes)."""
     horizon: int = paper.HORIZON
@@ -76,11 +80,9 @@ class QuantFPFlowConfig:
     # ------------------------------------------------------------------ ours
     backend: str = "circuit"
     """Density backend (qfp_circuits.backends): circuit, analytic, annealed or exact."""
-    eval_qubits: int = 8
-    """QAE evaluation qubits (circuit/analytic): theta/pi read on a 2^-8 grid, the issue's benchmark
-    point (the paper does not give this number)."""
-    shots: int = 16
-    """QAE shots per density refresh (circuit/analytic); each refresh re-samples them."""
+    backends: BackendConfigs = BackendConfigs()
+    """The knobs of every density backend, one config per backend (``backend_config`` is the one of
+    ``backend``); Algorithm 1's grover_iterations and annealing_steps of the paper's table are there."""
     variant: str = "corrected"
     """"paper": eqs. (actor_grad) and (fp_consistency) as written; "corrected": REINFORCE with a TD
     baseline and log sigma descending (sigma^2 - D)/sigma, so sigma^2 -> D (see agent.quantfpflow).
@@ -109,8 +111,7 @@ class QuantFPFlowConfig:
     x_1 = -1.5: whatever holds it in one well holds it in the mirror well."""
 
     def __post_init__(self) -> None:
-        for name in ("index_qubits", "refresh_every", "grover_iterations", "annealing_steps", "episodes",
-                     "horizon", "state_dim", "action_dim", "eval_qubits", "shots"):
+        for name in ("index_qubits", "refresh_every", "episodes", "horizon", "state_dim", "action_dim"):
             value = getattr(self, name)
             if not _is_int(value):
                 raise ValueError(f"{name} must be an int, but is {value!r}")
@@ -132,9 +133,8 @@ class QuantFPFlowConfig:
             raise ValueError(f"gamma must be in [0, 1], but is {self.gamma!r}")
         if not 0 <= self.momentum < 1:
             raise ValueError(f"momentum must be in [0, 1), but is {self.momentum!r}")
-        ranges = {"index_qubits": (1, 20), "refresh_every": (1, None), "grover_iterations": (0, None),
-                  "annealing_steps": (1, None), "episodes": (1, None), "horizon": (1, None),
-                  "state_dim": (1, None), "action_dim": (1, None), "eval_qubits": (1, 24), "shots": (1, None)}
+        ranges = {"index_qubits": (1, 20), "refresh_every": (1, None), "episodes": (1, None),
+                  "horizon": (1, None), "state_dim": (1, None), "action_dim": (1, None)}
         for name, (low, high) in ranges.items():
             value = getattr(self, name)
             if value < low or (high is not None and value > high):
@@ -158,26 +158,53 @@ class QuantFPFlowConfig:
             raise ValueError(f"fp_domain must be a pair (a, b) of finite numbers with a < b, "
                              f"but is {domain!r}")
         object.__setattr__(self, "fp_domain", (float(domain[0]), float(domain[1])))
+        if not isinstance(self.backends, BackendConfigs):
+            raise ValueError(f"backends must be a BackendConfigs, but is {self.backends!r}")
+
+    @property
+    def backend_config(self) -> BackendConfig:
+        """The config of the selected ``backend`` (from ``backends``)."""
+        return self.backends.for_backend(self.backend)
 
     def backend_knobs(self) -> dict[str, Any]:
         """Constructor arguments of ``qfp_circuits.backends.make_backend(self.backend, ...)``."""
-        if self.backend in ("circuit", "analytic"):
-            return {"eval_qubits": self.eval_qubits, "shots": self.shots}
-        if self.backend == "annealed":
-            return {"n_anneal": self.annealing_steps, "n_grover": self.grover_iterations}
-        return {}
+        return self.backend_config.knobs()
+
+    def make_backend(self):
+        """The density backend this config selects, with its knobs."""
+        return self.backend_config.make(self.backend)
 
     def to_dict(self) -> dict[str, Any]:
-        """A JSON-able dict (fp_domain as a list); ``from_dict(to_dict())`` gives an equal config."""
-        d = dataclasses.asdict(self)
+        """A JSON-able flat dict (fp_domain as a list, every backend knob a top-level key, in the order
+        config.json has always had); ``from_dict(to_dict())`` gives an equal config."""
+        d = {f.name: getattr(self, f.name) for f in dataclasses.fields(self) if f.name != "backends"}
+        d.update(self.backends.to_flat())
         d["fp_domain"] = list(self.fp_domain)
-        return d
+        return {**{k: d.pop(k) for k in _FLAT_ORDER if k in d}, **d}
+
+    @classmethod
+    def flat_names(cls) -> list[str]:
+        """The keys of ``to_dict``: the fields and every backend knob."""
+        return list(cls().to_dict())
 
     @classmethod
     def from_dict(cls, d: dict[str, Any]) -> QuantFPFlowConfig:
         """Inverse of ``to_dict``; missing keys take their defaults, unknown keys raise ValueError."""
-        names = {f.name for f in dataclasses.fields(cls)}
-        unknown = sorted(set(d) - names)
+        names = cls.flat_names()
+        unknown = sorted(set(d) - set(names))
         if unknown:
             raise ValueError(f"unknown QuantFPFlowConfig keys {unknown}; allowed: {sorted(names)}")
-        return cls(**d)
+        knobs = set(BackendConfigs().to_flat())
+        return cls(**{k: v for k, v in d.items() if k not in knobs},
+                   backends=BackendConfigs.from_flat({k: v for k, v in d.items() if k in knobs}))
+
+    def replace(self, **changes) -> QuantFPFlowConfig:
+        """A copy with ``changes`` given by flat names (fields or backend knobs, as in ``to_dict``)."""
+        return self.from_dict({**self.to_dict(), **changes})
+
+
+_FLAT_ORDER = ("alpha", "beta", "D", "actor_lr", "critic_lr", "gamma", "momentum", "ent_coef", "index_qubits",
+               "refresh_every", "grover_iterations", "annealing_steps", "episodes", "horizon", "state_dim",
+               "action_dim", "backend", "eval_qubits", "shots")
+"""The first keys of ``to_dict``, in the order of the config.json files written before the split (the
+keys after them keep the field order)."""

@@ -22,7 +22,7 @@ EXACT = QuantFPFlowConfig(backend="exact")
 
 
 def _agent(seed=0, **kw):
-    cfg = dataclasses.replace(EXACT, **kw)
+    cfg = EXACT.replace(**kw)
     return QuantFPFlow(MultimodalRewardEnv(start=cfg.start), cfg, seed=seed)
 
 
@@ -64,15 +64,16 @@ def test_config_defaults_are_the_paper_table():
         ent_coef=0.15,
         index_qubits=7,
         refresh_every=10,
-        grover_iterations=5,
-        annealing_steps=6,
         episodes=400,
         horizon=200,
         state_dim=4,
         action_dim=2,
     )
     assert {k: getattr(c, k) for k in table} == table
-    assert (c.backend, c.eval_qubits, c.shots, c.variant, c.fp_potential, c.fp_domain, c.start) == (
+    annealed = c.backends.annealed
+    assert (annealed.grover_iterations, annealed.annealing_steps) == (5, 6)  # the table's Algorithm 1 knobs
+    qae = c.backend_config
+    assert (c.backend, qae.eval_qubits, qae.shots, c.variant, c.fp_potential, c.fp_domain, c.start) == (
         "circuit",
         8,
         16,
@@ -98,6 +99,8 @@ def test_config_defaults_are_the_paper_table():
         ("episodes", True),
         ("shots", 0),
         ("eval_qubits", 25),
+        ("grover_iterations", -1),
+        ("annealing_steps", 0.5),
         ("variant", "other"),
         ("fp_potential", "quartic"),
         ("backend", "gpu"),
@@ -112,13 +115,15 @@ def test_config_defaults_are_the_paper_table():
 )
 def test_config_rejects_bad_values_naming_field_and_value(field, value):
     with pytest.raises(ValueError, match=field) as info:
-        QuantFPFlowConfig(**{field: value})
+        QuantFPFlowConfig().replace(**{field: value})
     assert repr(value) in str(info.value) or field == "action_dim"
 
 
 def test_config_dict_round_trip_and_unknown_keys():
-    c = QuantFPFlowConfig(variant="corrected", fp_domain=(-2, 2), shots=4)
+    c = QuantFPFlowConfig(variant="corrected", fp_domain=(-2, 2)).replace(shots=4, annealing_steps=3)
     d = c.to_dict()
+    assert (d["shots"], d["annealing_steps"]) == (c.backends.qae.shots, c.backends.annealed.annealing_steps)
+    assert (d["shots"], d["annealing_steps"]) == (4, 3)
     assert d["fp_domain"] == [-2.0, 2.0]
     assert QuantFPFlowConfig.from_dict(d) == c
     with pytest.raises(ValueError, match="unknown QuantFPFlowConfig keys \\['lr'\\]"):

@@ -20,7 +20,7 @@ from agent.runner import make_env
 from agent.training import train
 from qfp_circuits.cli import main
 
-CFG = QuantFPFlowConfig(backend="circuit", eval_qubits=5, shots=4, variant="corrected")
+CFG = QuantFPFlowConfig(backend="circuit", variant="corrected").replace(eval_qubits=5, shots=4)
 
 
 def _rows(out):
@@ -286,7 +286,7 @@ def test_cli(tmp_path, capsys):
         ]
     )
     cfg = config_from_args(args)
-    assert (cfg.backend, cfg.variant, cfg.start, cfg.index_qubits, cfg.shots) == (
+    assert (cfg.backend, cfg.variant, cfg.start, cfg.index_qubits, cfg.backends.qae.shots) == (
         "exact",
         "corrected",
         "deceptive",

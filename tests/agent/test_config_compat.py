@@ -1,0 +1,83 @@
+"""The config split keeps the run directories: every committed config.json loads, equals the config
+the reproduction's registry builds for it, and resumes (``qfpflow reproduce --full --out
+docs/results/full`` keeps resuming them); the backend configs own their knobs."""
+
+import dataclasses
+import json
+from pathlib import Path
+
+import pytest
+
+from agent.quantfpflow.config import QuantFPFlowConfig
+from agent.reproduce.pipeline import train_runs
+from agent.reproduce.scales import SCALES
+from agent.training import resume_mismatch, run_record
+from qfp_circuits.backends import (
+    AnnealedBackend,
+    AnnealedBackendConfig,
+    BackendConfigs,
+    CircuitBackend,
+    ExactBackendConfig,
+    QAEBackendConfig,
+    knob,
+)
+
+RESULTS = Path(__file__).resolve().parents[2] / "docs" / "results"
+COMMITTED = sorted(RESULTS.glob("*/runs/*/config.json"))
+
+
+def test_there_are_committed_runs_to_check():
+    assert {p.parts[-4] for p in COMMITTED} >= {"full", "quick"} and len(COMMITTED) >= 20
+
+
+@pytest.mark.parametrize("path", COMMITTED, ids=lambda p: f"{p.parts[-4]}/{p.parts[-2]}")
+def test_committed_config_json_equals_the_registry_config_and_resumes(path):
+    old = json.loads(path.read_text())
+    runs = {r.key: r for r in train_runs(SCALES[path.parts[-4]])}
+    run = runs[path.parts[-2]]
+    config = dataclasses.replace(run.config(), episodes=run.episodes)  # what train() records
+    assert QuantFPFlowConfig.from_dict(old["config"]) == config
+    assert resume_mismatch(old, run_record(run.agent, config, list(run.seeds), dict(run.agent_kwargs))) == []
+
+
+def test_to_dict_is_the_flat_form_with_the_old_keys_in_the_old_order():
+    committed = json.loads((RESULTS / "full" / "runs" / "sac-origin" / "config.json").read_text())["config"]
+    assert list(QuantFPFlowConfig().to_dict()) == list(committed)
+
+
+def test_backend_knobs_live_in_the_backend_configs():
+    c = QuantFPFlowConfig().replace(eval_qubits=5, shots=3, annealing_steps=2, grover_iterations=0)
+    assert c.backends == BackendConfigs(QAEBackendConfig(5, 3), AnnealedBackendConfig(0, 2),
+                                        ExactBackendConfig())
+    assert not any(f.name in ("eval_qubits", "shots") for f in dataclasses.fields(QuantFPFlowConfig))
+    assert c.backend_config == QAEBackendConfig(5, 3) and c.backend_knobs() == {"eval_qubits": 5, "shots": 3}
+    annealed = dataclasses.replace(c, backend="annealed")  # switching backend keeps every backend's knobs
+    assert annealed.backend_knobs() == {"n_grover": 0, "n_anneal": 2}
+    backend = annealed.make_backend()
+    assert isinstance(backend, AnnealedBackend) and (backend.n_grover, backend.n_anneal) == (0, 2)
+    backend = c.make_backend()
+    assert isinstance(backend, CircuitBackend) and (backend.eval_qubits, backend.shots) == (5, 3)
+    assert dataclasses.replace(c, backend="exact").backend_knobs() == {}
+
+
+def test_backend_config_refusals_name_the_knob_and_the_value():
+    with pytest.raises(ValueError, match=r"eval_qubits must be an int \[1, 24\], but is 30"):
+        QAEBackendConfig(eval_qubits=30)
+    with pytest.raises(ValueError, match="shots must be an int, but is True"):
+        QAEBackendConfig(shots=True)
+    with pytest.raises(ValueError, match="configures \\['annealed'\\], not 'circuit'"):
+        AnnealedBackendConfig().make("circuit")
+    with pytest.raises(ValueError, match="unknown backend knobs \\['n_anneal'\\]"):
+        BackendConfigs.from_flat({"n_anneal": 3})
+    with pytest.raises(ValueError, match="qae must be a QAEBackendConfig"):
+        BackendConfigs(qae=AnnealedBackendConfig())
+
+
+def test_a_new_knob_is_one_field():
+    @dataclasses.dataclass(frozen=True)
+    class Wider(QAEBackendConfig):
+        refine_rounds: int = knob(2, "rounds", 1, 9, arg="rounds")
+
+    assert Wider(refine_rounds=3).knobs() == {"eval_qubits": 8, "shots": 16, "rounds": 3}
+    with pytest.raises(ValueError, match=r"refine_rounds must be an int \[1, 9\], but is 10"):
+        Wider(refine_rounds=10)
