@@ -8,7 +8,11 @@ Both share QuantFPFlow's episode API (agent.common.protocol): ``learn(total_epis
   buffer_size 1e6, learning_starts 100, batch_size 256, tau 0.005, gamma 0.99, train_freq 1,
   gradient_steps 1, net_arch [256, 256]. Entropy: ``squashed_gaussian_entropy`` of the actor's mean and
   log_std at the visited state every ``ENTROPY_EVERY`` = 10 steps (the state the action is taken in),
-  1024 Monte Carlo samples, averaged over the episode's sampled steps.
+  1024 Monte Carlo samples, averaged over the episode's sampled steps. That state is the observation
+  SB3 acts on, tracked through its public callback API (no private ``_last_obs``): the env's
+  ``state`` when a ``learn`` starts afresh (SB3 has just reset the env), then each step's
+  ``new_obs`` from the callback's ``locals`` once SB3 goes on; a ``learn`` that stops at an episode's
+  end leaves it where SB3 leaves its own (the last step's state), and the next ``learn`` goes on from it.
 * DDPG: ``stable_baselines3.DDPG("MlpPolicy", action_noise=OrnsteinUhlenbeckActionNoise(mean=0,
   sigma=0.2))`` (the paper's sigma_OU; SB3's theta 0.15, dt 1e-2), otherwise SB3 defaults
   (learning_rate 1e-3, buffer 1e6, learning_starts 100, batch 256, train_freq 1, gradient_steps 1,
@@ -87,6 +91,8 @@ class SB3Agent:
         else:
             raise ValueError(f"SB3 agent name must be 'sac', 'sac-fp' or 'ddpg', but is {name!r}")
         self.episodes_done = 0
+        self.obs: np.ndarray | None = None
+        """The observation SB3 acts on next (None before the first ``learn``)."""
         self._entropy_rng = np.random.default_rng(np.random.SeedSequence([self.seed, 11]))
 
     def predict(self, obs, deterministic: bool = False):
@@ -97,11 +103,14 @@ class SB3Agent:
 
         outer = self
         target = self.episodes_done + int(total_episodes)
+        fresh = self.episodes_done == 0  # SB3's reset_num_timesteps: it resets the env first
 
         class _Episodes(BaseCallback):
             def _on_training_start(self) -> None:
                 self.buf: dict[str, list] = {k: [] for k in ("r", "bonus", "g", "l", "x1", "ent", "var")}
                 self.t0 = time.perf_counter()
+                if fresh or outer.obs is None:  # as the env returned it: float32, one row per env
+                    outer.obs = np.asarray(self.training_env.get_attr("state"), dtype=np.float32)
 
             def _on_step(self) -> bool:
                 info = self.locals["infos"][0]
@@ -112,12 +121,14 @@ class SB3Agent:
                 b["l"].append(info["in_local"])
                 b["x1"].append(info["x1"])
                 if outer.name != "ddpg" and (len(b["r"]) - 1) % ENTROPY_EVERY == 0:
-                    h, var = outer._sac_entropy(self.model._last_obs)
+                    h, var = outer._sac_entropy(outer.obs)
                     b["ent"].append(h)
                     b["var"].append(var)
-                if not self.locals["dones"][0]:
-                    return True
-                return outer._end_episode(self, callback) and outer.episodes_done < target
+                go_on = not self.locals["dones"][0] or (outer._end_episode(self, callback)
+                                                        and outer.episodes_done < target)
+                if go_on:  # SB3 then stores the transition and acts on new_obs next
+                    outer.obs = self.locals["new_obs"]
+                return go_on
 
         if total_episodes > 0:
             collector = _Episodes()

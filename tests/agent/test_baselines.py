@@ -55,6 +55,23 @@ def test_sb3_one_episode_and_its_entropy(name):
         assert np.isfinite(row["entropy"]) and row["entropy"] < 2 * math.log(2)
 
 
+@pytest.mark.parametrize("name", ["sac", "sac-fp"])
+def test_the_tracked_observation_is_the_one_sb3_acts_on(name, monkeypatch):
+    cfg = QuantFPFlowConfig(backend="exact", horizon=25)
+    agent = SB3Agent(name, gym.make(ENV_ID, max_episode_steps=25), config=cfg, seed=2, learning_starts=10,
+                     batch_size=8)
+    seen = []
+
+    def entropy(obs, f=agent._sac_entropy):
+        seen.append(np.array_equal(obs, agent.model._last_obs))  # SB3's own (private), the reference
+        return f(obs)
+
+    monkeypatch.setattr(agent, "_sac_entropy", entropy)
+    agent.learn(2)  # two episodes in one learn: the second starts from SB3's reset
+    agent.learn(1)  # a new learn goes on from where SB3 stopped
+    assert len(seen) == 9 and all(seen)
+
+
 def test_sac_seeded_determinism():
     a, b = (_rows(SB3Agent("sac", gym.make(ENV_ID), seed=3, **FAST), 1) for _ in range(2))
     for r in a + b:
