@@ -94,11 +94,11 @@ def test_absent_shots_take_the_documented_default(capsys):
     _error(capsys, ["qae", "--method", "exact", "--shots", "5"], "--shots does not apply to --method exact")
 
 
-@pytest.mark.parametrize("flag", ["--seeds", "--jobs"])
+@pytest.mark.parametrize("flag", ["--num-seeds", "--jobs"])
 def test_reproduce_table1_zero_counts_are_refused(capsys, tmp_path, flag):
     out = tmp_path / "t1"
     _error(capsys, ["reproduce", "table1", flag, "0", "--episodes", "1", "--out", str(out)],
-           f"{flag[2:]} must be an integer >= 1, but is 0", name="reproduce table1")
+           f"{flag[2:].replace('num-', '')} must be an integer >= 1, but is 0", name="reproduce table1")
     assert not out.exists()  # refused before anything was written
 
 

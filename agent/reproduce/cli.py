@@ -1,10 +1,10 @@
 """``qfpflow reproduce``: run every experiment of the paper, draw its figures and judge its claims.
 
-    qfpflow reproduce [--quick | --full] [--out DIR] [--seeds K] [--jobs N] [--ray ADDRESS]
+    qfpflow reproduce [--quick | --full] [--out DIR] [--num-seeds K] [--jobs N] [--ray ADDRESS]
 
 ``--quick`` (default) finishes in under 10 minutes on an idle 2-core machine (100 episodes, 3 seeds for
 QuantFPFlow and Random, a few SAC/DDPG episodes); ``--full`` is the paper's scale (400 episodes of 200
-steps, 10 seeds for every agent; more with --seeds). Re-running into the
+steps, 10 seeds for every agent; more with --num-seeds). Re-running into the
 same --out skips finished stages and resumes training. Writes DIR/report.md, one PNG per paper figure and
 the CSV/JSON behind each (see agent.reproduce.pipeline).
 """
@@ -13,6 +13,8 @@ from __future__ import annotations
 
 import argparse
 import sys
+
+from qfp_circuits.commands.options import add_num_seeds
 
 __all__ = ["add_parser", "main", "run"]
 
@@ -23,7 +25,7 @@ def _build(p: argparse.ArgumentParser) -> argparse.ArgumentParser:
         nargs="?",
         choices=("table1",),
         default=None,
-        help="'table1': only train the four agents of Table 1 (--seeds, --episodes) and write "
+        help="'table1': only train the four agents of Table 1 (--num-seeds, --episodes) and write "
         "table1.md, ours beside the paper's",
     )
     p.add_argument("--episodes", type=int, default=400, help="episodes per seed for 'table1' (default 400)")
@@ -39,12 +41,8 @@ def _build(p: argparse.ArgumentParser) -> argparse.ArgumentParser:
     g.add_argument("--tiny", dest="scale", action="store_const", const="tiny", help=argparse.SUPPRESS)
     p.set_defaults(scale="quick")
     p.add_argument("--out", default=None, help="output directory (default results/reproduce/<scale>)")
-    p.add_argument(
-        "--seeds",
-        type=int,
-        default=None,
-        help="seeds for QuantFPFlow and Random (SAC and DDPG keep theirs, at most K)",
-    )
+    add_num_seeds(p, None, "number of seeds for QuantFPFlow and Random, 0..K-1 (SAC and DDPG keep theirs, "
+                  "at most K)")
     p.add_argument("--jobs", type=int, default=None, help="training runs in parallel (default min(2, cores))")
     p.add_argument("--ray", dest="ray_address", default=None, help="Ray cluster address, passed to training")
     p.add_argument(
@@ -96,7 +94,7 @@ def run(args: argparse.Namespace) -> int:
     flag = {"quick": "--quick", "full": "--full", "tiny": "--tiny"}[args.scale]
     cmd = " ".join(
         ["qfpflow reproduce", flag, f"--out {out}"]
-        + ([f"--seeds {args.seeds}"] if args.seeds is not None else [])
+        + ([f"--num-seeds {args.seeds}"] if args.seeds is not None else [])
         + ([f"--jobs {args.jobs}"] if args.jobs is not None else [])
         + ([f"--ray {args.ray_address}"] if args.ray_address else [])
         + ([f"--agents {' '.join(args.agents)}"] if getattr(args, "agents", None) else [])

@@ -15,6 +15,7 @@ import json
 from dataclasses import asdict
 
 from qfp_circuits.circuits.grover import grover_operator
+from qfp_circuits.commands.options import add_num_seeds
 from qfp_circuits.commands.problem_args import add_problem_args, problem_from_args
 from qfp_circuits.studies.noise_study import speedup_survival, write_outputs
 from statevector.decompose import count_ops_transpiled
@@ -29,7 +30,7 @@ def add_parser(subparsers):
     p.add_argument("--two-qubit-errors", type=float, nargs="+", default=[1e-5, 1e-4, 1e-3, 1e-2],
                    help="depolarizing errors of the two-qubit gates (default %(default)s)")
     p.add_argument("--shots", type=int, default=100, help="shots per MLAE circuit (default 100)")
-    p.add_argument("--seeds", type=int, default=20, help="seeded trials per point (default 20)")
+    add_num_seeds(p, 20, "seeded trials per point (default 20)")
     p.add_argument("--max-m", type=int, default=11, help="MLAE schedules m = 2..MAX_M (default 11)")
     p.add_argument("--out", default=None, help="directory for survival.csv, curves.csv, curves.png")
     p.add_argument("--json", action="store_true", help="print the rows as JSON")
@@ -41,7 +42,7 @@ def run(args) -> int:
     bad = [e for e in args.two_qubit_errors if not 0 <= e < 1]
     if bad:
         raise ValueError(f"--two-qubit-errors must lie in [0, 1), got {bad}")
-    for name, value, low, high in (("--shots", args.shots, 1, 10**7), ("--seeds", args.seeds, 1, 10**4),
+    for name, value, low, high in (("--shots", args.shots, 1, 10**7), ("--num-seeds", args.seeds, 1, 10**4),
                                    ("--max-m", args.max_m, 2, 14)):
         if not low <= value <= high:
             raise ValueError(f"{name} must be in {low}..{high}, got {value}")
