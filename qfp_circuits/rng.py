@@ -1,30 +1,11 @@
 """Random-number plumbing: every stochastic function takes a ``Generator`` or an int seed.
 
-:func:`as_generator` is the one coercion this package and every package above it use, with one rule for
-None: refused.
+:func:`as_generator` is the project's one coercion, defined in :mod:`statevector.rng` (the lowest
+layer) and re-exported here for this package and every package above it; its rule for None: refused.
 """
 
 from __future__ import annotations
 
-import numbers
-
-import numpy as np
+from statevector.rng import as_generator
 
 __all__ = ["as_generator"]
-
-
-def as_generator(seed_or_rng: np.random.Generator | int) -> np.random.Generator:
-    """Return ``seed_or_rng`` if it is a ``numpy.random.Generator``, else ``default_rng(seed)``.
-
-    The numpy global state is never used, so the same seed gives the same result bit for bit.
-    ``None`` is rejected: pass an explicit seed to make a run reproducible.
-    """
-    if isinstance(seed_or_rng, np.random.Generator):
-        return seed_or_rng
-    if seed_or_rng is None:
-        raise ValueError("a seed is needed (an int >= 0 or a numpy.random.Generator), got None: "
-                         "pass an explicit seed to make the run reproducible")
-    if isinstance(seed_or_rng, numbers.Integral) and not isinstance(seed_or_rng, bool) and seed_or_rng >= 0:
-        return np.random.default_rng(int(seed_or_rng))
-    raise ValueError(f"expected a numpy.random.Generator or an int seed >= 0, got {seed_or_rng!r}")
-

@@ -34,8 +34,9 @@ from .memory import check_amplitudes, format_count
 from .noise.errors import QuantumError
 from .noise.model import noisy_steps
 from .operator import Operator
+from .rng import as_generator
 from .simulate import apply_operation
-from .state import Statevector, as_generator, marginal_probabilities
+from .state import Statevector, marginal_probabilities
 
 __all__ = ["DensityMatrix", "require_density_memory", "conjugate_gate", "marginal_probabilities"]
 

@@ -30,7 +30,7 @@ from __future__ import annotations
 import numpy as np
 
 from .circuit import QuantumCircuit
-from .state import as_generator
+from .rng import as_generator
 from .trajectory import sample_clbits
 
 __all__ = ["Sampler", "BitArray", "DataBin", "SamplerPubResult", "PrimitiveResult", "SamplerJob"]

@@ -8,6 +8,7 @@ from .apply import apply_dense
 from .circuit import QuantumCircuit, as_circuit
 from .memory import KERNEL_OVERHEAD, check_amplitudes, format_count
 from .operator import Operator
+from .rng import as_generator
 from .simulate import run_circuit
 
 __all__ = ["Statevector", "as_generator", "marginal_probabilities", "PEAK_MODEL", "KERNEL_OVERHEAD"]
@@ -40,15 +41,6 @@ def _check_state(num_qubits: int, path: str) -> None:
     copies, overhead = PEAK_MODEL[path]
     check_amplitudes(num_qubits, copies, f"Statevector.{path} of a {format_count(num_qubits)}-qubit state",
                      overhead=overhead)
-
-
-def as_generator(seed) -> np.random.Generator:
-    """A ``numpy.random.Generator`` from a seed, a generator (returned as is) or None (fresh entropy)."""
-    if isinstance(seed, np.random.Generator):
-        return seed
-    if seed is None or (isinstance(seed, (int, np.integer)) and not isinstance(seed, bool) and seed >= 0):
-        return np.random.default_rng(seed)
-    raise ValueError(f"seed must be a non-negative integer, a numpy Generator or None, got {seed!r}")
 
 
 def marginal_probabilities(probs: np.ndarray, n: int, qargs) -> np.ndarray:

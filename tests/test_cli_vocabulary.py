@@ -31,3 +31,15 @@ def test_defaults_are_unchanged():
 def test_train_seeds_is_a_list():
     args = build_parser().parse_args(["train", "--agent", "random", "--seeds", "0", "2", "--out", "x"])
     assert args.seeds == [0, 2]
+
+
+def test_circuit_counts_are_seeded_by_default(capsys, tmp_path):
+    from qfp_circuits.cli import main
+
+    qasm = tmp_path / "h.qasm"
+    qasm.write_text('OPENQASM 2.0;\ninclude "qelib1.inc";\nqreg q[2];\ncreg c[2];\nh q;\nmeasure q -> c;\n')
+    outs = []
+    for extra in ([], ["--seed", "0"], ["--seed", "1"]):
+        assert main(["circuit", "--qasm-file", str(qasm), "--counts", "--shots", "200", *extra]) == 0
+        outs.append(capsys.readouterr().out)
+    assert outs[0] == outs[1] != outs[2]

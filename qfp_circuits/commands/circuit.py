@@ -82,7 +82,7 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
     show.add_argument("--counts", action="store_true",
                       help="run the circuit's measurements through statevector.Sampler and print the counts")
     p.add_argument("--shots", type=int, default=1024, help="shots for --counts (default 1024, as Qiskit's)")
-    p.add_argument("--seed", type=int, default=None, help="seed for --counts (default: fresh entropy)")
+    p.add_argument("--seed", type=int, default=0, help="seed for --counts (default 0)")
     p.add_argument("--json", action="store_true", help="machine-readable output")
     p.set_defaults(func=run)
     return p
@@ -141,7 +141,7 @@ def _counts(qc: QuantumCircuit, args) -> int:
     if qc.num_clbits == 0:
         raise ValueError("the circuit has no classical bits, so there is nothing to count; measure it "
                          "first (OpenQASM: 'creg c[n]; measure q -> c;')")
-    if args.seed is not None and args.seed < 0:
+    if args.seed < 0:
         raise ValueError(f"--seed must be a non-negative integer, got {args.seed}")
     res = Sampler(seed=args.seed).run([qc], shots=args.shots).result()[0]
     joined = res.join_data().get_counts()

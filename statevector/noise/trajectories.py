@@ -24,8 +24,9 @@ import numpy as np
 
 from ..apply import apply_1q, apply_dense
 from ..memory import available_bytes, check_amplitudes, format_count
+from ..rng import as_generator
 from ..simulate import apply_operation
-from ..state import KERNEL_OVERHEAD, as_generator, marginal_probabilities
+from ..state import KERNEL_OVERHEAD, marginal_probabilities
 from .model import NoiseModel, noisy_steps
 
 __all__ = ["trajectory_samples", "trajectory_counts", "apply_readout", "raw_trajectory_samples"]

@@ -192,11 +192,11 @@ def test_seed_reproducible_bit_for_bit_and_shots_checked():
     assert a == b and len(a) == 500
     for bad in (0, -1, 2.5, True):
         with pytest.raises(ValueError, match="shots"):
-            Sampler().run([qc], shots=bad)
-    assert Sampler(default_shots=7).run([(qc, None, 3), qc]).result()[1].metadata["shots"] == 7
-    assert Sampler().run([(qc, None, 3)]).result()[0].data.c.num_shots == 3
+            Sampler(seed=0).run([qc], shots=bad)
+    assert Sampler(default_shots=7, seed=0).run([(qc, None, 3), qc]).result()[1].metadata["shots"] == 7
+    assert Sampler(seed=0).run([(qc, None, 3)]).result()[0].data.c.num_shots == 3
     with pytest.raises(TypeError, match="list of pubs"):
-        Sampler().run(qc)
+        Sampler(seed=0).run(qc)
 
 
 def test_bit_order_of_registers_as_qiskit():

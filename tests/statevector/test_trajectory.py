@@ -120,4 +120,4 @@ def test_sampler_passes_its_channels_hook_through():
     direct = sample_clbits(qc, 2000, np.random.default_rng(2), channels=flip)
     assert res.get_counts() == {"0": int(np.sum(direct[:, 0] == 0)), "1": int(np.sum(direct[:, 0] == 1))}
     with pytest.raises(TypeError, match="channels must be a callable"):
-        Sampler(channels=[kraus])
+        Sampler(seed=0, channels=[kraus])
