@@ -62,7 +62,7 @@ import numpy as np
 from tqdm.auto import tqdm
 
 from agent.common.env import ENV_ID
-from agent.common.metrics import aggregate_seeds, table1_metrics
+from agent.common.metrics import run_summary
 from agent.common.rundir import (
     CSV_COLUMNS,
     STAGING,
@@ -151,35 +151,6 @@ def resume_mismatch(old: dict[str, Any], run: dict[str, Any]) -> list[str]:
     if diff == ["seeds"] and old["seeds"] == run["seeds"][:len(old["seeds"])]:
         diff = []
     return diff
-
-
-def _summary(rows: list[dict[str, str]], seeds: list[int], status: dict[int, dict]) -> dict[str, Any]:
-    per_seed: dict[str, Any] = {}
-    finals, rates = [], []
-    for seed in seeds:
-        mine = [r for r in rows if int(r["seed"]) == seed]
-        entry: dict[str, Any] = {"status": status.get(seed, {}).get("status", "not started"),
-                                 "episodes": len(mine)}
-        if status.get(seed, {}).get("message"):
-            entry["message"] = status[seed]["message"]
-        if mine:
-            env_ret = np.array([float(r["env_return"]) for r in mine])
-            glob = np.array([float(r["global_rate"]) for r in mine])
-            steps = np.array([float(r["steps"]) for r in mine])
-            entry["table1_metrics"] = table1_metrics(env_ret, glob, final=min(FINAL_EPISODES, len(mine)),
-                                                     steps=steps)
-            entry["final_sigma_sq"] = float(mine[-1]["sigma_sq"])
-            entry["oracle_queries"] = int(sum(int(r["oracle_queries"]) for r in mine))
-            entry["out_of_domain_steps"] = int(sum(int(r["out_of_domain_steps"]) for r in mine))
-            finals.append(entry["table1_metrics"]["mean_return"])
-            rates.append(entry["table1_metrics"]["global_rate"])
-        per_seed[str(seed)] = entry
-    across = {}
-    if finals:
-        across = {"mean_return": aggregate_seeds(finals, rng=0), "global_rate": aggregate_seeds(rates, rng=0),
-                  "note": f"per-seed values over the final min({FINAL_EPISODES}, n) episodes"}
-    stopped = {str(s): v["message"] for s, v in status.items() if v.get("status") == "stopped"}
-    return {"per_seed": per_seed, "across_seeds": across, "stopped": stopped}
 
 
 def train(agent_name: str, config: QuantFPFlowConfig, seeds, episodes: int | None, out_dir,
@@ -330,7 +301,7 @@ def _train_into(out: Path, agent_name: str, config: QuantFPFlowConfig, seeds: li
                 _record(status, task.seed, train_seed(task, out, backend=backend, bar=bar), bar)
     finally:
         bar.close()
-    summary = _summary(read_episodes(csv_path), seeds, status)
+    summary = run_summary(read_episodes(csv_path), seeds, status)
     atomic_write_text(out / "summary.json", json.dumps(summary, indent=2))
     return summary
 

@@ -278,3 +278,35 @@ def aggregate_seeds(per_seed_final_returns, rng: Rng, reps: int = 2000, confiden
         raise ValueError(f"per_seed_final_returns must be a non-empty 1-D array, but has shape {x.shape}")
     point, low, high = stratified_bootstrap_ci(x, iqm, reps, confidence, rng=rng)
     return {"iqm": point, "ci_low": low, "ci_high": high, "mean": float(x.mean()), "n_seeds": int(x.size)}
+
+
+def run_summary(rows, seeds, status) -> dict:
+    """summary.json of a run directory from its episodes.csv rows (dicts of strings), its ``seeds`` and
+    each seed's checkpoint ``{"status": ..., "message": ...}``: per seed ``table1_metrics`` over env
+    returns (final min(80, n) episodes), final sigma^2, oracle queries and out-of-domain steps; across
+    seeds ``aggregate_seeds`` of the final mean return and global rate; the stopped seeds' messages."""
+    per_seed: dict = {}
+    finals, rates = [], []
+    for seed in seeds:
+        mine = [r for r in rows if int(r["seed"]) == seed]
+        entry: dict = {"status": status.get(seed, {}).get("status", "not started"), "episodes": len(mine)}
+        if status.get(seed, {}).get("message"):
+            entry["message"] = status[seed]["message"]
+        if mine:
+            env_ret = np.array([float(r["env_return"]) for r in mine])
+            glob = np.array([float(r["global_rate"]) for r in mine])
+            steps = np.array([float(r["steps"]) for r in mine])
+            final = min(paper.FINAL_EPISODES, len(mine))
+            entry["table1_metrics"] = table1_metrics(env_ret, glob, final=final, steps=steps)
+            entry["final_sigma_sq"] = float(mine[-1]["sigma_sq"])
+            entry["oracle_queries"] = int(sum(int(r["oracle_queries"]) for r in mine))
+            entry["out_of_domain_steps"] = int(sum(int(r["out_of_domain_steps"]) for r in mine))
+            finals.append(entry["table1_metrics"]["mean_return"])
+            rates.append(entry["table1_metrics"]["global_rate"])
+        per_seed[str(seed)] = entry
+    across = {}
+    if finals:
+        across = {"mean_return": aggregate_seeds(finals, rng=0), "global_rate": aggregate_seeds(rates, rng=0),
+                  "note": f"per-seed values over the final min({paper.FINAL_EPISODES}, n) episodes"}
+    stopped = {str(s): v["message"] for s, v in status.items() if v.get("status") == "stopped"}
+    return {"per_seed": per_seed, "across_seeds": across, "stopped": stopped}

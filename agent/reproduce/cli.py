@@ -56,6 +56,12 @@ def _build(p: argparse.ArgumentParser) -> argparse.ArgumentParser:
         "marks the claims of the others as not measured, and a later run without "
         "--agents into the same --out adds them",
     )
+    p.add_argument(
+        "--report-only",
+        action="store_true",
+        help="train and compute nothing: redraw figures, claims and report.md from what --out holds now "
+        "(the seeds that ended), e.g. while its runs are still training elsewhere",
+    )
     p.add_argument("--no-progress", action="store_true", help="no progress bars")
     return p
 
@@ -100,6 +106,7 @@ def run(args: argparse.Namespace) -> int:
         + ([f"--jobs {args.jobs}"] if args.jobs is not None else [])
         + ([f"--ray {args.ray_address}"] if args.ray_address else [])
         + ([f"--agents {' '.join(args.agents)}"] if getattr(args, "agents", None) else [])
+        + (["--report-only"] if getattr(args, "report_only", False) else [])
     )
     try:
         res = run_pipeline(
@@ -111,6 +118,7 @@ def run(args: argparse.Namespace) -> int:
             progress=not getattr(args, "no_progress", False),
             command=cmd,
             agents=getattr(args, "agents", None),
+            report_only=getattr(args, "report_only", False),
         )
     except ValueError as exc:
         print(f"qfpflow reproduce: error: {exc}", file=sys.stderr)

@@ -15,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
+from agent.common.metrics import run_summary
 from agent.common.rundir import read_episodes, read_visitation
 from agent.reproduce.io import read_json
 from qfp_circuits.physics.problem import PAPER_DOMAIN, PAPER_POTENTIAL, FPProblem
@@ -23,6 +24,7 @@ __all__ = [
     "KL_EPS",
     "VIS_BINS",
     "VIS_EDGES",
+    "finished_seeds",
     "RunData",
     "kl_smoothed",
     "load_run",
@@ -68,6 +70,8 @@ class RunData:
     summary: dict = field(default_factory=dict)
     visitation: dict[int, tuple[np.ndarray, np.ndarray]] | None = None
     """seed -> (episode indices, counts of shape (episodes, 62): below, b0..b59, above); None if absent."""
+    planned: list[int] = field(default_factory=list)
+    """Every seed config.json names; ``seeds`` holds the finished ones (empty: the same as ``seeds``)."""
 
     def column(self, name: str) -> list[np.ndarray]:
         return [self.episodes[s][name] for s in self.seeds if s in self.episodes]
@@ -97,25 +101,42 @@ def read_visitation_csv(path) -> dict[int, tuple[np.ndarray, np.ndarray]]:
     return {int(s): (np.arange(c.shape[0]), np.asarray(c, dtype=float)) for s, c in per_seed.items()}
 
 
+def finished_seeds(path, seeds) -> dict[int, dict]:
+    """Seed -> {"status", "message"} for the seeds of ``seeds`` whose checkpoint says the seed ended
+    ("finished", or "stopped" by a TrainingStopped), in order: a seed in flight (its rows are dropped
+    when the run resumes) is not one."""
+    ends = {}
+    for s in seeds:
+        ck = Path(path) / "checkpoints" / f"seed_{s}.json"
+        state = read_json(ck) if ck.exists() else None
+        if state and state.get("status") in ("finished", "stopped"):
+            ends[int(s)] = {"status": state["status"], "message": state.get("message")}
+    return ends
+
+
 def load_run(path, key: str | None = None, label: str | None = None) -> RunData | None:
-    """A run directory as RunData (None if it holds no config.json)."""
+    """A run directory as RunData (None if it holds no config.json); only the seeds that ended are read,
+    so a report rendered while the run is going never mixes in a seed's first episodes."""
     path = Path(path)
     if not (path / "config.json").exists():
         return None
     cfg = read_json(path / "config.json")
+    planned = [int(s) for s in cfg["seeds"]]
+    ended = finished_seeds(path, planned)
     agent = cfg["agent"]
     conf = cfg.get("config", {})
     episodes: dict[int, dict[str, list]] = {}
     csv_path = path / "episodes.csv"
-    if csv_path.exists():
-        for row in read_episodes(csv_path):
-            d = episodes.setdefault(int(row["seed"]), {k: [] for k in (*NUMERIC, "episode")})
-            d["episode"].append(int(row["episode"]))
-            for k in NUMERIC:
-                if k in row:
-                    d[k].append(float(row[k]))
+    rows = [r for r in read_episodes(csv_path) if int(r["seed"]) in ended] if csv_path.exists() else []
+    for row in rows:
+        d = episodes.setdefault(int(row["seed"]), {k: [] for k in (*NUMERIC, "episode")})
+        d["episode"].append(int(row["episode"]))
+        for k in NUMERIC:
+            if k in row:
+                d[k].append(float(row[k]))
     arrays = {s: {k: np.asarray(v, dtype=float) for k, v in d.items()} for s, d in episodes.items()}
-    summary = read_json(path / "summary.json") or {}
+    # summary.json is written when a run ends, so it lags a run that is going: rebuild it from the rows
+    summary = run_summary(rows, list(ended), ended)
     vis_path = path / "visitation.csv"
     visitation = read_visitation_csv(vis_path) if vis_path.exists() else None
     qfp = agent == "quantfpflow"
@@ -127,10 +148,11 @@ def load_run(path, key: str | None = None, label: str | None = None) -> RunData 
         backend=conf.get("backend") if qfp else None,
         variant=conf.get("variant") if qfp else None,
         path=path,
-        seeds=[int(s) for s in cfg["seeds"]],
+        seeds=list(ended),
         episodes=arrays,
         summary=summary,
-        visitation=visitation,
+        visitation=None if visitation is None else {s: v for s, v in visitation.items() if s in ended},
+        planned=planned,
     )
 
 

@@ -15,7 +15,17 @@ from agent.reproduce.data import load_runs
 from agent.reproduce.io import read_csv, read_json, write_json
 from agent.reproduce.report import write_report
 
-__all__ = ["figure_numbers", "write_outputs"]
+__all__ = ["figure_numbers", "run_table", "write_outputs"]
+
+
+def run_table(runs) -> list[dict]:
+    """Per run directory: key, agent, start, the seeds config.json plans and the seeds that ended (the
+    only ones any figure or claim reads), as report.md's "Runs" section shows them."""
+    return [
+        {"key": r.key, "agent": r.agent, "start": r.start, "planned": list(r.planned or r.seeds),
+         "finished": list(r.seeds)}
+        for r in runs
+    ]
 
 
 def figure_numbers(out, runs) -> dict[str, dict]:
@@ -68,6 +78,7 @@ def write_outputs(out, scale, labels: dict[str, str], meta: dict, progress: bool
     claim rows."""
     out = Path(out)
     runs = load_runs(out / "runs", labels)
+    write_json(out / "data" / "runs.json", run_table(runs))
     numbers = figure_numbers(out, runs)
     for name, data in numbers.items():
         write_json(out / "data" / f"fig_{name}.json", data)

@@ -322,6 +322,23 @@ def stage_train(
 # ---------------------------------------------------------------------------------------------- driver
 
 
+def _report_only(out: Path, sc: Scale, meta: dict, command: str | None, progress: bool,
+                 t_start: float) -> dict:
+    if not meta:
+        raise ValueError(f"--report-only: {out} holds no run_meta.json, so no reproduction to report on; "
+                         "run without --report-only first")
+    meta = {
+        **meta,
+        "report_rendered": {
+            "command": command or " ".join(["qfpflow", "reproduce", *sys.argv[1:]]),
+            "git_commit": git_commit(),
+            "at": time.strftime("%Y-%m-%d %H:%M:%S %Z"),
+        },
+    }
+    rows = write_outputs(out, sc, run_labels(sc), meta, progress)
+    return {"claims": rows, "seconds": time.perf_counter() - t_start}
+
+
 def run_pipeline(
     out,
     scale: str | Scale = "quick",
@@ -331,8 +348,13 @@ def run_pipeline(
     progress: bool = True,
     command: str | None = None,
     agents=None,
+    report_only: bool = False,
 ) -> dict:
-    """Run (or resume) every stage into ``out``; returns {"claims": rows, "seconds": wall time}."""
+    """Run (or resume) every stage into ``out``; returns {"claims": rows, "seconds": wall time}.
+
+    ``report_only``: train nothing and compute no stage; redraw the figures, claims and report.md from
+    what ``out`` holds now (the seeds that ended; a run still training elsewhere is read as it stands),
+    with run_meta.json left as the training wrote it."""
     t_start = time.perf_counter()
     sc = SCALES[scale] if isinstance(scale, str) else scale
     if isinstance(scale, str) and scale not in SCALES:
@@ -348,6 +370,8 @@ def run_pipeline(
     old_meta = read_json(meta_path) or {}
     if old_meta and old_meta.get("scale") != sc.name:
         raise ValueError(f"{out} holds a {old_meta.get('scale')!r} run; use another --out for {sc.name!r}")
+    if report_only:
+        return _report_only(out, sc, old_meta, command, progress, t_start)
     meta = {
         "scale": sc.name,
         "scale_settings": dataclasses.asdict(sc),

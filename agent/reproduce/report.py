@@ -10,7 +10,7 @@ from collections import Counter
 from pathlib import Path
 
 from agent.reproduce.audit import AUDIT
-from agent.reproduce.io import write_text
+from agent.reproduce.io import read_json, write_text
 from agent.reproduce.readings import READINGS
 from agent.reproduce.rules import PAPER_SCALE_RULE, RULES, RULES_DOC, VERDICTS
 
@@ -40,11 +40,29 @@ def _cell(s: str) -> str:
     return str(s).replace("|", "\\|").replace("\n", " ")
 
 
+def _runs_line(runs: list[dict], partial: list[dict]) -> str:
+    if not partial:
+        return f"{len(runs)} run directories, every planned seed ended (section Runs)"
+    some = ", ".join(f"{r['key']} {len(r['finished'])}/{len(r['planned'])}" for r in partial)
+    return (f"{len(runs)} run directories, {len(partial)} still training ({some} seeds ended); every "
+            "number below reads only the seeds that ended, and the verdict rules' seed minimum applies to "
+            "them (section Runs)")
+
+
+def _rendered_line(rendered: dict | None) -> list[str]:
+    if not rendered:
+        return []
+    return [f"- **Rendered again without training:** `{rendered['command']}` at {rendered['at']} (commit "
+            f"{rendered['git_commit']}), from the runs as they stood"]
+
+
 def write_report(out, rows, scale, meta: dict) -> Path:
     """Write ``out/report.md`` from the claim rows, the scale and run_meta; returns its path."""
     out = Path(out)
     m = meta.get("machine", {})
     counts = Counter(r.verdict for r in rows)
+    runs = read_json(out / "data" / "runs.json") or []
+    partial = [r for r in runs if len(r["finished"]) < len(r["planned"])]
     lines = [
         "# QuantFPFlow: reproduction report",
         "",
@@ -59,11 +77,13 @@ def write_report(out, rows, scale, meta: dict) -> Path:
         f"{meta.get('first_started')})",
         f"- **Git commit:** {meta.get('git_commit')}",
         f"- **Command:** `{meta.get('command')}`",
+        *_rendered_line(meta.get("report_rendered")),
         f"- **Wall time of this invocation:** "
         f"{meta.get('seconds_this_invocation', meta.get('seconds_this_invocation_before_outputs', '?'))} s "
         "(stages skipped on a re-run take no time; per-stage seconds below)",
         "- **Invocations into this directory:** "
         + ("; ".join(f"{i['started']}: {i['seconds']} s" for i in meta.get("invocations", [])) or "this one"),
+        f"- **Runs:** {_runs_line(runs, partial)}",
         f"- **Verdicts:** {counts.get('holds', 0)} hold, {counts.get('does not hold', 0)} do not hold, "
         f"{counts.get('inconclusive', 0)} inconclusive, {counts.get('cannot be measured', 0)} cannot be "
         f"measured (of {len(rows)} claims)",
@@ -117,6 +137,10 @@ def write_report(out, rows, scale, meta: dict) -> Path:
     for name, text in FIGURE_CAPTIONS.items():
         mark = "" if (out / f"{name}.png").exists() else " (missing)"
         lines.append(f"- `{name}.png`{mark}: {text} Data: `data/fig_{name}.json`.")
+    lines += ["", "## Runs", "", "| run | agent | start | seeds ended / planned |", "|---|---|---|---|"]
+    lines += [f"| `{r['key']}` | {r['agent']} | {r['start']} | {len(r['finished'])} / {len(r['planned'])}"
+              + (f" ({', '.join(map(str, r['finished']))})" if len(r["finished"]) < len(r["planned"]) else "")
+              + " |" for r in runs]
     lines += ["", "## Stages (seconds)", ""]
     for name, st in meta.get("stages", {}).items():
         extra = ""

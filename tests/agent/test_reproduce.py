@@ -233,6 +233,8 @@ def _write_fake_dir(root: Path, key: str, start: str, n: int, stopped: bool = Fa
         "sample_efficiency": -0.4,
     }
     msg = "QuantFPFlow stopped" if stopped else None
+    status = {"status": "stopped" if stopped else "finished", "episodes_done": n, "message": msg}
+    (d / "checkpoints" / "seed_0.json").write_text(json.dumps(status))
     (d / "summary.json").write_text(
         json.dumps(
             {
@@ -290,6 +292,27 @@ def test_claims_and_report_on_a_fake_run_directory(tmp_path):
     assert json.loads((tmp_path / "claims.json").read_text())[0]["id"] == ids[0]
 
 
+def test_load_run_reads_only_the_seeds_that_ended(tmp_path):
+    _write_fake_dir(tmp_path, "sac", "origin", 5)
+    d = tmp_path / "runs" / "sac-origin"
+    (d / "config.json").write_text(json.dumps({"agent": "sac", "seeds": [0, 1], "config": {"start": "origin"}}))
+    with open(d / "episodes.csv", "a", newline="") as f:  # seed 1 in flight: 2 episodes, checkpoint running
+        for e in range(2):
+            csv.writer(f).writerow([1, e, 7.0, 900.0, 0.0, 1.0, 0.0, 1.7, 200, 0.1, 0, 0, 0.3])
+    with open(d / "visitation.csv", "a", newline="") as f:
+        for e in range(2):
+            csv.writer(f).writerow([1, e, 0, *([0] * 59 + [200]), 0])
+    (d / "checkpoints" / "seed_1.json").write_text(json.dumps({"status": "running", "episodes_done": 2}))
+    run = load_run(d)
+    assert run.seeds == [0] and run.planned == [0, 1]
+    assert set(run.episodes) == {0} and set(run.visitation) == {0}
+    # the summary is rebuilt from the rows of the seeds that ended (summary.json lags a running run)
+    assert list(run.summary["per_seed"]) == ["0"]
+    assert run.summary["per_seed"]["0"]["table1_metrics"]["mean_return"] == pytest.approx(-98.0)
+    (d / "checkpoints" / "seed_1.json").write_text(json.dumps({"status": "finished", "episodes_done": 2}))
+    assert load_run(d).seeds == [0, 1]
+
+
 def test_micro_end_to_end_pipeline_and_rerun_skips(tmp_path):
     out = tmp_path / "tiny"
     res = run_pipeline(out, "tiny", jobs=1, progress=False, command="test")
@@ -311,6 +334,18 @@ def test_micro_end_to_end_pipeline_and_rerun_skips(tmp_path):
     assert {"fp", "phase", "complexity", "ablation", "scaling", "train", "outputs"} <= set(stages)
     with pytest.raises(ValueError, match="holds a 'tiny' run"):
         run_pipeline(out, "quick", jobs=1, progress=False)
+    # --report-only while a run is "still training": nothing trained, the seed in flight not read
+    ck = out / "runs" / "sac-origin" / "checkpoints" / "seed_0.json"
+    ck.write_text(json.dumps({**json.loads(ck.read_text()), "status": "running"}))
+    run_pipeline(out, "tiny", jobs=1, progress=False, command="again", report_only=True)
+    assert {p: p.stat().st_mtime_ns for p in (out / "runs").glob("*/episodes.csv")} == trained
+    table = {r["key"]: r for r in json.loads((out / "data" / "runs.json").read_text())}
+    assert table["sac-origin"]["finished"] == [] and table["sac-origin"]["planned"] == [0]
+    report = (out / "report.md").read_text()
+    assert "1 still training (sac-origin 0/1 seeds ended)" in report
+    assert "Rendered again without training:** `again`" in report
+    with pytest.raises(ValueError, match="holds no run_meta.json"):
+        run_pipeline(tmp_path / "empty", "tiny", progress=False, report_only=True)
 
 
 def test_table1_trains_four_agents_and_writes_markdown(tmp_path, monkeypatch):
