@@ -1,7 +1,7 @@
 """Random-number plumbing: every stochastic function takes a ``numpy.random.Generator`` or an int seed.
 
-:func:`as_generator` is the one coercion of the project (``qfp_circuits.rng`` and the agent use this
-one), with one rule for ``None``: refused, so that no draw is ever unseeded by accident. Where Qiskit
+:func:`as_generator` is the one coercion of the project (the packages above this one re-export it),
+with one rule for ``None``: refused, so that no draw is ever unseeded by accident. Where Qiskit
 takes ``seed=None`` for fresh entropy (``Sampler``, ``sample_counts``), pass
 ``np.random.default_rng()`` to ask for it explicitly.
 """

@@ -134,8 +134,6 @@ def test_no_lower_package_names_an_upper_one_in_a_string(lower):
         for node in ast.walk(ast.parse(path.read_text())):
             if isinstance(node, ast.Constant) and isinstance(node.value, str) and pattern.search(node.value):
                 bad.append(f"{m}:{node.lineno}: {pattern.search(node.value).group(0)!r}")
-    if lower == "statevector" and bad:
-        pytest.skip(f"statevector names an upper package: {bad}")
     assert bad == []
 
 
