@@ -58,7 +58,7 @@ class TrainRun:
     def config(self):
         from agent.quantfpflow.config import QuantFPFlowConfig
 
-        return dataclasses.replace(QuantFPFlowConfig(), start=self.start, **dict(self.overrides))
+        return QuantFPFlowConfig().replace(start=self.start, **dict(self.overrides))  # flat names, knobs too
 
 
 def train_runs(scale: Scale) -> list[TrainRun]:

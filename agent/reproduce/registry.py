@@ -33,7 +33,8 @@ class RunSpec:
     cost: float | dict[str, float]
     """Rough seconds per episode on a 2-core machine (orders the process pool); per backend if a dict."""
     overrides: tuple[tuple[str, Any], ...] = ()
-    """QuantFPFlowConfig fields set for this setting (besides ``start`` and ``backend``)."""
+    """QuantFPFlowConfig keys set for this setting (besides ``start`` and ``backend``), flat names as in
+    ``to_dict``: fields or backend knobs (``("eval_qubits", 6)``)."""
     per_backend: bool = False
     """One run per density backend of the scale (``Scale.backends``), else one run."""
     backend: str | None = None

@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 from agent.quantfpflow.config import QuantFPFlowConfig
-from agent.reproduce.pipeline import train_runs
+from agent.reproduce.pipeline import TrainRun, train_runs
 from agent.reproduce.scales import SCALES
 from agent.training import resume_mismatch, run_record
 from qfp_circuits.backends import (
@@ -81,3 +81,10 @@ def test_a_new_knob_is_one_field():
     assert Wider(refine_rounds=3).knobs() == {"eval_qubits": 8, "shots": 16, "rounds": 3}
     with pytest.raises(ValueError, match=r"refine_rounds must be an int \[1, 9\], but is 10"):
         Wider(refine_rounds=10)
+
+
+def test_a_registry_override_may_set_a_backend_knob():
+    overrides = (("backend", "annealed"), ("annealing_steps", 2))
+    config = TrainRun("k", "quantfpflow", "label", "deceptive", (0,), 3, overrides).config()
+    assert (config.start, config.backend) == ("deceptive", "annealed")
+    assert config.backends.annealed.annealing_steps == 2
