@@ -4,9 +4,8 @@ Layers point one way: ``statevector`` <- ``qfp_circuits`` <- ``agent``; a lower 
 one and does not even name one in a string (a module path such as ``agent.training``). No import
 cycle among the modules (importing ``a.b.c`` counts as importing the packages ``a.b`` and ``a`` too,
 as Python runs their ``__init__`` first), and no ``from x import _private`` across modules. Inside
-statevector the layers are data (gates, classical, instruction, circuit), rewriting (fusion,
-conjugation, decompose, draw) and execution (dispatch, simulate, operator, state, ...), and its
-modules import each other at the top only, so a cycle cannot hide in a function.
+statevector the modules sit in the ranks of :data:`STATEVECTOR_RANKS` and import only their own rank or
+lower ones, at the top of the module only, so a cycle cannot hide in a function.
 """
 
 from __future__ import annotations
@@ -23,6 +22,17 @@ LAYERS = ("statevector", "qfp_circuits", "agent")
 EXEMPT = ("agent.reproduce",)
 """agent/reproduce still has its known cycle and private imports (its rewrite into studies, analysis,
 figures and claims-as-data removes them); its layer rule is checked all the same."""
+
+
+STATEVECTOR_RANKS = (
+    ("memory", "blas", "apply", "rng"),  # allocation guards, BLAS threads, numpy kernels, seeds
+    ("gates", "classical", "instruction"),  # data: gates, measure/reset/registers, Instruction
+    ("dispatch", "fusion", "simulate"),  # running instruction lists (no circuit class needed)
+    ("conjugation", "decompose", "draw"),  # rewriting and drawing over gates and instructions
+    ("circuit", "circuit_classical"),  # the QuantumCircuit builder: its methods call the ranks below
+    ("operator", "state", "density", "sampler", "trajectory", "noise", "qasm2"),  # what users run
+)
+"""statevector's modules bottom to top (a package counts with its modules)."""
 
 
 def _module_name(path: Path) -> str:
@@ -100,6 +110,22 @@ def _function_imports(module: str) -> list[str]:
         if isinstance(fn, (ast.FunctionDef, ast.AsyncFunctionDef)):
             out += [f"{module}:{node.lineno}: {ast.unparse(node)}" for node in ast.walk(fn) if _ours(node)]
     return out
+
+
+def _rank(module: str) -> int:
+    if module == "statevector":
+        return len(STATEVECTOR_RANKS)  # the package's __init__ exports from every rank
+    name = module.split(".")[1]
+    ranks = [i for i, names in enumerate(STATEVECTOR_RANKS) if name in names]
+    assert ranks, f"{module} is in no rank of STATEVECTOR_RANKS: place it there"
+    return ranks[0]
+
+
+def test_statevector_imports_only_its_own_rank_or_lower():
+    mods = [m for m in MODULES if m.split(".")[0] == "statevector"]
+    bad = [f"{m} (rank {_rank(m)}) imports {t} (rank {_rank(t)})" for m in mods for t in edges(m)
+           if t.split(".")[0] == "statevector" and _rank(t) > _rank(m)]
+    assert bad == []
 
 
 def test_statevector_imports_its_modules_at_the_top_only():
