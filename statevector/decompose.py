@@ -12,9 +12,10 @@ The rules (with their references):
 * controlled 1-qubit gates -> the ABC construction with two CX (Barenco et al. 1995, Lemma 5.1;
   Qiskit's ``cu``), or one CX when the gate is a reflection ``e^{ia} A X A^dagger`` (cz, cy, ch);
 * ccx -> the standard 6-CX Toffoli (Nielsen & Chuang, Fig. 4.9);
-* mcx with k >= 3 controls -> ``H . mcphase(pi) . H``; mcphase with k >= 2 controls -> a diagonal
-  gate, decomposed into uniformly controlled RZ (below). No ancilla; the CX count is ``2^(k+1) - 2``
-  for both (k = 3..7: 14, 30, 62, 126, 254), exponential in k but small for k <= 10;
+* mcx with k >= 3 controls and mcphase / controlled diagonal 1-qubit gates with k >= 2 controls ->
+  :mod:`statevector.mcx` (exact, no ancilla, O(k^2) CX: relative-phase Toffolis and borrowed-qubit
+  V-chains inside a recursive multi-controlled RZ; k = 3..8: 14, 30, 54, 86, 130, 190 CX, where a
+  dense diagonal needs ``2^(k+1) - 2``);
 * swap -> 3 CX; controlled swap -> ``cx . mcx . cx`` (Qiskit's cswap);
 * ucry / ucrz with k controls -> the uniformly controlled rotation of Moettoenen et al. 2004
   (Quantum Inf. Comput. 5, 467): ``2^k`` rotations and ``2^k`` CX, the angles from the
@@ -58,6 +59,7 @@ from .gates import (
     UCRYGate,
     UnitaryGate,
 )
+from .mcx import controlled_diagonal_gates, mcx_gates
 
 __all__ = [
     "UCRZGate",
@@ -204,11 +206,8 @@ def _controlled_1q(base: Gate, k: int):
     """``base`` (1 qubit) controlled on qubits 0..k-1 (all ones), target k."""
     ctrls, t = tuple(range(k)), k
     mat = base.to_matrix()
-    if k >= 2 and mat[0, 1] == 0 and mat[1, 0] == 0:  # diagonal: mcphase-like, as a diagonal gate
-        diag = np.ones(1 << (k + 1), dtype=complex)
-        full = (1 << k) - 1
-        diag[full], diag[full | (1 << k)] = mat[0, 0], mat[1, 1]
-        return [(DiagonalGate(diag), ctrls + (t,))]
+    if k >= 2 and mat[0, 1] == 0 and mat[1, 0] == 0:  # diagonal: mcphase-like (statevector.mcx)
+        return controlled_diagonal_gates(mat[0, 0], mat[1, 1], k)
     if abs(mat[0, 0] + mat[1, 1]) < 1e-12:  # U = e^{ia} A X A^dagger: one (multi-)controlled X
         a, b, alpha = _reflection_form(mat)
         return ([(UnitaryGate(b), (t,)), (ControlledGate.of(_X, k), ctrls + (t,)), (UnitaryGate(a), (t,))]
@@ -333,7 +332,7 @@ def _expand_controlled(op: ControlledGate, mode: str):
             raise ValueError("cx is a basis gate; there is nothing to expand")
         if k == 2:
             return _toffoli()
-        return [(_H, (tg[0],)), (ControlledGate.of(StandardGate("p", (_PI,)), k), ctrls + tg), (_H, (tg[0],))]
+        return mcx_gates(k)
     if isinstance(base, StandardGate) and base.name == "swap":
         a, b = tg
         return [(_CX, (b, a)), (ControlledGate.of(_X, k + 1), ctrls + (a, b)), (_CX, (b, a))]

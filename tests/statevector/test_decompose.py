@@ -160,9 +160,10 @@ def test_cx_counts():
     for g in ("cz", "cy", "ch"):  # reflections need one CX
         assert transpile(_circ(2, lambda qc, g=g: getattr(qc, g)(0, 1))).count_ops()["cx"] == 1
     assert transpile(_circ(2, lambda qc: qc.cp(0.3, 0, 1))).count_ops()["cx"] == 2
-    for k in range(3, 8):  # mcx without ancillas: 2^(k+1) - 2
-        counts = count_ops_transpiled(_circ(k + 1, lambda qc, k=k: qc.mcx(list(range(k)), k)))
-        assert counts["cx"] == 2 ** (k + 1) - 2
+    # mcx without ancillas (statevector.mcx): the dense 2^(k+1) - 2 up to k = 4, then O(k^2)
+    mcx_cx = [count_ops_transpiled(_circ(k + 1, lambda qc, k=k: qc.mcx(list(range(k)), k)))["cx"]
+              for k in range(3, 9)]
+    assert mcx_cx == [14, 30, 54, 86, 130, 190]
     ucry7 = _circ(8, lambda qc: qc.ucry(np.linspace(0, 1, 128), list(range(1, 8)), 0))
     assert count_ops_transpiled(ucry7)["cx"] == 128
     assert count_ops_transpiled(_circ(4, lambda qc: qc.unitary(np.eye(16), range(4))))["cx"] == 168
