@@ -54,12 +54,14 @@ def control_plan(insts: list) -> list:
     is controlled: for ``Q = -S_chi A^dagger S0 A`` the sub-circuits A and A^dagger stay bare and
     only the two reflections are controlled (and the H pair around S0's multi-controlled X). An
     interval dynamic programme chooses the nested pairs that leave the fewest leaf gates controlled
-    (:func:`leaf_size`). Pairs that cross (``x0 x1 ... x0 x1``, which commute into nested ones) are not
-    found: the X layers of S0 stay controlled except the one on S0's target."""
+    (:func:`leaf_size`). A layer of standard gates on distinct qubits (they commute) pairs with a later
+    layer holding their inverses in any order, so the X layers around S0's multi-controlled X
+    (``x0 x1 ... x0 x1``, crossing as single pairs) stay bare too."""
     n = len(insts)
     unitaries: dict = {}
     sizes = [leaf_size(i.operation) for i in insts]
     memo: dict = {}
+    layer_pairs = _layer_pairs(insts)
 
     def best(s: int, e: int):
         """(controlled leaf gates, plan) for insts[s:e]."""
@@ -75,7 +77,46 @@ def control_plan(insts: list) -> list:
                 c2, p2 = best(j + 1, e)
                 if c1 + c2 < out[0]:
                     out = (c1 + c2, ((s, False),) + p1 + ((j, False),) + p2)
+        for j, w in layer_pairs[s]:  # a commuting layer and a later layer of its inverses
+            if j + w <= e:
+                c1, p1 = best(s + w, j)
+                c2, p2 = best(j + w, e)
+                if c1 + c2 < out[0]:
+                    out = (c1 + c2, tuple((i, False) for i in range(s, s + w)) + p1
+                           + tuple((i, False) for i in range(j, j + w)) + p2)
         memo[(s, e)] = out
         return out
 
     return [(insts[i], ctl) for i, ctl in best(0, n)[1]]
+
+
+def _layer_ends(insts: list) -> list[int]:
+    """``ends[s]``: the end of the longest run ``insts[s:end]`` of standard gates on distinct qubits."""
+    ends = [0] * len(insts)
+    for s in range(len(insts)):
+        seen: set = set()
+        e = s
+        while e < len(insts) and isinstance(insts[e].operation, StandardGate) \
+                and not seen & set(insts[e].qubits):
+            seen |= set(insts[e].qubits)
+            e += 1
+        ends[s] = e
+    return ends
+
+
+def _layer_pairs(insts: list) -> list[list[tuple[int, int]]]:
+    """``pairs[s]``: every ``(j, w)``, ``w >= 2``, with ``insts[j:j+w]`` a layer undoing ``insts[s:s+w]``."""
+    ends = _layer_ends(insts)
+    pairs: list[list[tuple[int, int]]] = [[] for _ in insts]
+    for s in range(len(insts)):
+        for w in range(2, ends[s] - s + 1):
+            pairs[s] += [(j, w) for j in range(s + w, len(insts) - w + 1)
+                         if ends[j] - j >= w and _undoes(insts[s:s + w], insts[j:j + w])]
+    return pairs
+
+
+def _undoes(first: list, second: list) -> bool:
+    """True when the layer ``second`` holds exactly the inverses of the gates of the layer ``first``
+    (each a run of standard gates on distinct qubits, so the order inside a layer does not matter)."""
+    want = {(i.qubits, i.operation.inverse()) for i in first}
+    return len(want) == len(first) == len(second) and want == {(i.qubits, i.operation) for i in second}

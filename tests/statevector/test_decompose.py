@@ -282,3 +282,23 @@ def test_controlled_conjugation_controls_only_the_middle(basis):
     assert out.count_ops()["cx"] < plain // 2
     check(_circ(5, lambda qc: qc.append(cg.power(3).control(2, ctrl_state=1), [4, 3, 0, 1, 2])), basis)
 
+
+
+def test_commuting_layers_pair_across_each_other():
+    """``x0 x1 x2 x3 . V . x0 x1 x2 x3``: the layers pair although their single gates cross, so only V
+    is controlled; a layer that does not undo the first (one y for an x) leaves its gates controlled."""
+    def body(last):
+        def build(qc):
+            qc.x([0, 1, 2, 3])
+            qc.h(3)
+            qc.mcx([0, 1, 2], 3)
+            qc.h(3)
+            qc.x([0, 1, 2])
+            getattr(qc, last)(3)
+        return _circ(4, build).to_gate("S0like")
+    mcx4 = count_ops_transpiled(_circ(5, lambda qc: qc.mcx([4, 0, 1, 2], 3)))["cx"]
+    for last, extra in (("x", 0), ("y", 1)):
+        out = check(_circ(5, lambda qc, g=body(last): qc.append(g.control(1), [4, 0, 1, 2, 3])), ("cx", "u"))
+        assert out.count_ops()["cx"] >= mcx4 + extra
+        if last == "x":
+            assert out.count_ops()["cx"] == mcx4
