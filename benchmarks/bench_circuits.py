@@ -231,7 +231,8 @@ def build_qiskit(n, specs, save: bool = True):
     qc = QuantumCircuit(n)
     for g, qs, ps in specs:
         if g == "unitary":
-            qc.append(UnitaryGate(ps[0], check_input=False), list(qs))
+            # a writeable copy: Aer 0.18.4 applies the transpose of a read-only matrix (benchmarks/README.md)
+            qc.append(UnitaryGate(np.array(ps[0]), check_input=False), list(qs))
         else:
             getattr(qc, g)(*ps, *qs)
     if save:

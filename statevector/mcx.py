@@ -23,7 +23,7 @@ controlled block. The building blocks:
 
 At every level the split (or the dense diagonal) is chosen by its CX count, computed by a dynamic
 programme over (controls, idle qubits); :func:`mcx_cx_count` and :func:`mcphase_cx_count` report the
-totals (mcx with k = 3..10 controls: 14, 28, 40, 62, 92, 138, 184, 236 CX, against ``2^(k+1) - 2``
+totals (mcx with k = 3..10 controls: 14, 30, 54, 86, 130, 190, 266, 362 CX, against ``2^(k+1) - 2``
 for the dense construction). The number of CX grows as O(k^2) (the phase recursion), not 2^k.
 """
 

@@ -298,7 +298,8 @@ def test_commuting_layers_pair_across_each_other():
         return _circ(4, build).to_gate("S0like")
     mcx4 = count_ops_transpiled(_circ(5, lambda qc: qc.mcx([4, 0, 1, 2], 3)))["cx"]
     for last, extra in (("x", 0), ("y", 1)):
-        out = check(_circ(5, lambda qc, g=body(last): qc.append(g.control(1), [4, 0, 1, 2, 3])), ("cx", "u"))
+        gate = body(last)
+        out = check(_circ(5, lambda qc, g=gate: qc.append(g.control(1), [4, 0, 1, 2, 3])), ("cx", "u"))
         assert out.count_ops()["cx"] >= mcx4 + extra
         if last == "x":
             assert out.count_ops()["cx"] == mcx4
