@@ -141,8 +141,10 @@ def _relative_mcx(ctrls: tuple, t: int, idle: tuple):
 
 
 def _mcrz(ctrls: tuple, t: int, theta: float, idle: tuple):
+    if math.remainder(theta, 4 * math.pi) == 0:  # RZ(4 pi n) = I (but RZ(2 pi) = -I)
+        return []
     if not ctrls:
-        return [(StandardGate("rz", (theta,)), (t,))] if theta != 0 else []
+        return [(StandardGate("rz", (theta,)), (t,))]
     k1 = _rz_plan(len(ctrls), len(idle))[1]
     c1, c2 = ctrls[:k1], ctrls[k1:]
     r = _relative_mcx(c1, t, c2 + idle)

@@ -4,7 +4,7 @@ import numpy as np
 
 from qfp_circuits.circuits.execution import AmplitudeCircuits
 from qfp_circuits.physics.problem import FPProblem
-from statevector import Operator, QuantumCircuit
+from statevector import Operator, QuantumCircuit, Statevector
 from statevector.decompose import count_ops_transpiled, transpile_exact
 
 
@@ -31,3 +31,19 @@ def test_controlled_grover_operator_controls_only_the_reflections():
         count_ops_transpiled(_one(i.operation.control(1), [nw, *i.qubits], nw + 1))["cx"]
         for i in ac.q_gate.definition.data)
     assert out.count_ops()["cx"] < every_gate_controlled
+
+
+def test_transpiled_qpe_circuit_is_exact_with_the_linear_mcx():
+    """n = 5: S0's X has 5 controls, the controlled S0's 6, both past where statevector.mcx leaves the
+    dense construction; the transpiled controlled Q equals it (phase included) and the transpiled QPE
+    circuit prepares the same state."""
+    ac = AmplitudeCircuits(FPProblem.paper(5))
+    nw = ac.num_work_qubits
+    cq = _one(ac.q_gate.control(1), [nw, *range(nw)], nw + 1)
+    out, phase = transpile_exact(cq)
+    np.testing.assert_allclose(Operator(cq).data, np.exp(1j * phase) * Operator(out).data, atol=1e-9)
+    qpe = ac.qpe_circuit(2)
+    out, phase = transpile_exact(qpe)
+    np.testing.assert_allclose(Statevector.from_instruction(qpe).data,
+                               np.exp(1j * phase) * Statevector.from_instruction(out).data, atol=1e-9)
+    assert count_ops_transpiled(qpe)["cx"] == out.count_ops()["cx"]

@@ -69,6 +69,14 @@ def test_mcrz_and_controlled_diagonal_are_exact(k):
     _assert_equal_to(_circuit(M.controlled_diagonal_gates(a, b, k), k + 1), ref)
 
 
+def test_mcrz_of_full_turns():
+    """RZ(2 pi) = -I is a phase -1 on the controls' all-ones state (not nothing); RZ(4 pi) = I is."""
+    minus = np.eye(16, dtype=complex)
+    minus[7, 7] = minus[15, 15] = -1
+    _assert_equal_to(_circuit(M.mcrz_gates(2 * math.pi, 3), 4), minus)
+    assert M.mcrz_gates(4 * math.pi, 3) == []
+
+
 def test_cx_counts_beat_the_dense_construction():
     counts = [M.mcx_cx_count(k) for k in range(1, 11)]
     dense = [2 ** (k + 1) - 2 for k in range(1, 11)]
