@@ -47,6 +47,46 @@ def landscape_data() -> dict:
     }
 
 
+def bonus_data(raw: dict | None) -> dict:
+    """From data/bonus_by_backend.json: the bonus per backend (mean over refreshes) on the grid, its
+    deviation from the exact bonus, and the exact bonus at the barrier (the interior maximum between the
+    two wells), at each well (interior minima, named by the nearer reward optimum) and at the edges."""
+    if not raw:
+        return {}
+    from agent.common.env import GLOBAL_CENTER, LOCAL_CENTER
+
+    x, exact = np.asarray(raw["x"]), np.asarray(raw["exact"])
+    inner = np.arange(1, x.size - 1)
+    minima = inner[(exact[inner] < exact[inner - 1]) & (exact[inner] <= exact[inner + 1])]
+    wells = {}
+    for i in minima:
+        name = "global_well" if abs(x[i] - GLOBAL_CENTER) < abs(x[i] - LOCAL_CENTER) else "local_well"
+        wells[name] = [float(x[i]), float(exact[i])]
+    points = dict(wells)
+    if len(minima) >= 2:
+        lo, hi = int(minima.min()), int(minima.max())
+        b = lo + int(np.argmax(exact[lo:hi + 1]))
+        points["barrier"] = [float(x[b]), float(exact[b])]
+    points["left_edge"] = [float(x[0]), float(exact[0])]
+    points["right_edge"] = [float(x[-1]), float(exact[-1])]
+    return {
+        "x": x,
+        "exact": exact,
+        "alpha": raw["alpha"],
+        "beta": raw["beta"],
+        "points": points,
+        "backends": {
+            name: {
+                "mean": np.asarray(b["mean"]),
+                "minus_exact": np.asarray(b["mean"]) - exact,
+                "max_shape_deviation": b["max_shape_deviation"],
+                "offset_range": [float(min(b["offsets"])), float(max(b["offsets"]))],
+            }
+            for name, b in raw["backends"].items()
+        },
+    }
+
+
 def _modes(y) -> int:
     """Local maxima above 1e-3 of the peak."""
     y = np.asarray(y)

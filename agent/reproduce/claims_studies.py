@@ -6,6 +6,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from agent.reproduce.analysis_studies import ablation_means, exponent_fit
 from agent.reproduce.claims import ClaimSpec, Context, fmt
 from agent.reproduce.rules import Measured
@@ -204,6 +206,33 @@ def _reduced_peak(c: Context, spec: ClaimSpec) -> Measured:
     )
 
 
+def _bonus_barrier(c: Context, spec: ClaimSpec) -> Measured:
+    b = c.numbers.get("bonus") or {}
+    pts = b.get("points", {})
+    if not b or not {"barrier", "local_well", "global_well"} <= set(pts):
+        return Measured("n/a", cannot="data/bonus_by_backend.json missing or without two wells")
+    x = np.asarray(b["x"])
+    at = {name: int(np.argmin(np.abs(x - px))) for name, (px, _) in pts.items()}
+    parts, ok = [], True
+    for name, r in b["backends"].items():
+        v = {p: float(np.asarray(r["mean"])[i]) for p, i in at.items()}
+        ok &= v["barrier"] > max(v["local_well"], v["global_well"])
+        parts.append(f"{name}: barrier {v['barrier']:.2f}, local well {v['local_well']:.2f}, global well "
+                     f"{v['global_well']:.2f}, edges {v['left_edge']:.1f}/{v['right_edge']:.1f}")
+    dev = {n: r["max_shape_deviation"] for n, r in b["backends"].items() if n != "exact"}
+    return Measured(
+        "; ".join(parts),
+        ok=bool(ok),
+        why="the bonus on the agent's grid (mean over refreshes) at the barrier top and the well bottoms of "
+        "V_FP; holds if, on every density backend of the scale, it is larger at the barrier than in either "
+        "well (annealed, the paper's Algorithm 1 as written, moves mass out of the wells). It is largest "
+        "at the domain edges, and larger in the local well than in the global one. Shape deviation from "
+        "the exact bonus (max - min of bonus - exact): "
+        + ", ".join(f"{n} {d:.1e}" for n, d in dev.items())
+        + " (a backend that only estimates Z adds a constant, which cannot change what the learner prefers)",
+    )
+
+
 def _bimodal(c: Context, spec: ClaimSpec) -> Measured:
     g = _grids(c)
     if not g:
@@ -397,5 +426,14 @@ def specs() -> list[ClaimSpec]:
             "predicate",
             "data/phase.json",
             _attractors,
+        ),
+        ClaimSpec(
+            "bonus_large_in_barrier",
+            "Sec. 3.4 (eq. bonus), Sec. 5.1",
+            "the exploration bonus is large in the barrier region (low rho*), encouraging barrier crossing",
+            "large at the barrier",
+            "predicate",
+            "data/bonus_by_backend.json",
+            _bonus_barrier,
         ),
     ]

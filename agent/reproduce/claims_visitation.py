@@ -165,6 +165,10 @@ def _versus(spec: RunSpec, col: str):
                     parts.append(
                         f"{r.label} {start} IQM {fmt(q['iqm'])} {interval_text(q['ci_low'], q['ci_high'])}"
                     )
+        if not (ta["seeds"] and tb["seeds"]):
+            empty = a if not ta["seeds"] else b
+            return Measured("; ".join(parts) or "n/a",
+                            cannot=f"{empty.key}: no seed has ended yet ({len(empty.planned)} planned)")
         lo, hi = diff_interval(ta[col + "_per_seed"], tb[col + "_per_seed"])
         return Measured(
             "; ".join(parts) + f"; difference of means (deceptive) {interval_text(lo, hi)}",

@@ -19,6 +19,7 @@ from agent.reproduce.registry import LABEL_COLORS  # noqa: E402
 
 __all__ = [
     "FIGURES",
+    "fig_bonus",
     "fig_complexity",
     "fig_exploration",
     "fig_fp_distributions",
@@ -39,8 +40,9 @@ FIGURES = (
     "scaling",
     "phase",
     "mode_collapse",
+    "bonus",
 )
-"""The paper's figures, in the order the report lists them."""
+"""The paper's figures, in the order the report lists them, then ours (``bonus``)."""
 
 
 def _color(label: str) -> str:
@@ -441,4 +443,36 @@ def fig_mode_collapse(data: dict, path) -> Path:
         )
         axes[2].legend(fontsize=7)
     fig.tight_layout()
+    return _save(fig, path)
+
+
+def fig_bonus(data: dict, path) -> Path:
+    """Left: the bonus alpha log(1/rho*(x_1)) of every density backend (mean over refreshes) with the
+    barrier, wells and edges marked; right: each backend's bonus minus the exact one."""
+    fig, axes = plt.subplots(1, 2, figsize=(12, 4.2))
+    if not data:
+        for ax in axes:
+            _missing(ax, "data/bonus_by_backend.json missing")
+        return _save(fig, path)
+    x = np.asarray(data["x"])
+    ax = axes[0]
+    for name, b in data["backends"].items():
+        ax.plot(x, b["mean"], label=name, lw=2.4 if name == "exact" else 1.2,
+                ls="-" if name in ("exact", "annealed") else "--")
+    for name, (px, py) in data["points"].items():
+        ax.plot(px, py, "ko", ms=4)
+        ax.annotate(name.replace("_", " "), (px, py), textcoords="offset points", xytext=(4, 6), fontsize=7)
+    ax.set(xlabel="x$_1$", ylabel="bonus",
+           title=f"alpha log(1/rho*), alpha = {data['alpha']:g}, beta = {data['beta']:g}")
+    ax.legend(fontsize=8)
+    ax = axes[1]
+    for name, b in data["backends"].items():
+        if name != "exact":
+            ax.plot(x, b["minus_exact"], label=f"{name} (shape deviation {b['max_shape_deviation']:.1e})")
+    ax.axhline(0.0, color="k", lw=0.6)
+    ax.set(xlabel="x$_1$", ylabel="bonus - exact bonus",
+           title="a backend that only estimates Z shifts the bonus by a constant")
+    ax.legend(fontsize=8)
+    for a in axes:
+        a.title.set_fontsize(9)
     return _save(fig, path)

@@ -48,6 +48,7 @@ def figure_numbers(out, runs) -> dict[str, dict]:
         ),
         "phase": st.phase_data(read_json(d / "phase.json")),
         "mode_collapse": an.mode_collapse_data(runs),
+        "bonus": st.bonus_data(read_json(d / "bonus_by_backend.json")),
     }
 
 
@@ -68,6 +69,7 @@ def draw_figures(out, numbers: dict[str, dict], progress: bool = False) -> None:
         "scaling": lambda p, n: fg.fig_scaling(n, p),
         "phase": lambda p, n: fg.fig_phase(read_json(d / "phase.json"), n, p),
         "mode_collapse": lambda p, n: fg.fig_mode_collapse(n, p),
+        "bonus": lambda p, n: fg.fig_bonus(n, p),
     }
     for name in tqdm(fg.FIGURES, desc="figures", unit="fig", disable=not progress):
         draw[name](out / f"{name}.png", numbers[name])

@@ -8,6 +8,7 @@ Layout of ``out``::
     complexity/                 qfp_circuits.complexity study (trials CSV/JSON, summary, its own PNG)
     data/fp_distributions.json  V, rho* exact / circuit / Algorithm 1 / FP PDE at n = 7 and 9, evolution
     data/fp_order.json          the FP solver against the continuum on [a, b]: errors, observed order
+    data/bonus_by_backend.json  the bonus alpha log(1/rho*) of every density backend on the agent's grid
     data/phase.json             drift field and 2-D stationary density (scaling.phase_portrait)
     data/qubit_ablation.csv     scaling.qubit_ablation rows
     data/scaling_time.csv       scaling.time_vs_dimension rows; data/scaling_exponents.json their fits
@@ -182,6 +183,21 @@ def stage_fp_order(out: Path, scale: Scale, progress: bool = True) -> None:
         out / "data" / "fp_order.json",
         {w: continuum_order(PAPER_POTENTIAL, PAPER_D, PAPER_DOMAIN, ns, walls=w) for w in WALLS},
     )
+
+
+BONUS_REFRESHES = 20
+"""Refreshes of each density backend's bonus grid in stage ``bonus`` (training: one per 10 episodes)."""
+
+
+def stage_bonus(out: Path, scale: Scale, progress: bool = True) -> None:
+    """The bonus alpha log(1/rho*) each density backend of the scale gives on the agent's grid
+    (``agent.fp_bonus.bonus_by_backend``, the paper's config), over BONUS_REFRESHES refreshes."""
+    from agent.fp_bonus import bonus_by_backend
+    from agent.quantfpflow.config import QuantFPFlowConfig
+
+    backends = tuple(dict.fromkeys(("exact", "circuit", *scale.backends)))
+    write_json(out / "data" / "bonus_by_backend.json",
+               bonus_by_backend(QuantFPFlowConfig(), backends, refreshes=BONUS_REFRESHES))
 
 
 def stage_phase(out: Path, scale: Scale, progress: bool = True) -> None:
@@ -382,12 +398,15 @@ def run_pipeline(
         "git_commit": git_commit(),
         "started": time.strftime("%Y-%m-%d %H:%M:%S %Z"),
         "first_started": old_meta.get("first_started") or time.strftime("%Y-%m-%d %H:%M:%S %Z"),
+        # the earlier invocations stay on record while this one runs (it may be killed before the end)
+        "invocations": old_meta.get("invocations", []),
     }
     write_json(meta_path, meta)
     compute = [
         ("fp", stage_fp, [out / "data" / "fp_distributions.json"]),
         ("fp_order", stage_fp_order, [out / "data" / "fp_order.json"]),
         ("phase", stage_phase, [out / "data" / "phase.json"]),
+        ("bonus", stage_bonus, [out / "data" / "bonus_by_backend.json"]),
         ("complexity", stage_complexity, [out / "complexity" / "complexity_summary.json"]),
         ("ablation", stage_ablation, [out / "data" / "qubit_ablation.csv"]),
         ("scaling", stage_scaling, [out / "data" / "scaling_exponents.json"]),

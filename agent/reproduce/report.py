@@ -33,6 +33,8 @@ FIGURE_CAPTIONS = {
     "phase": "Fig. phase: drift -grad V coloured by |drift|, 2-D stationary density with contours.",
     "mode_collapse": "Fig. mode_collapse: visitation vs rho* (beta = 1.5, 60 bins), KL over training, "
     "coverage.",
+    "bonus": "Ours (not in the paper): the bonus alpha log(1/rho*(x_1)) of every density backend on the "
+    "agent's 128-point grid, and each backend's bonus minus the exact one.",
 }
 
 

@@ -295,7 +295,8 @@ def test_claims_and_report_on_a_fake_run_directory(tmp_path):
 def test_load_run_reads_only_the_seeds_that_ended(tmp_path):
     _write_fake_dir(tmp_path, "sac", "origin", 5)
     d = tmp_path / "runs" / "sac-origin"
-    (d / "config.json").write_text(json.dumps({"agent": "sac", "seeds": [0, 1], "config": {"start": "origin"}}))
+    cfg = {"agent": "sac", "seeds": [0, 1], "config": {"start": "origin"}}
+    (d / "config.json").write_text(json.dumps(cfg))
     with open(d / "episodes.csv", "a", newline="") as f:  # seed 1 in flight: 2 episodes, checkpoint running
         for e in range(2):
             csv.writer(f).writerow([1, e, 7.0, 900.0, 0.0, 1.0, 0.0, 1.7, 200, 0.1, 0, 0, 0.3])
@@ -313,7 +314,7 @@ def test_load_run_reads_only_the_seeds_that_ended(tmp_path):
     assert load_run(d).seeds == [0, 1]
 
 
-def test_micro_end_to_end_pipeline_and_rerun_skips(tmp_path):
+def test_micro_end_to_end_pipeline_and_rerun_skips(tmp_path, monkeypatch):
     out = tmp_path / "tiny"
     res = run_pipeline(out, "tiny", jobs=1, progress=False, command="test")
     assert (out / "report.md").exists() and res["claims"]
@@ -331,7 +332,7 @@ def test_micro_end_to_end_pipeline_and_rerun_skips(tmp_path):
     assert (out / "complexity" / "complexity_summary.json").stat().st_mtime_ns == stamp
     assert (out / "runs" / "quantfpflow-corrected-circuit-origin" / "episodes.csv").read_text() == episodes
     stages = json.loads((out / "stages.json").read_text())
-    assert {"fp", "phase", "complexity", "ablation", "scaling", "train", "outputs"} <= set(stages)
+    assert {"fp", "phase", "bonus", "complexity", "ablation", "scaling", "train", "outputs"} <= set(stages)
     with pytest.raises(ValueError, match="holds a 'tiny' run"):
         run_pipeline(out, "quick", jobs=1, progress=False)
     # --report-only while a run is "still training": nothing trained, the seed in flight not read
@@ -346,6 +347,17 @@ def test_micro_end_to_end_pipeline_and_rerun_skips(tmp_path):
     assert "Rendered again without training:** `again`" in report
     with pytest.raises(ValueError, match="holds no run_meta.json"):
         run_pipeline(tmp_path / "empty", "tiny", progress=False, report_only=True)
+    # an invocation killed while training keeps the earlier invocations on record
+    from agent.reproduce import pipeline
+
+    def killed(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(pipeline, "stage_train", killed)
+    with pytest.raises(KeyboardInterrupt):
+        run_pipeline(out, "tiny", jobs=1, progress=False, command="killed")
+    meta = json.loads((out / "run_meta.json").read_text())
+    assert meta["command"] == "killed" and [i["command"] for i in meta["invocations"]] == ["test", "test"]
 
 
 def test_table1_trains_four_agents_and_writes_markdown(tmp_path, monkeypatch):

@@ -234,3 +234,42 @@ def test_a_versus_entry_in_the_registry_adds_its_comparison_claims(tmp_path, mon
         tmp_path, [run("sac-fp", "SAC + FP bonus", 0.6, seeds=3), run("sac", "SAC", 0.3, 3)], None, {}, {}
     )
     assert render(spec, spec.measure(ctx, spec), "").verdict == CANNOT
+    # a run whose seeds are all still training reads as no seed, not as an error
+    runs = [run("sac-fp", "SAC + FP bonus", 0.6, seeds=0), run("sac", "SAC", 0.3)]
+    ctx = Context(tmp_path, runs, None, {}, {})
+    row = render(spec, spec.measure(ctx, spec), "")
+    assert row.verdict == CANNOT and "sac-fp-deceptive: no seed has ended yet" in row.why
+
+
+def test_bonus_claim_reads_the_backends_bonus_at_barrier_wells_and_edges(tmp_path):
+    from agent.fp_bonus import bonus_by_backend
+    from agent.quantfpflow.config import QuantFPFlowConfig
+    from agent.reproduce import claims_studies
+    from agent.reproduce.analysis_studies import bonus_data
+
+    raw = bonus_by_backend(QuantFPFlowConfig(), ("exact", "circuit", "annealed"), refreshes=2)
+    numbers = bonus_data(raw)
+    pts = numbers["points"]
+    # the paper's double well: wells near the reward's optima at -+1.5, the barrier between them
+    assert pts["local_well"][0] < pts["barrier"][0] < pts["global_well"][0]
+    assert abs(pts["barrier"][0]) < 0.5 and pts["right_edge"][1] > pts["barrier"][1]
+    assert numbers["backends"]["circuit"]["max_shape_deviation"] < 1e-9
+    assert numbers["backends"]["annealed"]["max_shape_deviation"] > 1.0
+    spec = next(s for s in claims_studies.specs() if s.id == "bonus_large_in_barrier")
+
+    def verdict(nums):
+        return render(spec, spec.measure(Context(tmp_path, [], None, {}, {"bonus": nums}), spec), "")
+
+    # Algorithm 1 as written (annealed) pushes mass out of the wells: its bonus is lower at the barrier
+    row = verdict(numbers)
+    assert row.verdict == FAILS and "annealed: barrier" in row.ours and "circuit 1" in row.why
+    qae = {**numbers, "backends": {k: v for k, v in numbers["backends"].items() if k != "annealed"}}
+    assert verdict(qae).verdict == HOLDS
+    # a bonus that paid less at the barrier than in a well must fail
+    flipped = {**qae, "backends": {**qae["backends"]}}
+    mean = numbers["backends"]["circuit"]["mean"].copy()
+    i = int(np.argmin(np.abs(numbers["x"] - pts["barrier"][0])))
+    mean[i] = -10.0
+    flipped["backends"]["circuit"] = {**numbers["backends"]["circuit"], "mean": mean}
+    assert verdict(flipped).verdict == FAILS
+    assert verdict({}).verdict == CANNOT
