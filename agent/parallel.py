@@ -142,7 +142,10 @@ def run_on_ray(tasks: list[SeedTask], out, address: str, bar, on_seed_end: OnSee
     started = not ray.is_initialized()
     if started:
         kwargs = {"include_dashboard": False} if address == "local" else {}
-        ray.init(address=address, log_to_driver=False, **kwargs)
+        try:
+            ray.init(address=address, log_to_driver=False, **kwargs)
+        except (RuntimeError, ConnectionError) as exc:  # no cluster there, or an address Ray cannot read
+            raise ValueError(f"cannot start or reach Ray at ray_address {address!r}: {exc}") from None
     try:
         remote = ray.remote(num_cpus=1)(_ray_seed)
         refs = {remote.remote(t): t for t in tasks}

@@ -52,6 +52,7 @@ from __future__ import annotations
 import dataclasses
 import json
 import platform
+import re
 import shutil
 import sys
 from importlib import metadata
@@ -80,13 +81,19 @@ from agent.runner import AGENTS, SeedTask, make_agent, make_env, train_seed
 from qfp_circuits import paper
 from qfp_circuits.backends import make_backend
 from qfp_circuits.files import atomic_write_text
-from qfp_circuits.paths import output_dir
+from qfp_circuits.paths import check_output_dir, output_dir
 
-__all__ = ["AGENTS", "CSV_COLUMNS", "VISITATION", "VISITATION_COLUMNS", "make_agent", "make_env",
-           "read_episodes", "read_visitation", "resume_mismatch", "run_record", "train", "train_seed",
-           "visitation_counts"]
+__all__ = ["AGENTS", "CSV_COLUMNS", "MAX_JOBS", "MAX_SEED", "check_ray_address", "VISITATION",
+           "VISITATION_COLUMNS", "make_agent", "make_env", "read_episodes", "read_visitation",
+           "resume_mismatch", "run_record", "train", "train_seed", "visitation_counts"]
 
 RESUMABLE = ("quantfpflow", "random")
+MAX_SEED = 2**32 - 1
+"""Training seeds are ints in 0..2^32 - 1 (what ``numpy.random.seed``, which SB3 calls, accepts)."""
+MAX_JOBS = 256
+"""At most 256 local worker processes."""
+RAY_ADDRESS = re.compile(r"^(local|auto|ray://[^\s/:]+(:\d+)?|[^\s/:]+:\d+)$")
+"""The Ray addresses ``train`` takes: a new local instance, the running one, a client or a GCS address."""
 FINAL_EPISODES = paper.FINAL_EPISODES
 """Table 1 averages over the final 80 episodes (fewer if a seed has fewer)."""
 
@@ -153,6 +160,13 @@ def resume_mismatch(old: dict[str, Any], run: dict[str, Any]) -> list[str]:
     return diff
 
 
+def check_ray_address(ray_address: str | None) -> None:
+    """Refuse (ValueError) an address ``train`` cannot pass to Ray; None (no Ray) is fine."""
+    if ray_address is not None and (not isinstance(ray_address, str) or not RAY_ADDRESS.match(ray_address)):
+        raise ValueError(f"ray_address must be 'local', 'auto', 'ray://HOST[:PORT]' or 'HOST:PORT', "
+                         f"but is {ray_address!r}")
+
+
 def _summary(rows: list[dict[str, str]], seeds: list[int], status: dict[int, dict]) -> dict[str, Any]:
     per_seed: dict[str, Any] = {}
     finals, rates = [], []
@@ -201,11 +215,14 @@ def train(agent_name: str, config: QuantFPFlowConfig, seeds, episodes: int | Non
     seeds = [int(s) for s in seeds]
     if not seeds or len(set(seeds)) != len(seeds) or min(seeds) < 0:
         raise ValueError(f"seeds must be distinct ints >= 0, at least one, but are {seeds!r}")
+    if max(seeds) > MAX_SEED:
+        raise ValueError(f"seeds must be at most 2^32 - 1 = {MAX_SEED:,} (the seeds SB3, numpy's legacy "
+                         f"seeding and torch accept), but are {seeds!r}")
     if isinstance(jobs, bool) or not isinstance(jobs, (int, np.integer)) or jobs < 1:
         raise ValueError(f"jobs must be an int >= 1, but is {jobs!r}")
-    if ray_address is not None and (not isinstance(ray_address, str) or not ray_address):
-        raise ValueError(f"ray_address must be a non-empty string such as 'local', 'auto' or "
-                         f"'ray://host:port', but is {ray_address!r}")
+    if jobs > MAX_JOBS:
+        raise ValueError(f"jobs must be an int <= {MAX_JOBS}, but is {jobs!r}")
+    check_ray_address(ray_address)
     if ray_address is not None and jobs != 1:
         raise ValueError(f"pass jobs > 1 (local processes) or ray_address (Ray schedules the seeds on its "
                          f"cluster's CPUs), not both; got jobs={jobs} and ray_address={ray_address!r}")
@@ -219,6 +236,7 @@ def train(agent_name: str, config: QuantFPFlowConfig, seeds, episodes: int | Non
     out = Path(out_dir)
     if out.exists() and not out.is_dir():
         raise ValueError(f"output directory {out} is a file; choose a directory")
+    check_output_dir(out, "output directory")  # creates nothing: afile/sub, a read-only parent
     run = run_record(agent_name, config, seeds, agent_kwargs)
     cfg_path, csv_path, vis_path = out / "config.json", out / "episodes.csv", out / "visitation.csv"
     if not cfg_path.exists() and any(p.exists() for p in (csv_path, vis_path, out / "checkpoints")):

@@ -7,9 +7,13 @@ options; returns the exit status). Only the subcommand on the command line is im
 ``qfpflow --help``), so a subcommand whose optional extra is not installed answers with the ``pip install``
 line that adds it while every other subcommand works.
 
-One error path for every subcommand: a user error (``ValueError``, ``FileNotFoundError``, ``MemoryError``,
-a missing optional dependency) prints ``qfpflow NAME: error: MESSAGE`` to stderr and exits 2; anything
-else is a bug and keeps its traceback.
+One error path for every subcommand: a user error (a bad option that argparse refuses, ``ValueError``,
+``FileNotFoundError``, ``MemoryError``, a missing optional dependency) prints ``qfpflow NAME: error:
+MESSAGE`` as the first line of stderr and exits 2; anything else is a bug and keeps its traceback. NAME
+is the subcommand, followed by its target when the subcommand has one (``reproduce table1``).
+
+Negative numbers are values, not options: ``--domain -1e308 1e308``, ``--D -inf`` (refused as a value,
+with its message) parse as numbers, as ``--domain=-3,3`` does.
 """
 
 from __future__ import annotations
@@ -19,12 +23,49 @@ import re
 import sys
 from importlib import metadata
 
-__all__ = ["GROUP", "DISTRIBUTION", "build_parser", "main", "missing_extra"]
+__all__ = ["GROUP", "DISTRIBUTION", "CommandLineError", "Parser", "build_parser", "command_name", "main",
+           "missing_extra"]
 
 GROUP = "quantfpflow.commands"
 DISTRIBUTION = "quantfpflow"
 USER_ERRORS = (ValueError, FileNotFoundError, MemoryError)
 """Exceptions a subcommand raises for bad input; their message is the error line."""
+
+
+#: What argparse takes for a negative number (a value, not an option): its own pattern (-3, -.5) plus
+#: exponents and the special values (-1e308, -2.5E-3, -inf, -nan), which it would read as unknown options.
+NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^-(inf|infinity|nan)$", re.IGNORECASE)
+
+
+class CommandLineError(Exception):
+    """An option argparse refuses, raised by :class:`Parser` instead of exiting (``main`` prints it)."""
+
+    def __init__(self, parser: argparse.ArgumentParser, message: str):
+        super().__init__(message)
+        self.parser = parser
+
+
+class Parser(argparse.ArgumentParser):
+    """argparse with the one error path: a refused option raises :class:`CommandLineError` (``main``
+    prints ``qfpflow NAME: error: ...`` first, the usage after it) and negative numbers are values."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = NEGATIVE_NUMBER  # read by argparse when it classifies "-1e308"
+
+    def error(self, message):
+        raise CommandLineError(self, message)
+
+
+def command_name(subparser: argparse.ArgumentParser | None, command: str | None, argv) -> str:
+    """The NAME of ``qfpflow NAME: error:``: the subcommand, and its target when the subparser declares
+    targets (``set_defaults(targets=(...))``, the choices of its first positional) and ``argv`` names one."""
+    if command is None or subparser is None:
+        return ""
+    argv = list(argv)
+    rest = argv[argv.index(command) + 1:] if command in argv else []
+    target = next((t for t in subparser.get_default("targets") or () if t in rest), None)
+    return command if target is None else f"{command} {target}"
 
 
 def _commands() -> dict[str, metadata.EntryPoint]:
@@ -106,11 +147,12 @@ def _add(sub, name: str, ep: metadata.EntryPoint) -> None:
 def build_parser(argv=None) -> argparse.ArgumentParser:
     """The parser with the subcommand named in ``argv`` loaded (every subcommand when none is named)."""
     commands = _commands()
-    parser = argparse.ArgumentParser(
+    parser = Parser(
         prog="qfpflow", formatter_class=argparse.RawDescriptionHelpFormatter,
         description="QuantFPFlow: amplitude estimation of a Fokker-Planck partition function, gate by gate, "
                     "and the QuantFPFlow agent. Every subcommand has --help.")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    parser.subcommands = sub.choices  # name -> subparser, for main's error line
     if not commands:
         parser.epilog = (f"no subcommands are registered: the {DISTRIBUTION} distribution's entry points "
                          f"(group {GROUP}) are missing; install the package (pip install -e .)")
@@ -122,13 +164,30 @@ def build_parser(argv=None) -> argparse.ArgumentParser:
     return parser
 
 
+def _error(name: str, message: str, usage: str = "") -> int:
+    print(f"qfpflow{' ' + name if name else ''}: error: {message}", file=sys.stderr)
+    if usage:
+        print(usage.rstrip(), file=sys.stderr)
+    return 2
+
+
 def main(argv=None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
     parser = build_parser(argv)
-    args = parser.parse_args(argv)
+    try:
+        args, extra = parser.parse_known_args(argv)
+        if extra:  # named by the subcommand that was given them, not by the top-level parser
+            owner = parser.subcommands.get(args.command) or parser
+            owner.error(f"unrecognized arguments: {' '.join(extra)}")
+    except CommandLineError as exc:
+        command = next((a for a in argv if a in parser.subcommands), None)
+        top = exc.parser is parser
+        name = "" if top else command_name(parser.subcommands.get(command), command, argv)
+        return _error(name, str(exc), exc.parser.format_usage())
     if not getattr(args, "func", None):
         parser.print_help(sys.stderr)
         return 2
+    name = command_name(parser.subcommands.get(args.command), args.command, argv)
     try:
         return int(args.func(args) or 0)
     except USER_ERRORS as exc:
@@ -137,8 +196,7 @@ def main(argv=None) -> int:
         if not _is_missing_dependency(exc, args.entry_point):
             raise
         message = str(exc) if "pip install" in str(exc) else _install_hint(exc, args.entry_point)
-    print(f"qfpflow {args.command}: error: {message}", file=sys.stderr)
-    return 2
+    return _error(name, message)
 
 
 if __name__ == "__main__":

@@ -10,12 +10,14 @@ ValueError: --qasm-file ...: is a directory, not a file
 
 from __future__ import annotations
 
+import csv
 import json
 import os
+import tempfile
 from pathlib import Path
 from typing import Any
 
-__all__ = ["input_file", "output_dir", "output_file", "read_json"]
+__all__ = ["input_file", "check_output_dir", "output_dir", "output_file", "read_csv_rows", "read_json"]
 
 
 def _why(exc: OSError) -> str:
@@ -36,8 +38,26 @@ def input_file(path, what: str = "file") -> Path:
     return p
 
 
+def check_output_dir(path, what: str = "--out") -> Path:
+    """Check, creating nothing, that ``path`` is or can become a writable directory: not a regular file,
+    and its nearest existing ancestor a writable directory (not a file: ``afile/sub`` is refused)."""
+    p = Path(path)
+    if p.exists() and not p.is_dir():
+        raise ValueError(f"{what} {str(p)!r}: is an existing file, not a directory")
+    here = p
+    while not here.exists() and here != here.parent:
+        here = here.parent
+    if here.exists() and not here.is_dir():
+        raise ValueError(f"{what} {str(p)!r}: cannot create the directory ({str(here)!r} is a file)")
+    if here.exists() and not os.access(here, os.W_OK | os.X_OK):
+        raise ValueError(f"{what} {str(p)!r}: the directory {'is' if here == p else str(here) + ' is'} not "
+                         f"writable (permission denied)")
+    return p
+
+
 def output_dir(path, what: str = "--out") -> Path:
-    """Create the directory ``path`` (and its parents) if needed and check it is writable."""
+    """Create the directory ``path`` (and its parents) if needed and check it is writable (by creating and
+    removing a probe file in it, so that a file system that refuses writes is caught even for root)."""
     p = Path(path)
     if p.exists() and not p.is_dir():
         raise ValueError(f"{what} {str(p)!r}: is an existing file, not a directory")
@@ -48,6 +68,12 @@ def output_dir(path, what: str = "--out") -> Path:
                          f"{'' if exc.filename in (None, str(p)) else ': ' + str(exc.filename)})") from None
     if not os.access(p, os.W_OK | os.X_OK):
         raise ValueError(f"{what} {str(p)!r}: the directory is not writable (permission denied)")
+    try:  # what access() cannot see (root on a read-only or virtual file system such as /sys): try it
+        fd, probe = tempfile.mkstemp(prefix=".qfpflow-write-test-", dir=p)
+        os.close(fd)
+        os.unlink(probe)
+    except OSError as exc:
+        raise ValueError(f"{what} {str(p)!r}: the directory is not writable ({_why(exc)})") from None
     return p
 
 
@@ -76,3 +102,17 @@ def read_json(path) -> Any:
         hint = "; the file is empty" if not text.strip() else "; the file may be truncated or corrupt"
         raise ValueError(f"cannot read {p}: not valid JSON ({exc.msg} at line {exc.lineno}, column "
                          f"{exc.colno}){hint}") from None
+
+
+def read_csv_rows(path) -> list[dict[str, str]]:
+    """The rows of the CSV file ``path`` (``csv.DictReader``); a ValueError naming the file if it cannot be
+    read, is not UTF-8 text or is not CSV."""
+    p = input_file(path, "CSV file")
+    try:
+        with open(p, newline="", encoding="utf-8") as fh:
+            return list(csv.DictReader(fh))
+    except UnicodeDecodeError as exc:
+        raise ValueError(f"cannot read {p}: not UTF-8 text (byte 0x{exc.object[exc.start]:02x} at offset "
+                         f"{exc.start}); the file may be corrupt") from None
+    except (OSError, csv.Error) as exc:
+        raise ValueError(f"cannot read {p}: {exc}") from None

@@ -58,6 +58,7 @@ from .gates import (
     UCRYGate,
     UnitaryGate,
 )
+from .limits import check_gate_count
 
 __all__ = [
     "UCRZGate",
@@ -350,6 +351,7 @@ def _expand_controlled(op: ControlledGate, mode: str):
         return [(ControlledGate.of(i.operation, k), ctrls + tuple(tg[q] for q in i.qubits)) if ctl
                 else (i.operation, tuple(tg[q] for q in i.qubits)) for i, ctl in control_plan(insts)]
     if isinstance(base, PowerGate):
+        check_gate_count(base.exponent, f"expanding a controlled {base.name}")
         return [(ControlledGate.of(base.base, k), ctrls + tg)] * base.exponent
     if base.num_qubits == 1:
         return _controlled_1q(base, k)
@@ -372,6 +374,7 @@ def expand(op: Gate, mode: str = "u"):
     if isinstance(op, CircuitGate):
         return [(i.operation, i.qubits) for i in op.definition.data], 0.0
     if isinstance(op, PowerGate):
+        check_gate_count(op.exponent, f"expanding {op.name}")
         return [(op.base, tuple(range(op.num_qubits)))] * op.exponent, 0.0
     if isinstance(op, UCRZGate):
         return _uc_rotation(op.angles, "rz"), 0.0
@@ -491,6 +494,8 @@ def _flat(op: Gate, ctx: _Context):
 
 def transpile_exact(circuit: QuantumCircuit, basis_gates=("cx", "u")) -> tuple[QuantumCircuit, float]:
     """``(out, phase)`` with ``Operator(circuit) = e^{i phase} Operator(out)``; see transpile."""
+    check_gate_count(sum(count_ops_transpiled(circuit, basis_gates).values()),
+                     f"transpiling {circuit.name!r} to {tuple(basis_gates)}")  # counted without building
     ctx = _Context(basis_gates)
     out = QuantumCircuit(*circuit.qregs, *circuit.cregs, name=circuit.name)
     phase = 0.0

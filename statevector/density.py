@@ -29,6 +29,7 @@ from .gates import (
     UCRYGate,
     UnitaryGate,
 )
+from .limits import check_shots
 from .memory import check_amplitudes, format_count
 from .simulate import apply_operation
 from .state import Statevector, as_generator
@@ -334,8 +335,7 @@ class DensityMatrix:
 
     def sample_counts(self, shots: int, qargs=None, seed=None) -> dict[str, int]:
         """Counts of ``shots`` measurements of ``qargs`` (seeded: same seed, same counts)."""
-        if isinstance(shots, bool) or not isinstance(shots, (int, np.integer)) or shots < 1:
-            raise ValueError(f"shots must be a positive integer, got {shots!r}")
+        shots = check_shots(shots)
         probs = np.clip(self.probabilities(qargs), 0.0, None)
         counts = as_generator(seed).multinomial(int(shots), probs / probs.sum())
         k = probs.size.bit_length() - 1

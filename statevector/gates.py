@@ -13,6 +13,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .limits import check_exponent
+
 __all__ = [
     "Gate",
     "StandardGate",
@@ -367,10 +369,7 @@ class PowerGate(Gate):
     exponent: int
 
     def __post_init__(self):
-        if isinstance(self.exponent, bool) or not isinstance(self.exponent, (int, np.integer)) \
-                or self.exponent < 0:
-            raise ValueError(f"power exponent must be a non-negative integer, got {self.exponent!r}")
-        object.__setattr__(self, "exponent", int(self.exponent))
+        object.__setattr__(self, "exponent", check_exponent(self.exponent))
 
     @property
     def name(self) -> str:

@@ -29,17 +29,11 @@ from __future__ import annotations
 
 import numpy as np
 
+from .limits import check_shots
 from .state import as_generator
 from .trajectory import sample_clbits
 
 __all__ = ["Sampler", "BitArray", "DataBin", "SamplerPubResult", "PrimitiveResult", "SamplerJob"]
-
-
-def check_shots(shots, what: str = "shots") -> int:
-    """``shots`` as an int >= 1 (never rounded or defaulted)."""
-    if isinstance(shots, bool) or not isinstance(shots, (int, np.integer)) or shots < 1:
-        raise ValueError(f"{what} must be a positive integer, got {shots!r}")
-    return int(shots)
 
 
 class BitArray:

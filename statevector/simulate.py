@@ -37,6 +37,7 @@ from .gates import (
     UCRYGate,
     UnitaryGate,
 )
+from .limits import check_gate_count
 
 __all__ = ["METHODS", "run_circuit", "apply_operation", "flat_size", "standard_matrix"]
 
@@ -252,6 +253,7 @@ def apply_operation(psi, n, op, qubits, controls=(), ctrl_state=0, method="fast"
         if method == "fast" and _use_matrix_power(op, 1 << (n - op.num_qubits - len(controls))):
             apply_matrix(psi, n, _power_matrix(op), qubits, controls, ctrl_state)
         else:
+            check_gate_count(op.exponent * flat_size(op.base), f"walking {op.name} gate by gate")
             for _ in range(op.exponent):
                 apply_operation(psi, n, op.base, qubits, controls, ctrl_state, method)
     elif isinstance(op, CircuitGate):

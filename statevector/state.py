@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .limits import check_shots
 from .memory import check_amplitudes, format_count
 
 __all__ = ["Statevector", "as_generator", "PEAK_MODEL"]
@@ -274,8 +275,7 @@ class Statevector:
 
 
 def _multinomial(probs: np.ndarray, shots: int, seed) -> np.ndarray:
-    if isinstance(shots, bool) or not isinstance(shots, (int, np.integer)) or shots < 1:
-        raise ValueError(f"shots must be a positive integer, got {shots!r}")
+    shots = check_shots(shots)
     p = np.clip(probs, 0.0, None)
     total = p.sum()
     if not abs(total - 1.0) < 1e-8:

@@ -5,6 +5,7 @@ finite output or 2 with ``qfpflow NAME: error: ...``, never a traceback."""
 import json
 import math
 import os
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -124,17 +125,39 @@ def test_out_that_is_a_regular_file(capsys, tmp_path):
     assert afile.read_text() == "keep me"
 
 
-@pytest.mark.skipif(os.name != "posix" or os.geteuid() == 0, reason="root may write to read-only folders")
+def _read_only_checks(capsys, ro):
+    _error(capsys, ["complexity", "--out", str(ro / "c")], "cannot create the directory")
+    _error(capsys, ["complexity", "--out", str(ro)], "not writable")
+    _error(capsys, ["annealed", "--out", str(ro / "x.csv")], "not writable")
+    _error(capsys, ["train", "--agent", "random", "--episodes", "1", "--seeds", "0", "--out", str(ro / "t"),
+                    "--no-progress"], str(ro / "t"))  # not writable (chmod) or cannot be created (/sys)
+    assert not (ro / "t").exists()
+
+
+@pytest.mark.skipif(os.name != "posix" or os.geteuid() == 0, reason="root may write to a chmod 555 folder")
 def test_read_only_output_directory(capsys, tmp_path):
     ro = tmp_path / "ro"
     ro.mkdir()
     ro.chmod(0o555)
     try:
-        _error(capsys, ["complexity", "--out", str(ro / "c")], "cannot create the directory")
-        _error(capsys, ["complexity", "--out", str(ro)], "not writable")
-        _error(capsys, ["annealed", "--out", str(ro / "x.csv")], "not writable")
+        _read_only_checks(capsys, ro)
     finally:
         ro.chmod(0o755)
+
+
+def _sysfs() -> bool:
+    try:
+        with open("/proc/self/mounts") as fh:
+            return any(line.split()[1:3] == ["/sys", "sysfs"] for line in fh)
+    except OSError:
+        return False
+
+
+@pytest.mark.skipif(not _sysfs(), reason="needs Linux's /sys (sysfs) mounted")
+def test_a_directory_no_one_may_write_even_root(capsys):
+    """/sys refuses new files to every user, root included, although access() may say it is writable:
+    the checks run as root too, and a check that trusted access() alone would fail here."""
+    _read_only_checks(capsys, Path("/sys"))
 
 
 def test_truncated_config_and_checkpoint_name_the_file(capsys, tmp_path):

@@ -25,7 +25,7 @@ from agent.common.metrics import ROW_KEYS, EpisodeMetrics
 from agent.common.protocol import EXTRA_KEYS
 from qfp_circuits import paper
 from qfp_circuits.files import atomic_write_text
-from qfp_circuits.paths import read_json  # one JSON reader: a truncated file is named
+from qfp_circuits.paths import read_csv_rows, read_json  # one reader each: a bad file is named
 
 __all__ = ["CSV_COLUMNS", "STAGING", "VISITATION", "VISITATION_COLUMNS", "EpisodeWriter", "csv_text",
            "format_value", "merge_rows", "ordered_rows", "read_csv", "read_episodes", "read_json",
@@ -58,8 +58,7 @@ def read_csv(path) -> list[dict[str, str]]:
     path = Path(path)
     if not path.exists():
         return []
-    with open(path, newline="") as f:
-        return list(csv.DictReader(f))
+    return read_csv_rows(path)  # an unreadable or binary file is a ValueError naming it
 
 
 def visitation_edges(low: float = VISITATION["low"], high: float = VISITATION["high"],

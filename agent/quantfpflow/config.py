@@ -19,6 +19,10 @@ from typing import Any
 
 from agent.common.env import START_NAMES
 from qfp_circuits import paper
+from statevector.limits import MAX_SHOTS
+
+MAX_EPISODES = 10**6
+"""At most 10^6 training episodes per seed (the paper trains 400)."""
 
 VARIANTS = ("paper", "corrected")
 FP_POTENTIALS = ("double_well", "negative_reward", "critic")
@@ -133,13 +137,15 @@ class QuantFPFlowConfig:
         if not 0 <= self.momentum < 1:
             raise ValueError(f"momentum must be in [0, 1), but is {self.momentum!r}")
         ranges = {"index_qubits": (1, 20), "refresh_every": (1, None), "grover_iterations": (0, None),
-                  "annealing_steps": (1, None), "episodes": (1, None), "horizon": (1, None),
-                  "state_dim": (1, None), "action_dim": (1, None), "eval_qubits": (1, 24), "shots": (1, None)}
+                  "annealing_steps": (1, None), "episodes": (1, MAX_EPISODES), "horizon": (1, None),
+                  "state_dim": (1, None), "action_dim": (1, None), "eval_qubits": (1, 24),
+                  "shots": (1, MAX_SHOTS)}
         for name, (low, high) in ranges.items():
             value = getattr(self, name)
-            if value < low or (high is not None and value > high):
-                allowed = f"[{low}, {high}]" if high is not None else f">= {low}"
-                raise ValueError(f"{name} must be an int {allowed}, but is {value!r}")
+            if value < low:
+                raise ValueError(f"{name} must be an int >= {low}, but is {value!r}")
+            if high is not None and value > high:
+                raise ValueError(f"{name} must be an int <= {high:,}, but is {value!r}")
         if self.action_dim > self.state_dim:
             raise ValueError(f"action_dim must be <= state_dim (action_map 'first'), but action_dim="
                              f"{self.action_dim} and state_dim={self.state_dim}")

@@ -69,7 +69,7 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     _build(p)
-    p.set_defaults(func=run)
+    p.set_defaults(func=run, targets=("table1",))  # errors of 'reproduce table1' are named so
     return p
 
 

@@ -35,6 +35,7 @@ from agent.reproduce.provenance import git_commit, machine_info
 from agent.reproduce.registry import RUNS, expand
 from agent.reproduce.report import write_report
 from agent.reproduce.scales import SCALES, Scale
+from agent.training import MAX_JOBS, check_ray_address
 from qfp_circuits.paths import output_dir
 
 __all__ = ["SCALES", "Scale", "TrainRun", "run_pipeline", "train_runs"]
@@ -340,8 +341,9 @@ def run_pipeline(
     sc = sc.with_seeds(seeds)
     sc = sc.with_agents(agents)
     jobs = min(2, os.cpu_count() or 1) if jobs is None else int(jobs)
-    if jobs < 1:
-        raise ValueError(f"--jobs must be >= 1, but is {jobs}")
+    if not 1 <= jobs <= MAX_JOBS:
+        raise ValueError(f"--jobs must be in 1..{MAX_JOBS}, but is {jobs}")
+    check_ray_address(ray_address)  # before any stage runs
     out = output_dir(out)
     stages = _Stages(out)
     meta_path = out / "run_meta.json"

@@ -8,10 +8,13 @@ from dataclasses import dataclass, field
 
 from agent.reproduce.registry import RUNS
 
-__all__ = ["SCALES", "SB3Budget", "Scale", "ScalingStudy"]
+__all__ = ["MAX_SEEDS", "SCALES", "SB3Budget", "Scale", "ScalingStudy"]
 
 AGENTS = tuple(dict.fromkeys(s.agent for s in RUNS))
 """Every agent name the registry trains (the choices of ``--agents``)."""
+
+MAX_SEEDS = 1000
+"""``--seeds K`` trains seeds 0..K-1 of every agent: at most 1000 (the paper runs 10)."""
 
 
 def _set(obj) -> dict:
@@ -85,8 +88,8 @@ class Scale:
         """The scale with ``k`` seeds for QuantFPFlow and Random and at most ``k`` for SB3 (None: as is)."""
         if k is None:
             return self
-        if k < 1:
-            raise ValueError(f"--seeds must be >= 1, but is {k}")
+        if not 1 <= k <= MAX_SEEDS:
+            raise ValueError(f"--seeds must be in 1..{MAX_SEEDS}, but is {k}")
         return dataclasses.replace(self, qfp_seeds=k, random_seeds=k, sb3_seeds=min(self.sb3_seeds, k),
                                    sweep_seeds=min(self.sweep_seeds, k))
 

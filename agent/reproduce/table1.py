@@ -19,10 +19,12 @@ import numpy as np
 
 from agent.common.metrics import aggregate_seeds, table1_metrics
 from agent.common.rundir import read_episodes
-from agent.quantfpflow.config import QuantFPFlowConfig
+from agent.quantfpflow.config import MAX_EPISODES, QuantFPFlowConfig
 from agent.reproduce.io import write_json, write_text
 from agent.reproduce.paper import FINAL_EPISODES, TABLE1
-from agent.training import train
+from agent.reproduce.scales import MAX_SEEDS
+from agent.training import MAX_JOBS, train
+from qfp_circuits.paths import check_output_dir
 
 __all__ = ["AGENTS", "run_table1", "table1_rows", "table1_markdown"]
 
@@ -40,13 +42,13 @@ def run_table1(
 ) -> Path:
     """Train (or resume) the four agents into ``out/<agent>`` and write ``out/table1.md`` and
     ``out/table1.json``; returns the Markdown path."""
-    if isinstance(seeds, bool) or not isinstance(seeds, int) or seeds < 1:
-        raise ValueError(f"seeds must be an integer >= 1, but is {seeds!r}")
-    if isinstance(episodes, bool) or not isinstance(episodes, int) or episodes < 1:
-        raise ValueError(f"episodes must be an integer >= 1, but is {episodes!r}")
-    if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
-        raise ValueError(f"jobs must be an integer >= 1, but is {jobs!r}")
-    out = Path(out)
+    for name, value, high in (("seeds", seeds, MAX_SEEDS), ("episodes", episodes, MAX_EPISODES),
+                              ("jobs", jobs, MAX_JOBS)):
+        if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+            raise ValueError(f"{name} must be an integer >= 1, but is {value!r}")
+        if value > high:
+            raise ValueError(f"{name} must be at most {high:,}, but is {value!r}")
+    out = check_output_dir(out)  # before any agent trains (creates nothing)
     config = QuantFPFlowConfig(backend=backend, start=start)
     for agent in AGENTS:
         path = out / agent

@@ -29,7 +29,7 @@ def qft(num_qubits: int, inverse: bool = False, do_swaps: bool = True) -> Quantu
     for j in reversed(range(num_qubits)):
         qc.h(j)
         for k in reversed(range(j)):
-            qc.cp(math.pi / 2 ** (j - k), k, j)
+            qc.cp(math.ldexp(math.pi, k - j), k, j)  # pi / 2^(j-k), 0.0 past float range, never overflow
     if do_swaps:
         for k in range(num_qubits // 2):
             qc.swap(k, num_qubits - 1 - k)

@@ -27,11 +27,31 @@ DEMOS = {
 }
 
 BASES = {"cx,u": ("cx", "u"), "cx,ry,rz,h,x": ("cx", "ry", "rz", "h", "x")}
+MAX_DEMO_QUBITS = 64
+"""--qubits of ghz / qft: at most 64 (the QFT on 64 qubits has 2,016 controlled phases and its text
+drawing took 1.7 s and 4.5 MB on the shared 2-core machine; 256 qubits took 104 s and 304 MB)."""
+
+
+def read_qasm(path) -> QuantumCircuit:
+    """The circuit of the OpenQASM 2 file ``path``; every problem (no file, a directory, bytes that are not
+    UTF-8, a parse error) is a ValueError naming the file."""
+    p = input_file(path, "--qasm-file")
+    try:
+        text = p.read_bytes().decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise ValueError(f"--qasm-file {str(p)!r}: not UTF-8 text (byte 0x{exc.object[exc.start]:02x} at "
+                         f"offset {exc.start}); OpenQASM 2 files are text") from None
+    try:
+        return qasm2.loads(text)
+    except qasm2.QASM2ParseError as exc:
+        raise ValueError(f"--qasm-file {str(p)!r}: {exc}") from None
 
 
 def build_named(name: str, args) -> QuantumCircuit:
     if name in ("ghz", "qft") and (isinstance(args.qubits, bool) or args.qubits < 1):
         raise ValueError(f"--qubits must be an integer >= 1 for {name}, got {args.qubits}")
+    if name in ("ghz", "qft") and args.qubits > MAX_DEMO_QUBITS:
+        raise ValueError(f"--qubits must be at most {MAX_DEMO_QUBITS} for {name}, got {args.qubits}")
     if name == "bell":
         qc = QuantumCircuit(2, name="bell")
         qc.h(0)
@@ -104,9 +124,10 @@ def _summary(qc: QuantumCircuit, basis: tuple[str, ...]) -> dict:
 
 def run(args) -> int:
     if (args.name is None) == (args.qasm_file is None):
-        raise ValueError("give either a circuit name or --qasm-file (exactly one)")
-    qc = qasm2.load(input_file(args.qasm_file, "--qasm-file")) if args.qasm_file else \
-        build_named(args.name, args)
+        got = "neither" if args.name is None else \
+            f"both the name {args.name!r} and --qasm-file {args.qasm_file!r}"
+        raise ValueError(f"give either a circuit name or --qasm-file (exactly one), got {got}")
+    qc = read_qasm(args.qasm_file) if args.qasm_file else build_named(args.name, args)
     basis = BASES[args.basis]
     if args.qasm:
         text = qasm2.dumps(qc)

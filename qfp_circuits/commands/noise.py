@@ -16,6 +16,7 @@ from dataclasses import asdict
 
 from qfp_circuits.circuits.grover import grover_operator
 from qfp_circuits.commands.problem_args import add_problem_args, problem_from_args
+from qfp_circuits.paths import output_dir
 from qfp_circuits.studies.noise_study import speedup_survival, write_outputs
 from statevector.decompose import count_ops_transpiled
 
@@ -45,6 +46,8 @@ def run(args) -> int:
                                    ("--max-m", args.max_m, 2, 14)):
         if not low <= value <= high:
             raise ValueError(f"{name} must be in {low}..{high}, got {value}")
+    if args.out:
+        output_dir(args.out)  # before the study runs: a bad folder is refused at once
     problem = problem_from_args(args)
     curves: dict = {}
     rows = speedup_survival(problem, args.two_qubit_errors, range(2, args.max_m + 1), args.shots,

@@ -10,6 +10,7 @@ from qfp_circuits.estimators import CanonicalQAE, IterativeQAE, MaximumLikelihoo
 from qfp_circuits.estimators.classical import ExactSum, MonteCarlo, Quadrature, QuasiMonteCarlo
 from qfp_circuits.estimators.engines import ENGINES, make_engine
 from qfp_circuits.physics.problem import exp_or_none
+from statevector.limits import check_shots
 
 __all__ = ["add_parser", "run", "METHODS"]
 
@@ -51,9 +52,7 @@ def _count(value, default: int, flag: str = "--shots") -> int:
     silently replaced by the default."""
     if value is None:
         return default
-    if isinstance(value, bool) or not isinstance(value, int) or value < 1:
-        raise ValueError(f"{flag} must be a positive integer, got {value!r}")
-    return value
+    return check_shots(value, flag)
 
 
 def _estimator(args):
@@ -81,6 +80,8 @@ def _estimator(args):
 
 
 def run(args) -> int:
+    if args.seed < 0:  # refused even where the method draws nothing (the exact distribution)
+        raise ValueError(f"--seed must be a non-negative integer, got {args.seed}")
     problem = problem_from_args(args)
     est = _estimator(args)
     res = est.estimate(problem, args.seed)

@@ -14,15 +14,13 @@ from qfp_circuits.physics.problem import FPProblem
 from qfp_circuits.rng import as_generator
 from qfp_circuits.theory import bhmt_error_bound, grid_estimate, median_confidence, mle_canonical
 from statevector import QuantumCircuit
+from statevector.limits import check_shots
 
 __all__ = ["CanonicalQAE"]
 
 
 def _check_shots(shots):
-    if shots is not None and (isinstance(shots, bool) or not isinstance(shots, (int, np.integer))
-                              or shots < 1):
-        raise ValueError(f"shots must be a positive integer or None, got {shots!r}")
-    return None if shots is None else int(shots)
+    return None if shots is None else check_shots(shots, "shots (or None)")
 
 
 class CanonicalQAE:

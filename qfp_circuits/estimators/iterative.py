@@ -16,6 +16,7 @@ from qfp_circuits.estimators.engines import Engine, check_engine
 from qfp_circuits.estimators.results import AmplitudeResult, Cost
 from qfp_circuits.physics.problem import FPProblem
 from qfp_circuits.rng import as_generator
+from statevector.limits import check_shots
 
 __all__ = ["IterativeQAE", "find_next_k"]
 
@@ -53,8 +54,7 @@ class IterativeQAE:
             raise ValueError(f"the target epsilon must be in (0, 0.5), but is {epsilon!r}")
         if not 0 < alpha < 1:
             raise ValueError(f"the confidence level alpha must be in (0, 1), but is {alpha!r}")
-        if isinstance(shots, bool) or not isinstance(shots, int) or shots < 1:
-            raise ValueError(f"shots per round must be a positive integer, but is {shots!r}")
+        check_shots(shots, "shots per round")
         if confint not in ("chernoff", "beta"):
             raise ValueError(f"confint must be 'chernoff' or 'beta', but is {confint!r}")
         if min_ratio <= 1:

@@ -19,6 +19,7 @@ from qfp_circuits.estimators.engines import Engine, check_engine
 from qfp_circuits.estimators.results import AmplitudeResult, Cost
 from qfp_circuits.physics.problem import FPProblem
 from qfp_circuits.rng import as_generator
+from statevector.limits import check_shots
 
 __all__ = ["MaximumLikelihoodQAE", "log_likelihood"]
 
@@ -41,8 +42,7 @@ class MaximumLikelihoodQAE:
                  interval: str = "fisher", engine: Engine | None = None):
         if isinstance(m, bool) or not isinstance(m, int) or not 1 <= m <= 24:
             raise ValueError(f"m must be an integer in 1..24, got {m!r}")
-        if isinstance(shots, bool) or not isinstance(shots, int) or shots < 1:
-            raise ValueError(f"shots must be a positive integer, got {shots!r}")
+        check_shots(shots)
         if not 0 < alpha < 1:
             raise ValueError(f"alpha must be in (0, 1), got {alpha!r}")
         if interval not in ("fisher", "likelihood_ratio"):

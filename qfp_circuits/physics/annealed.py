@@ -15,13 +15,20 @@ import numpy as np
 from qfp_circuits.physics.divergence import kl_divergence, mse, total_variation
 from qfp_circuits.physics.problem import FPProblem
 
-__all__ = ["AnnealedResult", "annealed_density", "annealed_knob_study", "annealed_qae", "run_annealed"]
+__all__ = ["AnnealedResult", "MAX_INVERSIONS", "annealed_density", "annealed_knob_study", "annealed_qae",
+           "run_annealed"]
+
+MAX_INVERSIONS = 10**6
+"""At most n_anneal * max(n_grover, 1) = 10^6 steps of Algorithm 1 per run (each one pass over the grid)."""
 
 
 def _check_knobs(n_anneal, n_grover, beta_start_fraction) -> None:
     for name, value, minimum in (("n_anneal", n_anneal, 1), ("n_grover", n_grover, 0)):
         if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < minimum:
             raise ValueError(f"{name} must be an int >= {minimum}, got {value!r}")
+    if n_anneal * max(n_grover, 1) > MAX_INVERSIONS:
+        raise ValueError(f"n_anneal * n_grover = {n_anneal} * {n_grover} exceeds {MAX_INVERSIONS:,}, the "
+                         f"most steps of Algorithm 1 one run may take")
     if not (isinstance(beta_start_fraction, numbers.Real) and 0 < beta_start_fraction <= 1):
         raise ValueError(f"beta_start_fraction must be in (0, 1], got {beta_start_fraction!r}")
 
@@ -96,6 +103,9 @@ def annealed_density(problem: FPProblem, n_anneal: int = 6, n_grover: int = 5,
 
 def annealed_knob_study(problem: FPProblem, n_grover_values, n_anneal_values) -> list[dict]:
     """TV, KL(exact || annealed), KL(annealed || exact) and MSE of masses for each knob pair."""
+    for n_anneal in n_anneal_values:  # every pair is checked before the first one runs
+        for n_grover in n_grover_values:
+            _check_knobs(n_anneal, n_grover, 0.3)
     exact = problem.masses_exact
     rows = []
     for n_anneal in n_anneal_values:

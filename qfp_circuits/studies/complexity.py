@@ -58,12 +58,13 @@ from qfp_circuits.estimators import CanonicalQAE, IterativeQAE, MaximumLikelihoo
 from qfp_circuits.estimators.classical import AdaptiveQuadrature, MonteCarlo, Quadrature, QuasiMonteCarlo
 from qfp_circuits.estimators.engines import ENGINES, AnalyticEngine, make_engine
 from qfp_circuits.files import atomic_write_text, write_json
-from qfp_circuits.paths import output_dir, read_json
+from qfp_circuits.paths import output_dir, read_csv_rows, read_json
 from qfp_circuits.physics.problem import FPProblem
 from qfp_circuits.theory import bhmt_error_bound, median_repetitions
 
 __all__ = [
-    "COLUMNS", "CONFIDENCE", "DETERMINISTIC_METHODS", "EQUAL_GUARANTEE", "METHODS", "PROBLEMS",
+    "COLUMNS", "CONFIDENCE", "DETERMINISTIC_METHODS", "EQUAL_GUARANTEE", "MAX_TRIALS", "METHODS", "MIN_EPS",
+    "PROBLEMS",
     "QUICK_EPS", "QUICK_TRIALS", "QUANTUM_METHODS", "ROW_SETTINGS", "StudyConfig", "canonical_eval_qubits",
     "fit_slope", "make_problem", "mc_samples", "mlae_eval_qubits", "plot_study", "quadrature_points",
     "read_rows", "run_study", "summarize",
@@ -107,6 +108,12 @@ def _default_eps() -> tuple[float, ...]:
     return tuple(float(e) for e in np.logspace(-1, -4, 12))
 
 
+MIN_EPS = 1e-6
+"""The smallest target precision a study accepts (Monte Carlo then needs ~1.96^2 Var(p) / eps^2 samples)."""
+MAX_TRIALS = 10_000
+"""The most seeded trials per point (the task list of a study holds problems x methods x eps x trials)."""
+
+
 @dataclass
 class StudyConfig:
     """One query-count-vs-precision study."""
@@ -136,9 +143,17 @@ class StudyConfig:
         for e in self.eps:
             if isinstance(e, bool) or not isinstance(e, (int, float)) or not 0 < e < 0.5:
                 raise ValueError(f"every target precision eps must be in (0, 0.5), got {e!r}")
+            if e < MIN_EPS:
+                raise ValueError(f"every target precision eps must be at least {MIN_EPS:g} (canonical QAE "
+                                 f"with its most evaluation qubits, m = 24, reaches about 1.5e-7), got {e!r}")
         self.eps = tuple(float(e) for e in self.eps)
         if isinstance(self.trials, bool) or not isinstance(self.trials, int) or self.trials < 1:
             raise ValueError(f"trials must be an int >= 1, got {self.trials!r}")
+        if self.trials > MAX_TRIALS:
+            raise ValueError(f"trials must be at most {MAX_TRIALS:,}, got {self.trials!r}")
+        if isinstance(self.max_circuit_m, bool) or not isinstance(self.max_circuit_m, int) \
+                or not 1 <= self.max_circuit_m <= 24:
+            raise ValueError(f"max_circuit_m must be an int in 1..24, got {self.max_circuit_m!r}")
         if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
             raise ValueError(f"seed must be an int >= 0, got {self.seed!r}")
         for name, allowed in (("methods", METHODS), ("problems", tuple(PROBLEMS))):
@@ -279,8 +294,7 @@ def read_rows(csv_path: Path) -> list[dict]:
     csv_path = Path(csv_path)
     if not csv_path.exists():
         return []
-    with open(csv_path, newline="") as f:
-        return [r for r in (_parse(raw) for raw in csv.DictReader(f)) if r is not None]
+    return [r for r in (_parse(raw) for raw in read_csv_rows(csv_path)) if r is not None]
 
 
 def _key(row: dict) -> tuple:

@@ -24,6 +24,7 @@ import numpy as np
 
 from ..apply import apply_1q, apply_dense
 from ..density import marginal_probabilities
+from ..limits import check_shots
 from ..memory import available_bytes, check_amplitudes, format_count
 from ..simulate import apply_operation
 from ..state import KERNEL_OVERHEAD, as_generator
@@ -40,8 +41,7 @@ def _apply_matrix(psi, n, mat, qubits) -> None:
 
 
 def _check(circuit, noise_model, shots, qubits):
-    if isinstance(shots, bool) or not isinstance(shots, (int, np.integer)) or shots < 1:
-        raise ValueError(f"shots must be a positive integer, got {shots!r}")
+    check_shots(shots)
     if noise_model is not None and not isinstance(noise_model, NoiseModel):
         raise ValueError(f"noise_model must be a NoiseModel or None, got {noise_model!r}")
     n = circuit.num_qubits
