@@ -202,3 +202,4 @@ def test_file_helpers(tmp_path):
     with pytest.raises(ValueError, match="cannot read .*f.json: not valid JSON .*truncated"):
         (tmp_path / "f.json").write_text('{"a": [1,')
         read_json(tmp_path / "f.json")
+
