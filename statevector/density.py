@@ -31,17 +31,20 @@ from .gates import (
 )
 from .limits import check_shots
 from .memory import check_amplitudes, format_count
+from .peaks import DENSITY_OVERHEAD, DENSITY_PEAK_COPIES
 from .simulate import apply_operation
 from .state import Statevector, as_generator
 
 __all__ = ["DensityMatrix", "require_density_memory", "conjugate_gate", "marginal_probabilities"]
 
 
-def require_density_memory(num_qubits: int, copies: int = 3) -> None:
-    """Refuse, before allocating, a density matrix this machine cannot hold (``copies`` working arrays
-    of 4^n complex128 entries; not a measured model yet), through :mod:`statevector.memory`."""
+def require_density_memory(num_qubits: int, copies: float = DENSITY_PEAK_COPIES) -> None:
+    """Refuse, before allocating, a density matrix this machine cannot hold: ``copies`` working arrays of
+    4^n complex128 entries plus a fixed allowance (the measured model of :mod:`statevector.peaks`: 2.25
+    copies while a circuit evolves it; 1 to build one from a state)."""
     check_amplitudes(2 * num_qubits, copies,
-                     f"a {format_count(num_qubits)}-qubit density matrix ({copies} working copies)")
+                     f"a {format_count(num_qubits)}-qubit density matrix ({copies:g} working copies)",
+                     overhead=DENSITY_OVERHEAD)
 
 
 _conj_cache: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()

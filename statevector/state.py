@@ -6,6 +6,7 @@ import numpy as np
 
 from .limits import check_shots
 from .memory import check_amplitudes, format_count
+from .peaks import check_probabilities, check_sample_counts, check_sample_memory
 
 __all__ = ["Statevector", "as_generator", "PEAK_MODEL"]
 
@@ -195,6 +196,7 @@ class Statevector:
         """Probabilities of the outcomes of ``qargs`` (qargs[0] is the least significant bit)."""
         qargs = self._check_qargs(qargs)
         n = self.num_qubits
+        check_probabilities(n)
         probs = (self._data.real ** 2 + self._data.imag ** 2).reshape((2,) * n) if n else \
             np.abs(self._data) ** 2
         if n:
@@ -212,12 +214,16 @@ class Statevector:
         return {_bits(i, k): float(p) for i, p in enumerate(probs) if p != 0}
 
     def sample_memory(self, shots: int, qargs=None, seed=None) -> list[str]:
+        shots = check_shots(shots)
+        check_sample_memory(self.num_qubits, len(self._check_qargs(qargs)), shots)
         outcomes = self._sample(shots, qargs, seed)
         k = self.probabilities(qargs).size.bit_length() - 1
         return [_bits(int(i), k) for i in outcomes]
 
     def sample_counts(self, shots: int, qargs=None, seed=None) -> dict[str, int]:
         """Counts of ``shots`` measurements of ``qargs`` (seeded: same seed, same counts)."""
+        shots = check_shots(shots)
+        check_sample_counts(self.num_qubits, len(self._check_qargs(qargs)), shots)
         probs = self.probabilities(qargs)
         k = probs.size.bit_length() - 1
         counts = _multinomial(probs, shots, seed)

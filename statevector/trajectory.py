@@ -63,6 +63,14 @@ def plan(circuit, channels=None):
     return steps, terminal
 
 
+def branch_copies(steps) -> int:
+    """Statevectors the branch stack of :func:`sample_clbits` may hold for these steps: one per
+    mid-circuit measurement or reset, two per operator of a Kraus channel (its candidates and their
+    normalised copies)."""
+    return sum(2 * len(item[0]) if kind == "channel" else
+               1 if kind == "op" and item.kind in ("measure", "reset") else 0 for kind, item in steps)
+
+
 def _segment(circuit, instructions):
     from .circuit import QuantumCircuit
 
@@ -106,14 +114,13 @@ def sample_clbits(circuit, shots: int, rng: np.random.Generator, method: str = "
                   channels=None) -> np.ndarray:
     """The clbits of ``shots`` shots of ``circuit`` from |0...0>: a ``(shots, num_clbits)`` uint8 array
     (column j is clbit j)."""
-    from .memory import check_amplitudes, format_count
-    from .state import KERNEL_OVERHEAD, Statevector
+    from .peaks import check_sampler
+    from .state import Statevector
 
     n = circuit.num_qubits
     steps, terminal = plan(circuit, channels)
-    # the state and a dense kernel's two temporaries, as Statevector.from_instruction; the copies a
-    # mid-circuit measurement leaves on the branch stack are not in this model (not measured yet)
-    check_amplitudes(n, 3, f"sampling a {format_count(n)}-qubit circuit", overhead=KERNEL_OVERHEAD)
+    # the state, its kernels' spare and the terminal probabilities, the branch stack, the per-shot arrays
+    check_sampler(n, circuit.num_clbits, int(shots), branch_copies(steps))
     psi = np.zeros(1 << n, dtype=complex)
     psi[0] = 1.0
     rows: list[np.ndarray] = []

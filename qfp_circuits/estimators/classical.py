@@ -19,10 +19,34 @@ from scipy.stats import qmc
 from qfp_circuits.estimators.results import AmplitudeResult, Cost
 from qfp_circuits.physics.problem import FPProblem
 from qfp_circuits.rng import as_generator
+from statevector.memory import SMALL_BYTES, check_allocation, format_count
 
-__all__ = ["AdaptiveQuadrature", "ExactSum", "MonteCarlo", "QuasiMonteCarlo", "Quadrature"]
+__all__ = ["AdaptiveQuadrature", "ExactSum", "MonteCarlo", "QuasiMonteCarlo", "Quadrature",
+           "MC_SAMPLE_BYTES", "QMC_OVERHEAD", "QMC_POINT_BYTES", "monte_carlo_peak", "quasi_monte_carlo_peak"]
 
 _Z95 = float(stats.norm.ppf(0.975))
+MC_SAMPLE_BYTES = 16
+"""Bytes per sample of ``MonteCarlo.estimate``: the drawn indices and the drawn p_i (8 each; the sample
+standard deviation reuses one temporary in place). Measured 16.0 at 2^18 and 2^20 samples."""
+QMC_POINT_BYTES = (24, 16)
+"""Bytes per Sobol point of ``QuasiMonteCarlo.estimate``, per dimension and besides: a bound on the points,
+``u * N1``, its floor, the int64 grid index, the flat index and the drawn p_i (measured 32, 48 and 72
+bytes per point in 1, 2 and 3 dimensions)."""
+QMC_OVERHEAD = 4 << 20
+"""Fixed allowance of a QuasiMonteCarlo estimate (scipy's Sobol engine: 3.7 MB measured on a first call)."""
+
+
+def monte_carlo_peak(samples: int) -> int:
+    """Peak bytes of ``MonteCarlo(samples).estimate`` (1 MiB for the rest)."""
+    return MC_SAMPLE_BYTES * int(samples) + SMALL_BYTES
+
+
+def quasi_monte_carlo_peak(samples: int, dim: int) -> int:
+    """Peak bytes of one replicate of ``QuasiMonteCarlo(samples).estimate`` in ``dim`` dimensions: the
+    Sobol draw is a power of 2, so ``2^ceil(log2 samples)`` points."""
+    points = 1 << max(0, math.ceil(math.log2(samples)))
+    per_dim, fixed = QMC_POINT_BYTES
+    return points * (per_dim * dim + fixed) + QMC_OVERHEAD
 
 
 def _check_count(name: str, value, minimum: int) -> None:
@@ -55,6 +79,7 @@ class MonteCarlo:
         _check_count("samples", self.samples, 1)
 
     def estimate(self, problem: FPProblem, seed: np.random.Generator | int) -> AmplitudeResult:
+        check_allocation(monte_carlo_peak(self.samples), f"MonteCarlo({format_count(self.samples)}).estimate")
         gen = as_generator(seed)
         draws = problem.p[gen.integers(0, problem.N, size=self.samples)]
         mean = float(draws.mean())
@@ -94,6 +119,8 @@ class QuasiMonteCarlo:
                              "are deterministic, so replicates would be identical")
 
     def estimate(self, problem: FPProblem, seed: np.random.Generator | int) -> AmplitudeResult:
+        check_allocation(quasi_monte_carlo_peak(self.samples, problem.dim),
+                         f"QuasiMonteCarlo({format_count(self.samples)}).estimate in {problem.dim} dims")
         gen = as_generator(seed)
         n1 = 2**problem.num_index_qubits
         exponent = max(0, math.ceil(math.log2(self.samples)))

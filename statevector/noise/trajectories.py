@@ -25,12 +25,14 @@ import numpy as np
 from ..apply import apply_1q, apply_dense
 from ..density import marginal_probabilities
 from ..limits import check_shots
-from ..memory import available_bytes, check_amplitudes, format_count
+from ..memory import available_bytes
+from ..peaks import check_trajectories
 from ..simulate import apply_operation
-from ..state import KERNEL_OVERHEAD, as_generator
+from ..state import as_generator
 from .model import NoiseModel, noisy_steps
 
-__all__ = ["trajectory_samples", "trajectory_counts", "apply_readout", "raw_trajectory_samples"]
+__all__ = ["trajectory_samples", "trajectory_counts", "apply_readout", "raw_trajectory_samples",
+           "trajectory_branch_copies"]
 
 
 def _apply_matrix(psi, n, mat, qubits) -> None:
@@ -62,13 +64,24 @@ def _split(rng, shots: int, probs) -> list[tuple[int, int]]:
     return out
 
 
+def trajectory_branch_copies(steps) -> int:
+    """States the branch stack may hold: per noisy step, one per error term beyond the first and one
+    per Kraus operator of the term's non-unitary operations."""
+    total = 0
+    for step in steps:
+        if step.error is not None:
+            terms = step.error.terms
+            total += len(terms) - 1 + max((sum(len(o.kraus) for o in ops if not o.is_unitary)
+                                           for _, ops in terms), default=0)
+    return total
+
+
 def raw_trajectory_samples(circuit, noise_model, shots: int, rng, qubits) -> tuple[np.ndarray, int]:
     """The true outcome of every shot (before readout errors) and how many distinct trajectories
     were simulated to get them (1 for a noiseless circuit, at most ``shots``); ``rng`` a Generator."""
     steps = noisy_steps(circuit, noise_model)
     n = circuit.num_qubits
-    check_amplitudes(n, 3, f"noisy trajectories of a {format_count(n)}-qubit circuit",
-                     overhead=KERNEL_OVERHEAD)
+    check_trajectories(n, int(shots), trajectory_branch_copies(steps))
     max_states = max(2, (available_bytes() or 0) // (2 * 16 << n))
     psi = np.zeros(1 << n, dtype=complex)
     psi[0] = 1.0
