@@ -418,15 +418,18 @@ def decompose(circuit: QuantumCircuit, reps: int = 1) -> QuantumCircuit:
         raise ValueError(f"reps must be a non-negative integer, got {reps!r}")
     out = circuit.copy()
     for _ in range(reps):
-        data = []
+        data, changed = [], False
         for inst in out.data:
             if _kept_by_decompose(inst.operation):
                 data.append(inst)
                 continue
+            changed = True
             subs, _ = expand(inst.operation, "u")
             data.extend(Instruction(g, tuple(inst.qubits[q] for q in qs), (), inst.condition)
                         for g, qs in subs)
         out.data = data
+        if not changed:  # every later rep would be the same no-op: reps=10**9 returns at once
+            break
     return out
 
 

@@ -93,3 +93,13 @@ def test_a_walk_past_the_gate_limit_is_refused_before_its_first_gate():
     check_gate_count(MAX_GATE_APPLICATIONS, "at the limit")  # allowed
     ok = Statevector(wide.power(2))  # H twice is the identity
     assert np.isclose(abs(ok.data[0]), 1.0)
+
+
+def test_decompose_stops_when_nothing_is_left_to_expand():
+    qc = QuantumCircuit(2)
+    qc.h(0)
+    qc.append(_one_qubit().power(3).to_gate(), [1])
+    start = time.perf_counter()
+    out = decompose(qc, reps=10**12)
+    assert time.perf_counter() - start < 1.0
+    assert decompose(qc, reps=10) == out and out.count_ops() == {"h": 4}  # H, then (H^3) unrolled
