@@ -219,14 +219,15 @@ def files(tmp_path_factory):
 @pytest.fixture
 def no_episode(monkeypatch):
     """Training that starts an episode fails the test: every case must be refused before that."""
+    import agent.parallel
     import agent.runner
     import agent.training
 
     def refuse(*args, **kwargs):
         raise AssertionError("an episode started: the bad input was not refused at validation")
 
-    monkeypatch.setattr(agent.runner, "train_seed", refuse)
-    monkeypatch.setattr(agent.training, "train_seed", refuse)
+    for module in (agent.runner, agent.training, agent.parallel):  # every name the loop is called by
+        monkeypatch.setattr(module, "train_seed", refuse)
 
 
 def _timeout(signum, frame):
@@ -252,13 +253,16 @@ def test_bad_input_is_a_clear_error(case, files, no_episode, capsys, tmp_path):
     fill = {**files, "fresh": str(tmp_path / "out")}
     argv = [w.format(**fill) for w in [row.command, *BASE[row.command], *row.context, *tail]]
     value = value.format(**fill)
-    old = signal.signal(signal.SIGALRM, _timeout)
-    signal.alarm(20)
+    alarm = hasattr(signal, "SIGALRM")  # POSIX: a command that does not return in 20 s fails its case
+    old = signal.signal(signal.SIGALRM, _timeout) if alarm else None
+    if alarm:
+        signal.alarm(20)
     try:
         code = main(argv)
     finally:
-        signal.alarm(0)
-        signal.signal(signal.SIGALRM, old)
+        if alarm:
+            signal.alarm(0)
+            signal.signal(signal.SIGALRM, old)
     out, err = capsys.readouterr()
     assert "Traceback" not in err and "Traceback" not in out
     assert code == 2, (argv, out[-500:], err[-500:])
@@ -280,3 +284,18 @@ def test_good_input_still_runs(capsys, argv):
     except SystemExit as exc:
         code = exc.code
     assert code == 0 and capsys.readouterr().out
+
+
+@pytest.mark.parametrize("argv, first", [
+    (["qae", "--shots", "nan"], "qfpflow qae: error: argument --shots: invalid int value: 'nan'"),
+    (["circuit", "ghz", "--qubits", HUGE], "qfpflow circuit: error: --qubits must be at most 64 for ghz"),
+])
+def test_a_real_process_exits_2_with_the_error_line_first(argv, first):
+    """The same through the interpreter's exit status (``python -m qfp_circuits.cli``), not only main()."""
+    import subprocess
+    import sys
+
+    done = subprocess.run([sys.executable, "-m", "qfp_circuits.cli", *argv], capture_output=True, text=True,
+                          cwd=ROOT, timeout=120)
+    assert done.returncode == 2 and "Traceback" not in done.stderr
+    assert done.stderr.startswith(first), done.stderr
