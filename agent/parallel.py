@@ -13,9 +13,9 @@ backends give the same density for the same (problem, seed) whether shared or no
   re-raised; its staging rows stay for a resume.
 * ``run_on_ray``: one ``ray.remote`` task per seed (1 CPU). A task writes into a temporary folder on
   its node and returns its rows and final checkpoint; the parent writes them to the seed's staging
-  folder and checkpoint, then merges. ``ray`` is imported only here (``pip install
-  quantfpflow[distributed]``); ``ray.init`` is called only if Ray is not initialised yet, and
-  ``ray.shutdown`` only then. The cluster's nodes need this package installed (same version); Ray
+  folder and checkpoint, then merges. ``ray`` is imported only through ``qfp_circuits.parallel``
+  (``pip install quantfpflow[distributed]``); ``ray.init`` is called only if Ray is not initialised
+  yet, and ``ray.shutdown`` only then. The cluster's nodes need this package installed (same version); Ray
   imports ``agent.parallel`` there.
 
 Every worker sets ``torch.set_num_threads(1)`` when the agent uses torch (sac, ddpg) or torch is
@@ -36,6 +36,7 @@ from typing import Any
 from agent.common.rundir import staging_dir
 from agent.runner import SeedTask, train_seed
 from qfp_circuits.files import atomic_write_text
+from qfp_circuits.parallel import import_ray, ray_session
 
 __all__ = ["POLL_SECONDS", "import_ray", "run_in_processes", "run_on_ray"]
 
@@ -122,28 +123,14 @@ def _ray_seed(task: SeedTask) -> dict[str, Any]:
         return {"result": result, "files": files, "checkpoint": json.loads(ck_path.read_text())}
 
 
-def import_ray():
-    """The ``ray`` module, or ImportError naming the extra that installs it."""
-    try:
-        import ray
-    except ImportError as exc:
-        raise ImportError("ray_address needs Ray: pip install 'quantfpflow[distributed]' "
-                          "(or pip install 'ray[client]>=2.9')") from exc
-    return ray
-
-
 def run_on_ray(tasks: list[SeedTask], out, address: str, bar, on_seed_end: OnSeedEnd) -> None:
     """Train each of ``tasks`` as a Ray task on the cluster at ``address`` (as ``ray.init`` takes it:
     "local", "auto", "ray://host:port", ...); ``on_seed_end(seed, result)`` here as each seed ends."""
-    ray = import_ray()
+    import_ray()
     if not tasks:
         return
     out = Path(out)
-    started = not ray.is_initialized()
-    if started:
-        kwargs = {"include_dashboard": False} if address == "local" else {}
-        ray.init(address=address, log_to_driver=False, **kwargs)
-    try:
+    with ray_session(address) as ray:
         remote = ray.remote(num_cpus=1)(_ray_seed)
         refs = {remote.remote(t): t for t in tasks}
         running = list(refs)
@@ -160,6 +147,3 @@ def run_on_ray(tasks: list[SeedTask], out, address: str, bar, on_seed_end: OnSee
                 atomic_write_text(ck_path, json.dumps(got["checkpoint"]))
                 bar.update(got["result"]["episodes_done"] - _done_at_start(task))
                 on_seed_end(task.seed, got["result"])
-    finally:
-        if started:
-            ray.shutdown()

@@ -5,6 +5,13 @@ Writes under ``--out`` (default ``results/complexity``): ``complexity_trials.csv
 the rows already there), ``complexity_summary.json`` and ``complexity.png``.  ``--json`` prints the
 summary: ``{"methods": {"PROBLEM/METHOD": {"slope", "slope_ci", "problem", "method", ...}},
 "ratios": {...}, "problems": {...}}``.
+
+``--noise SPEC`` (``depolarizing:P2``, one-qubit error P2/10, or a JSON noise-model file, see
+statevector.noise.spec) runs the circuit methods on the noisy circuits (density matrices; canonical QAE
+as a labelled global-depolarising approximation) and also writes ``noise_summary.csv``/``.json``: per
+method the best precision, the fitted slope where the error still falls, the error floor and where
+Monte Carlo overtakes it (qfp_circuits.studies.noise_sweep). By default it runs canonical, iqae, mlae,
+mlae_noise_aware and monte_carlo on the paper's problem; a resume under another spec is refused.
 """
 
 from __future__ import annotations
@@ -20,7 +27,7 @@ __all__ = ["add_parser", "run", "config_from_args"]
 
 
 def _build(parser: argparse.ArgumentParser) -> argparse.ArgumentParser:
-    from qfp_circuits.studies.complexity import METHODS, PROBLEMS
+    from qfp_circuits.studies.complexity import METHODS, NOISE_METHODS, PROBLEMS
 
     parser.add_argument("--quick", action="store_true",
                         help=f"4 precisions 1e-1..1e-3 and {QUICK_TRIALS} trials (under 2 minutes)")
@@ -29,8 +36,15 @@ def _build(parser: argparse.ArgumentParser) -> argparse.ArgumentParser:
     parser.add_argument("--seed", type=int, default=0, help="base seed (default: %(default)s)")
     parser.add_argument("--eps", type=float, nargs="+", default=None,
                         help="target precisions in a (default: 12 log-spaced from 1e-1 to 1e-4)")
-    parser.add_argument("--methods", nargs="+", choices=METHODS, default=list(METHODS))
-    parser.add_argument("--problems", nargs="+", choices=list(PROBLEMS), default=list(PROBLEMS))
+    parser.add_argument("--methods", nargs="+", choices=METHODS + NOISE_METHODS, default=None,
+                        help="default: all but mlae_noise_aware; with --noise: canonical iqae mlae "
+                             "mlae_noise_aware monte_carlo")
+    parser.add_argument("--problems", nargs="+", choices=list(PROBLEMS), default=None,
+                        help="default: all; with --noise: paper")
+    parser.add_argument("--noise", default=None, metavar="SPEC",
+                        help="run the circuits noisy: 'depolarizing:P2' or a JSON noise-model file")
+    parser.add_argument("--index-qubits", type=int, default=7,
+                        help="n: index qubits (default 7, the paper's)")
     parser.add_argument("--engine", choices=("circuit", "analytic"), default="circuit",
                         help="execution engine of the quantum methods: 'circuit' simulates the circuits "
                              "(default), 'analytic' draws from their closed-form statistics")
@@ -50,12 +64,18 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
 
 
 def config_from_args(args):
-    from qfp_circuits.studies.complexity import StudyConfig
+    from qfp_circuits.studies.complexity import METHODS, NOISY_DEFAULT_METHODS, PROBLEMS, StudyConfig
 
     eps = args.eps if args.eps is not None else (QUICK_EPS if args.quick else None)
     trials = args.trials if args.trials is not None else (QUICK_TRIALS if args.quick else 50)
-    kwargs = dict(trials=trials, seed=args.seed, methods=tuple(args.methods), problems=tuple(args.problems),
-                  engine=args.engine, max_circuit_m=args.max_circuit_m)
+    noise = getattr(args, "noise", None)
+    methods = args.methods or (NOISY_DEFAULT_METHODS if noise else METHODS)
+    problems = args.problems or (("paper",) if noise else tuple(PROBLEMS))
+    if not 1 <= getattr(args, "index_qubits", 7) <= 12:
+        raise ValueError(f"--index-qubits must be in 1..12, got {args.index_qubits}")
+    kwargs = dict(trials=trials, seed=args.seed, methods=tuple(methods), problems=tuple(problems),
+                  engine=args.engine, max_circuit_m=args.max_circuit_m, noise=noise,
+                  num_index_qubits=getattr(args, "index_qubits", 7))
     if eps is not None:
         kwargs["eps"] = tuple(eps)
     return StudyConfig(**kwargs)
@@ -82,6 +102,23 @@ def _table(summary: dict) -> str:
     return "\n".join(lines)
 
 
+def _noise_outputs(summary: dict, config, out: Path) -> None:
+    from qfp_circuits.files import atomic_write_text
+    from qfp_circuits.studies.noise_sweep import noise_summary
+
+    cols = ("best_error", "best_queries", "falling_slope", "floor", "qae_ahead_from", "mc_overtakes_at")
+    lines = ["problem,method," + ",".join(cols)]
+    per_problem = {p: noise_summary(summary, p) for p in config.problems}
+    for pname, methods in per_problem.items():
+        for method, r in methods.items():
+            cells = ["" if r.get(c) is None else f"{r[c]:.6g}" for c in cols]
+            lines.append(",".join([pname, method] + cells))
+    atomic_write_text(out / "noise_summary.csv", "\n".join(lines) + "\n")
+    write_json(out / "noise_summary.json", {"noise": config.noise, "problems": per_problem})
+    print(f"noise {config.noise}: per method best median error, slope while falling, floor, MC overtakes at")
+    print("\n".join("  " + line.replace(",", "  ") for line in lines))
+
+
 def run(args) -> int:
     from qfp_circuits.studies.complexity import plot_study, run_study, summarize
 
@@ -91,8 +128,10 @@ def run(args) -> int:
     summary = summarize(rows)
     summary["config"] = {"eps": list(config.eps), "trials": config.trials, "seed": config.seed,
                          "source": config.engine, "max_circuit_m": config.max_circuit_m,
-                         "num_index_qubits": config.num_index_qubits}
+                         "num_index_qubits": config.num_index_qubits, "noise": config.noise}
     write_json(out / "complexity_summary.json", summary)
+    if config.noise is not None:
+        _noise_outputs(summary, config, out)
     if not args.no_plot:
         plot_study(rows, summary, out / "complexity.png", config.num_index_qubits)
     if args.json:

@@ -1,11 +1,17 @@
-"""``qfpflow noise``: where QAE's quadratic speedup survives gate noise (MLAE, global depolarising).
+"""``qfpflow noise``: where QAE's quadratic speedup survives gate noise, on simulated noisy circuits.
 
-For each two-qubit gate error (one-qubit error a tenth of it) the decay per Grover operator comes
-from the transpiled gate counts of Q; MLAE's counts are drawn from the noisy P(good) and read by the
-noiseless likelihood, the depolarising one with the decay known, and the joint fit of amplitude and
-decay (Tanaka et al. 2021). Prints per gate error and likelihood the error floor, the queries from
-which QAE is ahead of Monte Carlo and those at which Monte Carlo reaches QAE's floor; ``--out``
-writes survival.csv, curves.csv and curves.png (see docs/noise.md).
+For each two-qubit gate error P2 (spec ``depolarizing:P2``, one-qubit error P2/10, basis {cx, u}) it
+runs the noisy query study (``qfpflow complexity --noise``: IQAE, MLAE and the noise-aware MLAE on
+density matrices of the transpiled noisy circuits, canonical QAE as a labelled global-depolarising
+approximation, Monte Carlo as before) in ``OUT/p2_<P2>/`` and writes ``OUT/sweep.csv``,
+``sweep.json`` and ``sweep.png``: per estimator the best precision reached, the slope while the error
+falls, the floor, and the queries at which Monte Carlo overtakes it; per P2 how far the gate-level
+P(good) departs from the global-depolarising closed form. Resumes after a kill (rerun the same
+command); ``--jobs N`` runs gate errors in N processes, ``--ray ADDRESS`` as Ray tasks, with the same
+results as a serial run. See docs/noise.md.
+
+``--closed-form`` runs the first slice instead: MLAE counts drawn from the global-depolarising formula
+with lambda from Q's gate counts (survival.csv, curves.csv, curves.png).
 """
 
 from __future__ import annotations
@@ -14,43 +20,50 @@ import argparse
 import json
 from dataclasses import asdict
 
-from qfp_circuits.circuits.grover import grover_operator
 from qfp_circuits.commands.problem_args import add_problem_args, problem_from_args
-from qfp_circuits.studies.noise_study import speedup_survival, write_outputs
-from statevector.decompose import count_ops_transpiled
 
 __all__ = ["add_parser", "run"]
 
 
 def add_parser(subparsers):
-    p = subparsers.add_parser("noise", help="where the speedup survives gate noise (MLAE)",
+    from qfp_circuits.studies.complexity import METHODS, NOISE_METHODS, NOISY_DEFAULT_METHODS, PROBLEMS
+
+    p = subparsers.add_parser("noise", help="where the speedup survives gate noise (simulated circuits)",
                               description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    add_problem_args(p)
     p.add_argument("--two-qubit-errors", type=float, nargs="+", default=[1e-5, 1e-4, 1e-3, 1e-2],
                    help="depolarizing errors of the two-qubit gates (default %(default)s)")
-    p.add_argument("--shots", type=int, default=100, help="shots per MLAE circuit (default 100)")
-    p.add_argument("--seeds", type=int, default=20, help="seeded trials per point (default 20)")
-    p.add_argument("--max-m", type=int, default=11, help="MLAE schedules m = 2..MAX_M (default 11)")
-    p.add_argument("--out", default=None, help="directory for survival.csv, curves.csv, curves.png")
+    p.add_argument("--eps", type=float, nargs="+", default=None,
+                   help="target precisions of the study (default: 6 log-spaced from 1e-1 to 1e-3)")
+    p.add_argument("--trials", type=int, default=8, help="seeded trials per point (default 8)")
+    p.add_argument("--seed", type=int, default=0, help="base seed (default 0)")
+    p.add_argument("--methods", nargs="+", choices=METHODS + NOISE_METHODS,
+                   default=list(NOISY_DEFAULT_METHODS))
+    p.add_argument("--problem", choices=list(PROBLEMS), default="paper",
+                   help="the sweep's problem, with --index-qubits (default: paper)")
+    p.add_argument("--jobs", type=int, default=1, help="gate errors run side by side in N processes")
+    p.add_argument("--ray", default=None, metavar="ADDRESS", help="run each gate error as a Ray task")
+    p.add_argument("--out", default="results/noise", help="output folder (default %(default)s)")
     p.add_argument("--json", action="store_true", help="print the rows as JSON")
+    g = p.add_argument_group("--closed-form (the first slice)")
+    g.add_argument("--closed-form", action="store_true", help="MLAE on the global-depolarising formula")
+    g.add_argument("--shots", type=int, default=100, help="shots per MLAE circuit (default 100)")
+    g.add_argument("--seeds", type=int, default=20, help="seeded trials per point (default 20)")
+    g.add_argument("--max-m", type=int, default=11, help="MLAE schedules m = 2..MAX_M (default 11)")
+    add_problem_args(p, index_qubits=5)  # the sweep's n: 5 (the paper's 7 costs ~20x per Q)
     p.set_defaults(func=run)
     return p
 
 
-def run(args) -> int:
-    bad = [e for e in args.two_qubit_errors if not 0 <= e < 1]
-    if bad:
-        raise ValueError(f"--two-qubit-errors must lie in [0, 1), got {bad}")
-    for name, value, low, high in (("--shots", args.shots, 1, 10**7), ("--seeds", args.seeds, 1, 10**4),
-                                   ("--max-m", args.max_m, 2, 14)):
-        if not low <= value <= high:
-            raise ValueError(f"{name} must be in {low}..{high}, got {value}")
+def _run_closed_form(args) -> int:
+    from qfp_circuits.circuits.grover import grover_operator
+    from qfp_circuits.studies.noise_study import speedup_survival, write_outputs
+    from statevector.decompose import count_ops_transpiled
+
     problem = problem_from_args(args)
     curves: dict = {}
     rows = speedup_survival(problem, args.two_qubit_errors, range(2, args.max_m + 1), args.shots,
                             range(args.seeds), curves)
-    if args.out:
-        write_outputs(rows, curves, problem, args.out)
+    write_outputs(rows, curves, problem, args.out)
     if args.json:
         print(json.dumps([asdict(r) for r in rows]))
         return 0
@@ -62,4 +75,59 @@ def run(args) -> int:
         ahead = r.qae_ahead_from or "never"
         print(f"{r.two_qubit_error:>8.0e} {r.lam:>9.4f} {r.method:>12} {r.floor:>10.2e} {ahead:>15} "
               f"{r.mc_overtakes_at:>16}")
+    return 0
+
+
+def _fmt(v, spec: str = ".3g") -> str:
+    return "-" if v is None else format(v, spec)
+
+
+def run(args) -> int:
+    bad = [e for e in args.two_qubit_errors if not 0 < e < 1]
+    if bad:
+        raise ValueError(f"--two-qubit-errors must lie in (0, 1), got {bad}")
+    for name, value, low, high in (("--shots", args.shots, 1, 10**7), ("--seeds", args.seeds, 1, 10**4),
+                                   ("--max-m", args.max_m, 2, 14), ("--jobs", args.jobs, 1, 256),
+                                   ("--trials", args.trials, 1, 10**4)):
+        if not low <= value <= high:
+            raise ValueError(f"{name} must be in {low}..{high}, got {value}")
+    if args.closed_form:
+        return _run_closed_form(args)
+    from pathlib import Path
+
+    from qfp_circuits.physics.problem import PAPER_DOMAIN, PAPER_POTENTIAL
+
+    given = [flag for flag, value, default in (("--potential", args.potential, PAPER_POTENTIAL),
+                                               ("--D", args.D, None), ("--beta", args.beta, None),
+                                               ("--domain", list(args.domain), list(PAPER_DOMAIN)),
+                                               ("--dim", args.dim, 1)) if value != default]
+    if given:
+        raise ValueError(f"the sweep runs a named --problem; {', '.join(given)} apply only with "
+                         f"--closed-form")
+
+    from qfp_circuits.studies.noise_sweep import SweepConfig, plot_sweep, run_sweep
+
+    if not 1 <= args.index_qubits <= 10:
+        raise ValueError(f"--index-qubits must be in 1..10, got {args.index_qubits}")
+    kwargs = {} if args.eps is None else {"eps": tuple(args.eps)}
+    config = SweepConfig(two_qubit_errors=tuple(args.two_qubit_errors), trials=args.trials, seed=args.seed,
+                         methods=tuple(args.methods), problem=args.problem,
+                         num_index_qubits=args.index_qubits,
+                         **kwargs)
+    rows = run_sweep(config, args.out, jobs=args.jobs, ray_address=args.ray)
+    plot_sweep(rows, Path(args.out) / "sweep.png",
+               f"{args.problem} problem, n = {args.index_qubits} index qubits, depolarizing p2 (p1 = p2/10), "
+               f"{args.trials} trials per point")
+    if args.json:
+        print(json.dumps(rows))
+        return 0
+    print(f"{'p2':>8} {'lam/Q':>7} {'Pk dev':>8} {'method':>17} {'best err':>9} {'at N':>9} {'slope':>6} "
+          f"{'floor':>9} {'ahead from':>10} {'MC overtakes':>12}")
+    for r in rows:
+        dev = _fmt(r["pk_max_deviation"], ".2e")
+        print(f"{r['two_qubit_error']:>8.0e} {r['lambda_per_Q']:>7.4f} {dev:>8} "
+              f"{r['method']:>17} {r['best_error']:>9.2e} {r['best_queries']:>9.0f} "
+              f"{_fmt(r['falling_slope'], '.2f'):>6} {_fmt(r['floor'], '.2e'):>9} "
+              f"{_fmt(r.get('qae_ahead_from'), '.0f'):>10} {_fmt(r.get('mc_overtakes_at'), '.3g'):>12}")
+    print(f"wrote {args.out}/sweep.csv, sweep.json, sweep.png and one study folder per gate error")
     return 0

@@ -6,7 +6,8 @@ Each has ``estimate(problem, seed) -> AmplitudeResult`` whose cost is counted fr
 from qfp_circuits.estimators.canonical import CanonicalQAE
 from qfp_circuits.estimators.classical import ExactSum, MonteCarlo, Quadrature, QuasiMonteCarlo
 from qfp_circuits.estimators.iterative import IterativeQAE
-from qfp_circuits.estimators.mlae import MaximumLikelihoodQAE
+from qfp_circuits.estimators.mlae import MaximumLikelihoodQAE, NoiseAwareMLAE
 
-__all__ = ["CanonicalQAE", "IterativeQAE", "MaximumLikelihoodQAE", "MonteCarlo", "QuasiMonteCarlo",
+__all__ = ["CanonicalQAE", "IterativeQAE", "MaximumLikelihoodQAE", "NoiseAwareMLAE", "MonteCarlo",
+           "QuasiMonteCarlo",
            "Quadrature", "ExactSum"]

@@ -20,7 +20,7 @@ from qfp_circuits.estimators.results import AmplitudeResult, Cost
 from qfp_circuits.physics.problem import FPProblem
 from qfp_circuits.rng import as_generator
 
-__all__ = ["MaximumLikelihoodQAE", "log_likelihood"]
+__all__ = ["MaximumLikelihoodQAE", "NoiseAwareMLAE", "log_likelihood"]
 
 
 def log_likelihood(theta, powers, ones, shots) -> np.ndarray:
@@ -71,13 +71,22 @@ class MaximumLikelihoodQAE:
                               bounds=(lo, hi), method="bounded", options={"xatol": 1e-13})
         return float(res.x) if -res.fun >= ll[i] else float(grid[i])
 
-    def estimate(self, problem: FPProblem, seed=None) -> AmplitudeResult:
+    def _run(self, problem: FPProblem, seed):
+        """The good counts of every circuit of the schedule, and their (A-queries, Q-applications)."""
         rng = as_generator(seed)
         ones, n_a, n_q = [], 0, 0
         for k in self.powers:
             prob, qa, qq = self.engine.good_probability(problem, k)
             ones.append(int(rng.binomial(self.shots, min(max(prob, 0.0), 1.0))))
             n_a, n_q = n_a + self.shots * qa, n_q + self.shots * qq
+        return ones, n_a, n_q
+
+    def _cost(self, n_a: int, n_q: int) -> Cost:
+        return Cost(oracle_queries=n_a, grover_applications=n_q, shots=self.shots * len(self.powers),
+                    potential_evaluations=0)
+
+    def estimate(self, problem: FPProblem, seed=None) -> AmplitudeResult:
+        ones, n_a, n_q = self._run(problem, seed)
         theta = self.theta_mle(ones)
         a_hat = math.sin(theta) ** 2
         if self.interval == "fisher":
@@ -90,8 +99,7 @@ class MaximumLikelihoodQAE:
             method="mlae",
             estimate=a_hat,
             confidence_interval=ci,
-            cost=Cost(oracle_queries=n_a, grover_applications=n_q, shots=self.shots * len(self.powers),
-                      potential_evaluations=0),
+            cost=self._cost(n_a, n_q),
             log_Z_estimate=problem.log_Z_from_amplitude(a_hat),
             details={"powers": self.powers, "ones": tuple(ones), "shots_per_circuit": self.shots,
                      "theta": theta, "interval": self.interval, "engine": self.engine.name,
@@ -107,3 +115,29 @@ class MaximumLikelihoodQAE:
         inside = grid[ll >= best - chi2.ppf(1 - self.alpha, df=1) / 2]
         a = np.sin(np.append(inside, theta_hat)) ** 2
         return float(a.min()), float(a.max())
+
+
+class NoiseAwareMLAE(MaximumLikelihoodQAE):
+    """MLAE whose likelihood has the global-depolarising decay (Tanaka et al. 2021, "Amplitude
+    estimation via maximum likelihood on noisy quantum computer", Quantum Inf. Process. 20:293):
+    ``P_k = e^{-lam k} sin^2((2k+1) theta) + (1 - e^{-lam k}) / 2``, amplitude and decay fitted
+    together (:func:`qfp_circuits.theory.mle_depolarized`), so decayed contrast is not read as another
+    amplitude. Same schedule and circuits as :class:`MaximumLikelihoodQAE`; no confidence interval
+    (the Fisher interval of the noiseless model does not hold under noise), ``details["lambda"]`` the
+    fitted decay per Q."""
+
+    @property
+    def name(self) -> str:
+        return f"mlae_noise_aware(m={self.m})"
+
+    def estimate(self, problem: FPProblem, seed=None) -> AmplitudeResult:
+        from qfp_circuits.theory import mle_depolarized
+
+        ones, n_a, n_q = self._run(problem, seed)
+        a_hat, lam = mle_depolarized(self.powers, ones, [self.shots] * len(self.powers))
+        return AmplitudeResult(
+            method="mlae_noise_aware", estimate=a_hat, confidence_interval=None, cost=self._cost(n_a, n_q),
+            log_Z_estimate=problem.log_Z_from_amplitude(a_hat),
+            details={"powers": self.powers, "ones": tuple(ones), "shots_per_circuit": self.shots,
+                     "lambda": lam, "engine": self.engine.name},
+        )

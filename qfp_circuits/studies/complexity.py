@@ -54,7 +54,7 @@ import numpy as np
 from scipy import stats
 
 from qfp_circuits import paper
-from qfp_circuits.estimators import CanonicalQAE, IterativeQAE, MaximumLikelihoodQAE
+from qfp_circuits.estimators import CanonicalQAE, IterativeQAE, MaximumLikelihoodQAE, NoiseAwareMLAE
 from qfp_circuits.estimators.classical import AdaptiveQuadrature, MonteCarlo, Quadrature, QuasiMonteCarlo
 from qfp_circuits.estimators.engines import ENGINES, AnalyticEngine, make_engine
 from qfp_circuits.files import atomic_write_text, write_json
@@ -63,7 +63,8 @@ from qfp_circuits.physics.problem import FPProblem
 from qfp_circuits.theory import bhmt_error_bound, median_repetitions
 
 __all__ = [
-    "COLUMNS", "CONFIDENCE", "DETERMINISTIC_METHODS", "EQUAL_GUARANTEE", "METHODS", "PROBLEMS",
+    "COLUMNS", "CONFIDENCE", "DETERMINISTIC_METHODS", "EQUAL_GUARANTEE", "METHODS", "NOISE_METHODS",
+    "NOISY_DEFAULT_METHODS", "PROBLEMS",
     "QUICK_EPS", "QUICK_TRIALS", "QUANTUM_METHODS", "ROW_SETTINGS", "StudyConfig", "canonical_eval_qubits",
     "fit_slope", "make_problem", "mc_samples", "mlae_eval_qubits", "plot_study", "quadrature_points",
     "read_rows", "run_study", "summarize",
@@ -71,7 +72,11 @@ __all__ = [
 
 METHODS = ("canonical", "canonical_mle", "canonical_median", "iqae", "mlae", "monte_carlo",
            "quasi_monte_carlo", "quadrature", "quadrature_adaptive")
-QUANTUM_METHODS = ("canonical", "canonical_mle", "canonical_median", "iqae", "mlae")
+QUANTUM_METHODS = ("canonical", "canonical_mle", "canonical_median", "iqae", "mlae", "mlae_noise_aware")
+NOISE_METHODS = ("mlae_noise_aware",)
+"""Methods for noisy circuits, allowed in any study but not run by default."""
+NOISY_DEFAULT_METHODS = ("canonical", "iqae", "mlae", "mlae_noise_aware", "monte_carlo")
+"""What ``qfpflow complexity --noise SPEC`` runs unless ``--methods`` says otherwise."""
 DETERMINISTIC_METHODS = ("quadrature", "quadrature_adaptive")
 """One trial per eps."""
 CONFIDENCE = 0.95
@@ -128,6 +133,9 @@ class StudyConfig:
     'circuit' (simulated) or 'analytic' (closed forms)."""
     max_circuit_m: int = 13
     """Canonical QAE with more evaluation qubits uses the closed-form distribution."""
+    noise: str | None = None
+    """A noise spec (:func:`statevector.noise.noise_model_from_spec`): the quantum methods then run
+    on :class:`~qfp_circuits.estimators.noisy.NoisyEngine` (``engine`` must stay 'circuit')."""
 
     def __post_init__(self):
         self.eps = tuple(self.eps)
@@ -141,13 +149,19 @@ class StudyConfig:
             raise ValueError(f"trials must be an int >= 1, got {self.trials!r}")
         if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
             raise ValueError(f"seed must be an int >= 0, got {self.seed!r}")
-        for name, allowed in (("methods", METHODS), ("problems", tuple(PROBLEMS))):
+        for name, allowed in (("methods", METHODS + NOISE_METHODS), ("problems", tuple(PROBLEMS))):
             bad = [v for v in getattr(self, name) if v not in allowed]
             if bad or not getattr(self, name):
                 raise ValueError(
                     f"{name} must be a non-empty subset of {allowed}, got {getattr(self, name)!r}")
         if self.engine not in ENGINES:
             raise ValueError(f"engine must be one of {sorted(ENGINES)}, got {self.engine!r}")
+        if self.noise is not None:
+            from statevector.noise import noise_model_from_spec
+
+            noise_model_from_spec(self.noise)  # a bad spec or file fails here, before any trial
+            if self.engine != "circuit":
+                raise ValueError(f"a noise model needs the circuit engine, got engine={self.engine!r}")
 
 
 def make_problem(name: str, num_index_qubits: int = 7) -> FPProblem:
@@ -192,9 +206,16 @@ class _Plan:
     """Estimators for one problem, built once per (method, eps) and sharing one engine: each distinct
     circuit (Q^k A, or QPE with m qubits) is simulated once per problem, not once per (method, eps)."""
 
-    def __init__(self, problem: FPProblem, config: StudyConfig):
+    def __init__(self, problem: FPProblem, config: StudyConfig, cache_dir: Path | None = None):
         self.problem, self.config = problem, config
-        self.engine = make_engine(config.engine)
+        if config.noise is None:
+            self.engine = make_engine(config.engine)
+        else:
+            from qfp_circuits.estimators.noisy import NoisyEngine
+            from statevector.noise import noise_model_from_spec, spec_identity
+
+            self.engine = NoisyEngine(noise_model_from_spec(config.noise), spec_identity(config.noise),
+                                      cache_dir=cache_dir)
         self._cache: dict = {}
 
     def get(self, method: str, eps: float):
@@ -210,13 +231,15 @@ class _Plan:
             shots, refine = {"canonical": (1, "grid"), "canonical_mle": (CANONICAL_MLE_SHOTS, "mle"),
                              "canonical_median": (median_repetitions(CONFIDENCE), "median")}[method]
             m = canonical_eval_qubits(a, eps, 1 if method == "canonical_median" else shots)
-            engine = self.engine if m <= cfg.max_circuit_m else AnalyticEngine()
-            return CanonicalQAE(m, shots=shots, refine=refine, engine=engine), m, engine.name, False
+            engine = self.engine if m <= cfg.max_circuit_m or cfg.noise else AnalyticEngine()
+            source = getattr(engine, "qpe_source", engine.name)
+            return CanonicalQAE(m, shots=shots, refine=refine, engine=engine), m, source, False
         if method == "iqae":
             return IterativeQAE(eps, alpha=0.05, engine=self.engine), 0, self.engine.name, False
-        if method == "mlae":
+        if method in ("mlae", "mlae_noise_aware"):
             m = mlae_eval_qubits(a, eps)
-            est = MaximumLikelihoodQAE(m, shots=MLAE_SHOTS, engine=self.engine)
+            cls = MaximumLikelihoodQAE if method == "mlae" else NoiseAwareMLAE
+            est = cls(m, shots=MLAE_SHOTS, engine=self.engine)
             return est, m, self.engine.name, False
         if method == "monte_carlo":
             k = mc_samples(p, eps)
@@ -324,14 +347,18 @@ class _RowWriter:
         self.n += 1
 
 
-ROW_SETTINGS = ("source", "max_circuit_m", "num_index_qubits")
+ROW_SETTINGS = ("source", "max_circuit_m", "num_index_qubits", "noise")
 """Settings that change a row without changing its key (problem, method, eps, seed), by their names on
-disk: ``source`` is ``StudyConfig.engine`` (the files keep the earlier name, so older outputs resume)."""
+disk: ``source`` is ``StudyConfig.engine`` (the files keep the earlier name, so older outputs resume);
+``noise`` is :func:`statevector.noise.spec_identity` of the spec (None: noiseless)."""
 
 
 def _row_settings(config: StudyConfig) -> dict:
+    from statevector.noise import spec_identity
+
     return {"source": config.engine, "max_circuit_m": config.max_circuit_m,
-            "num_index_qubits": config.num_index_qubits}
+            "num_index_qubits": config.num_index_qubits,
+            "noise": None if config.noise is None else spec_identity(config.noise)}
 
 
 def _check_settings(out: Path, config: StudyConfig) -> None:
@@ -386,7 +413,7 @@ def run_study(config: StudyConfig, out: str | Path, progress: bool = True) -> li
     for pname, method, eps, seed in tqdm(tasks, desc="complexity", disable=not progress, unit="trial"):
         if pname not in problems:
             problems[pname] = make_problem(pname, config.num_index_qubits)
-            plans[pname] = _Plan(problems[pname], config)
+            plans[pname] = _Plan(problems[pname], config, out / "noisy_pk")
         est, size, source, _ = plans[pname].get(method, eps)
         result = est.estimate(problems[pname], _trial_rng(seed, pname, method, eps))
         row = _row(pname, method, eps, seed, problems[pname], result, source, size)
@@ -413,7 +440,8 @@ def fit_slope(x, y, level: float = 0.95) -> dict:
 def _interp_loglog(x, y, x0: float) -> float | None:
     """y at x0 by linear interpolation in log-log (None outside the range of x)."""
     order = np.argsort(x)
-    lx, ly = np.log(np.asarray(x, float)[order]), np.log(np.asarray(y, float)[order])
+    with np.errstate(divide="ignore"):  # a zero (no Grover operator at m = 1) is log 0 = -inf, then 0 back
+        lx, ly = np.log(np.asarray(x, float)[order]), np.log(np.asarray(y, float)[order])
     if not lx[0] <= math.log(x0) <= lx[-1]:
         return None
     return float(math.exp(np.interp(math.log(x0), lx, ly)))
@@ -465,8 +493,11 @@ def summarize(rows: list[dict], ratio_eps: float = 1e-3) -> dict:
                 continue
             mc_q, q_a = at_target(mc, "mean_oracle_queries"), at_target(qm, "mean_oracle_queries")
             q_q = at_target(qm, "mean_grover_applications")
-            at_error = [None if m["slope"] in (None, 0) else
-                        math.exp((math.log(ratio_eps) - m["intercept"]) / m["slope"]) for m in (mc, qm)]
+            # queries at which the fitted line reaches ratio_eps; None where it never does in floats
+            # (a flat or rising curve, as under noise)
+            logs = [None if m["slope"] in (None, 0) else (math.log(ratio_eps) - m["intercept"]) / m["slope"]
+                    for m in (mc, qm)]
+            at_error = [None if v is None or v > 700 else math.exp(v) for v in logs]
             entry[f"monte_carlo/{q}"] = {
                 "equal_guarantee": q in EQUAL_GUARANTEE,
                 "at_target_eps": None if None in (mc_q, q_a) else mc_q / q_a,
@@ -495,7 +526,7 @@ def plot_study(rows: list[dict], summary: dict, path: str | Path, num_index_qubi
 
     pnames = list(summary["problems"])
     fig, axes = plt.subplots(1, len(pnames), figsize=(5.2 * len(pnames), 4.4), squeeze=False)
-    colors = dict(zip(METHODS, plt.rcParams["axes.prop_cycle"].by_key()["color"]))
+    colors = dict(zip(METHODS + NOISE_METHODS, plt.rcParams["axes.prop_cycle"].by_key()["color"]))
     for ax, pname in zip(axes[0], pnames):
         problem = make_problem(pname, num_index_qubits)
         a = problem.amplitude

@@ -10,7 +10,8 @@ An Aer user's model code runs unchanged apart from the import::
 
 Exact noisy states come from :meth:`statevector.DensityMatrix.from_instruction` (``noise_model=``);
 shot counts of circuits too large for a density matrix from :func:`trajectory_counts` (Monte Carlo
-trajectories on statevectors, readout errors on the sampled bits).
+trajectories on statevectors, readout errors on the sampled bits). A model from a spec string or a
+JSON file: :func:`noise_model_from_spec`, :func:`load_noise_model` (:mod:`statevector.noise.spec`).
 """
 
 from .errors import (
@@ -28,6 +29,7 @@ from .errors import (
     thermal_relaxation_error,
 )
 from .model import NoiseModel, kraus_channels, noisy_steps, to_basis
+from .spec import load_noise_model, noise_model_from_spec, spec_identity
 from .trajectories import apply_readout, trajectory_counts, trajectory_samples
 
 __all__ = [
@@ -50,4 +52,7 @@ __all__ = [
     "trajectory_samples",
     "trajectory_counts",
     "apply_readout",
+    "load_noise_model",
+    "noise_model_from_spec",
+    "spec_identity",
 ]

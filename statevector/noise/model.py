@@ -152,6 +152,10 @@ class NoiseModel:
                              f"instruction acts on {len(qubits)}: {list(qubits)}")
         return error
 
+    def all_qubit_quantum_error(self, name: str) -> QuantumError | None:
+        """The error added for ``name`` on all qubits (None: none), qubit-specific ones aside."""
+        return self._default.get(name)
+
     # ---- readout errors --------------------------------------------------------------------------
     def add_all_qubit_readout_error(self, error, warnings: bool = True) -> None:
         """A single-qubit readout error on every measured qubit without its own."""

@@ -86,8 +86,8 @@ def test_speedup_survival_rows():
 def test_qfpflow_noise_writes_table_csv_and_figure(tmp_path, capsys):
     from qfp_circuits.cli import main
 
-    assert main(["noise", "--index-qubits", "3", "--two-qubit-errors", "1e-3", "--seeds", "2", "--max-m", "4",
-                 "--out", str(tmp_path)]) == 0
+    assert main(["noise", "--closed-form", "--index-qubits", "3", "--two-qubit-errors", "1e-3",
+                 "--seeds", "2", "--max-m", "4", "--out", str(tmp_path)]) == 0
     assert "noise_aware" in capsys.readouterr().out
     lines = (tmp_path / "survival.csv").read_text().splitlines()
     assert lines[0].split(",") == ["two_qubit_error", "lambda_per_Q", "method", "floor", "qae_ahead_from",
@@ -98,7 +98,10 @@ def test_qfpflow_noise_writes_table_csv_and_figure(tmp_path, capsys):
 
 
 @pytest.mark.parametrize("argv, match", [(["--two-qubit-errors", "1.5"], "two-qubit-errors"),
-                                         (["--shots", "0"], "--shots"), (["--max-m", "1"], "--max-m")])
+                                         (["--shots", "0"], "--shots"), (["--max-m", "1"], "--max-m"),
+                                         (["--jobs", "0"], "--jobs"),
+                                         (["--potential", "x**2"], "--closed-form"),
+                                         (["--index-qubits", "11"], "--index-qubits")])
 def test_qfpflow_noise_bad_input(argv, match, capsys):
     from qfp_circuits.cli import main
 

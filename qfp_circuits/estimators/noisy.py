@@ -1,0 +1,214 @@
+"""The noisy execution engine: P(good) of ``Q^k A|0>`` from density matrices of the noisy circuits.
+
+:class:`NoisyEngine` answers ``good_probability(problem, k)`` as the other engines do, so IQAE, MLAE
+and the noise-aware MLAE run unchanged on it; their shots are then binomial draws from the simulated
+``P_k``. A and Q are transpiled to the noise model's basis once, and the density matrix of
+``A|0>`` (with every gate's error) is evolved through the noisy Q:
+``rho_{k+1} = noisy Q (rho_k)``, so all ``k <= K`` cost K applications of Q. ``P_k`` is the
+probability that the objective qubit *reads* 1: its true probability through the model's readout
+error on that qubit, if any.
+
+The table of ``P_k`` (and the last ``rho``) is kept per (noise spec, problem) and, with
+``cache_dir``, on disk (``noisy_pk_<hash>.npz``, written atomically after every extension), so a
+killed study resumes without recomputing it. Once ``max |rho_{k+1} - rho_k| <= tol`` the state has
+reached the channel's fixed point and every later ``P_k`` is the last one (``converged_at``).
+
+Canonical QAE's circuit (QPE with m evaluation qubits, ``2^m - 1`` controlled Q) does not fit a
+density matrix here (the paper's problem at m = 3 is 11 qubits and 5604 CX; the studies need m up
+to 11), so ``qpe_distribution`` is a labelled approximation: the noiseless distribution (Brassard et
+al.'s closed form, checked against the simulated circuit by ``qfpflow verify``) under one global
+depolarising channel of the whole circuit, ``F P(y) + (1 - F) / 2^m``, with ``F`` the product over
+the transpiled circuit's gates of each gate error's depolarising fidelity ``(Tr S - 1) / (d^2 - 1)``
+(S its superoperator; ``1 - p`` for ``depolarizing_error(p)``). Its rows carry ``source = QPE_SOURCE``.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import os
+from pathlib import Path
+
+import numpy as np
+
+from qfp_circuits.circuits.counting import grover_applications, oracle_queries
+from qfp_circuits.circuits.execution import AmplitudeCircuits
+from qfp_circuits.physics.problem import FPProblem
+from qfp_circuits.theory import qae_outcome_distribution
+from statevector import DensityMatrix
+from statevector.decompose import count_ops_transpiled
+from statevector.noise import NoiseModel, to_basis
+
+__all__ = ["NoisyEngine", "QPE_SOURCE", "GoodProbabilityTable", "depolarizing_fidelity", "circuit_fidelity"]
+
+QPE_SOURCE = "noisy-qpe-global-depolarizing-approx"
+"""The ``source`` of canonical-QAE rows under noise: not simulated, see the module docstring."""
+
+
+def depolarizing_fidelity(error) -> float:
+    """``(Tr S - 1) / (d^2 - 1)`` for a QuantumError with superoperator S on d = 2^k levels: the
+    parameter of the depolarising channel with the same average fidelity (``1 - p`` for
+    ``depolarizing_error(p, k)``)."""
+    d2 = 4 ** error.num_qubits
+    return float((np.trace(error.to_superop()).real - 1) / (d2 - 1))
+
+
+def circuit_fidelity(circuit, noise_model: NoiseModel) -> float:
+    """``prod_g depolarizing_fidelity(error of g)`` over the gates of ``circuit`` transpiled to the
+    model's basis, counted without building the transpiled circuit; each gate name's all-qubit error
+    (qubit-specific errors are left out of this approximation)."""
+    basis = set(noise_model.basis_gates)
+    zsx = not ({"cx", "u"} <= basis or {"cx", "ry", "rz"} <= basis)
+    counts = count_ops_transpiled(circuit, ("cx", "u") if zsx else
+                                  tuple(sorted(basis & {"cx", "u", "ry", "rz"})))
+    if zsx:  # u = rz sx rz sx rz (statevector.noise.model.to_basis)
+        u = counts.pop("u", 0)
+        counts["sx"] = counts.get("sx", 0) + 2 * u
+        counts["rz"] = counts.get("rz", 0) + 3 * u
+    log_f = 0.0
+    for name, count in counts.items():
+        err = noise_model.all_qubit_quantum_error(name)
+        if err is not None:
+            f = depolarizing_fidelity(err)
+            log_f += count * (math.log(f) if f > 0 else -math.inf)
+    return math.exp(log_f)
+
+
+def _atomic_savez(path: Path, **arrays) -> None:
+    tmp = path.with_name(path.name + ".tmp.npz")
+    np.savez(tmp, **arrays)
+    os.replace(tmp, path)
+
+
+class GoodProbabilityTable:
+    """``P_0, P_1, ...`` of one (noise model, problem), extended on demand and cached on disk.
+
+    ``global_error`` (a QuantumError on all work qubits, optional) is applied after every Q besides
+    the gates' own errors: with an ideal model and ``depolarizing_error(1 - e^{-lam}, n)`` it is the
+    global-depolarising model of the closed form, which the tests check the table against."""
+
+    def __init__(self, problem: FPProblem, noise_model: NoiseModel, identity: str, cache_dir=None,
+                 tol: float = 1e-13, max_power: int = 4096, global_error=None):
+        self.problem, self.noise_model, self.tol, self.max_power = problem, noise_model, tol, max_power
+        self.global_error = global_error
+        circuits = AmplitudeCircuits(problem)
+        self.num_work_qubits = circuits.num_work_qubits
+        self._a = to_basis(circuits.oracle, noise_model.basis_gates)
+        self._q = to_basis(circuits.grover, noise_model.basis_gates)
+        desc = {"noise": identity, "potential": problem.potential_text, "D": problem.D,
+                "domain": list(problem.domain), "num_index_qubits": problem.num_index_qubits,
+                "dim": problem.dim, "tol": tol, "global_error": None if global_error is None else
+                hashlib.sha256(np.round(global_error.to_superop(), 14).tobytes()).hexdigest()}
+        self.description = desc
+        self.key = hashlib.sha256(json.dumps(desc, sort_keys=True).encode()).hexdigest()[:16]
+        self.path = None if cache_dir is None else Path(cache_dir) / f"noisy_pk_{self.key}.npz"
+        self.probabilities: list[float] = []
+        self.converged_at: int | None = None
+        self._rho: DensityMatrix | None = None
+        if self.path is not None and self.path.exists():
+            self._load()
+
+    def _load(self) -> None:
+        with np.load(self.path) as f:
+            if str(f["description"]) != json.dumps(self.description, sort_keys=True):
+                raise ValueError(f"{self.path} holds P_k of another model or problem: {f['description']}")
+            self.probabilities = [float(p) for p in f["probabilities"]]
+            conv = int(f["converged_at"])
+            self.converged_at = None if conv < 0 else conv
+            self._rho = DensityMatrix(f["rho"])
+
+    def _save(self) -> None:
+        if self.path is None:
+            return
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        _atomic_savez(self.path, probabilities=np.array(self.probabilities), rho=self._rho.data,
+                      converged_at=np.array(-1 if self.converged_at is None else self.converged_at),
+                      description=np.array(json.dumps(self.description, sort_keys=True)))
+
+    def _read_one(self, rho: DensityMatrix) -> float:
+        anc = self.num_work_qubits - 1
+        p0, p1 = (float(v) for v in rho.probabilities([anc]))
+        for _, err in self.noise_model.readout_errors([anc]):
+            r = err.probabilities  # r[true][recorded]
+            return p0 * float(r[0][1]) + p1 * float(r[1][1])
+        return p1
+
+    def __getitem__(self, k: int) -> float:
+        if isinstance(k, bool) or not isinstance(k, (int, np.integer)) or k < 0:
+            raise ValueError(f"the Grover power k must be an integer >= 0, got {k!r}")
+        k = int(k)
+        if self.converged_at is not None and k >= self.converged_at:
+            return self.probabilities[self.converged_at]
+        if k >= len(self.probabilities):
+            self._extend(min(k, self.max_power))
+        if self.converged_at is not None and k >= self.converged_at:
+            return self.probabilities[self.converged_at]
+        if k > self.max_power:
+            raise ValueError(f"P_k of the noisy circuits for k = {k} needs {k} applications of the noisy Q "
+                             f"(the state had not reached its fixed point by k = {self.max_power}); at most "
+                             f"max_power = {self.max_power} are allowed")
+        return self.probabilities[k]
+
+    def _extend(self, k: int) -> None:
+        if self._rho is None:
+            self._rho = DensityMatrix.from_instruction(self._a, noise_model=self.noise_model)
+            self.probabilities = [self._read_one(self._rho)]
+        while len(self.probabilities) <= k and self.converged_at is None:
+            nxt = self._rho.evolve(self._q, noise_model=self.noise_model)
+            if self.global_error is not None:
+                nxt = nxt.evolve(self.global_error)
+            self.probabilities.append(self._read_one(nxt))
+            if float(np.max(np.abs(nxt.data - self._rho.data))) <= self.tol:
+                self.converged_at = len(self.probabilities) - 1
+            self._rho = nxt
+        self._save()
+
+
+class NoisyEngine:
+    """Good-state probabilities of the noisy circuits (density matrices, module docstring)."""
+
+    name = "noisy"
+    qpe_source = QPE_SOURCE
+
+    def __init__(self, noise_model: NoiseModel, identity: str, cache_dir=None, tol: float = 1e-13,
+                 max_power: int = 4096):
+        if not isinstance(noise_model, NoiseModel):
+            raise ValueError(f"noise_model must be a statevector.noise.NoiseModel, got {noise_model!r}")
+        self.noise_model, self.identity = noise_model, identity
+        self.cache_dir, self.tol, self.max_power = cache_dir, tol, max_power
+        self._tables: dict = {}
+        self._circuits: AmplitudeCircuits | None = None
+        self._costs: dict = {}
+
+    def table(self, problem: FPProblem) -> GoodProbabilityTable:
+        key = id(problem)
+        if key not in self._tables:
+            self._tables[key] = (problem, GoodProbabilityTable(problem, self.noise_model, self.identity,
+                                                               self.cache_dir, self.tol, self.max_power))
+        return self._tables[key][1]
+
+    def _amplitude_circuits(self, problem: FPProblem) -> AmplitudeCircuits:
+        if self._circuits is None or self._circuits.problem is not problem:
+            self._circuits, self._costs = AmplitudeCircuits(problem), {}
+        return self._circuits
+
+    def good_probability(self, problem: FPProblem, k: int) -> tuple[float, int, int]:
+        """(recorded P(objective qubit = 1) after noisy Q^k A|0>, A-queries, Q-applications per shot)."""
+        p = self.table(problem)[k]
+        circuits = self._amplitude_circuits(problem)
+        if ("good", k) not in self._costs:
+            qc = circuits.power_circuit(k)
+            self._costs[("good", k)] = (oracle_queries(qc), grover_applications(qc))
+        return (p, *self._costs[("good", k)])
+
+    def qpe_distribution(self, problem: FPProblem, m: int) -> tuple[np.ndarray, int, int]:
+        """The labelled approximation of the module docstring: ``F P(y) + (1 - F) / 2^m``."""
+        circuits = self._amplitude_circuits(problem)
+        if ("qpe", m) not in self._costs:
+            qc = circuits.qpe_circuit(m)
+            self._costs[("qpe", m)] = (circuit_fidelity(qc, self.noise_model), oracle_queries(qc),
+                                       grover_applications(qc))
+        f, n_a, n_q = self._costs[("qpe", m)]
+        probs = qae_outcome_distribution(problem.amplitude, m)  # the noiseless QPE distribution
+        return f * probs + (1 - f) / probs.size, n_a, n_q

@@ -1,0 +1,75 @@
+"""Independent tasks side by side: local processes or Ray tasks, results in the order of the inputs.
+
+``map_tasks(fn, items, jobs=N)`` runs ``fn(item)`` for every item, serially when ``jobs == 1``, in up
+to N spawned processes otherwise (no forked state), or as one Ray task each with
+``ray_address`` (``ray`` imported only then: ``pip install 'quantfpflow[distributed]'``; ``ray.init``
+only if Ray is not initialised yet, ``ray.shutdown`` only then). ``fn`` must be a module-level
+function and the items picklable. A task that raises cancels those not started and is re-raised
+after the running ones end. The results do not depend on how the tasks were spread as long as
+``fn`` draws only from its own seeded generators.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+from collections.abc import Callable, Sequence
+from concurrent.futures import ProcessPoolExecutor
+from contextlib import contextmanager
+from typing import Any
+
+__all__ = ["check_jobs", "import_ray", "map_tasks", "ray_session"]
+
+
+def check_jobs(jobs) -> int:
+    """``jobs`` as an int >= 1; ValueError otherwise."""
+    if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
+        raise ValueError(f"jobs must be an integer >= 1, got {jobs!r}")
+    return jobs
+
+
+def import_ray():
+    """The ``ray`` module, or ImportError naming the extra that installs it."""
+    try:
+        import ray
+    except ImportError as exc:
+        raise ImportError("ray_address needs Ray: pip install 'quantfpflow[distributed]' "
+                          "(or pip install 'ray[client]>=2.9')") from exc
+    return ray
+
+
+@contextmanager
+def ray_session(address: str):
+    """``ray`` connected to ``address`` (as ``ray.init`` takes it: "local", "auto", "ray://host:port");
+    initialised here only if it was not yet, and then shut down on exit."""
+    ray = import_ray()
+    started = not ray.is_initialized()
+    if started:
+        kwargs = {"include_dashboard": False} if address == "local" else {}
+        ray.init(address=address, log_to_driver=False, **kwargs)
+    try:
+        yield ray
+    finally:
+        if started:
+            ray.shutdown()
+
+
+def map_tasks(fn: Callable[[Any], Any], items: Sequence, jobs: int = 1,
+              ray_address: str | None = None) -> list:
+    """``[fn(item) for item in items]``, spread over ``jobs`` processes or a Ray cluster."""
+    items = list(items)
+    check_jobs(jobs)
+    if ray_address is not None:
+        with ray_session(ray_address) as ray:
+            remote = ray.remote(num_cpus=1)(fn)
+            return ray.get([remote.remote(item) for item in items])
+    if jobs == 1 or len(items) <= 1:
+        return [fn(item) for item in items]
+    ctx = multiprocessing.get_context("spawn")
+    with ProcessPoolExecutor(max_workers=min(jobs, len(items)), mp_context=ctx) as pool:
+        futures = [pool.submit(fn, item) for item in items]
+        try:
+            return [f.result() for f in futures]
+        except BaseException:
+            for f in futures:
+                f.cancel()
+            raise

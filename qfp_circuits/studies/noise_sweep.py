@@ -1,0 +1,200 @@
+"""The noisy query study on simulated circuits: error floors, and a sweep over the gate error.
+
+**One noise model** (``qfpflow complexity --noise SPEC``): the query-count study of
+:mod:`qfp_circuits.studies.complexity` with its quantum methods on
+:class:`~qfp_circuits.estimators.noisy.NoisyEngine` (density matrices of the transpiled noisy
+circuits; canonical QAE as the labelled global-depolarising approximation). :func:`noise_summary`
+reads its summary per method, by these rules (``points`` in order of increasing queries, each with
+the median |error| over the trials):
+
+* ``best_error``: the smallest median |error| of the curve, reached at ``best_queries``;
+* ``falling_slope``: the OLS slope of log median |error| on log queries over the points up to and
+  including the best one (None with fewer than 3 such points);
+* ``floor``: where the error has stopped falling: the median of the last ``FLOOR_POINTS`` points'
+  median errors if the slope over them is above ``FLAT_SLOPE``, else None (still falling at the
+  largest query count tried);
+* ``qae_ahead_from``: the first point's queries at which the method's median error is below Monte
+  Carlo's at the same queries (Monte Carlo's fitted power law from the same study; None: never);
+* ``mc_overtakes_at``: the queries at which Monte Carlo's fitted power law reaches ``best_error``:
+  beyond them Monte Carlo attains precisions this method never reached in the study.
+
+**The sweep** (``qfpflow noise``): the same study at several two-qubit errors ``p2`` (spec
+``depolarizing:p2``, one-qubit error p2 / 10), each point in its own folder ``p2_<p2>/`` (resumable
+like the study; P_k tables cached there), spread over ``--jobs`` processes or ``--ray`` tasks with the
+same results as a serial run (each point is computed whole by one process, seeded by its rows' keys).
+Per point it also reports how far the gate-level P_k depart from the global-depolarising closed form
+``e^{-lam k} sin^2((2k+1) theta) + (1 - e^{-lam k}) / 2`` with ``lam`` from Q's transpiled gate counts.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+
+from qfp_circuits.files import atomic_write_text, write_json
+from qfp_circuits.parallel import map_tasks
+from qfp_circuits.studies.complexity import NOISY_DEFAULT_METHODS, StudyConfig, fit_slope, make_problem
+
+__all__ = ["FLAT_SLOPE", "FLOOR_POINTS", "SweepConfig", "noise_summary", "pk_deviation", "run_sweep",
+           "plot_sweep", "point_dir", "read_sweep_csv", "SWEEP_COLUMNS"]
+
+FLOOR_POINTS = 3
+FLAT_SLOPE = -0.2
+SWEEP_COLUMNS = ("two_qubit_error", "lambda_per_Q", "pk_max_deviation", "method", "best_error",
+                 "best_queries", "falling_slope", "floor", "qae_ahead_from", "mc_overtakes_at")
+
+
+def _mc_error(mc: dict, queries: float) -> float:
+    return math.exp(mc["intercept"] + mc["slope"] * math.log(queries))
+
+
+def noise_summary(summary: dict, problem: str = "paper") -> dict:
+    """Per method of ``problem`` in a complexity summary: the curve and the rules of the module
+    docstring. Monte Carlo's own entry has no ahead/overtake fields."""
+    mc = summary["methods"].get(f"{problem}/monte_carlo")
+    mc_ok = mc is not None and mc["slope"] not in (None, 0)
+    out = {}
+    for m in summary["methods"].values():
+        if m["problem"] != problem:
+            continue
+        pts = sorted(m["points"], key=lambda p: p["mean_oracle_queries"])
+        q = [p["mean_oracle_queries"] for p in pts]
+        e = [p["median_abs_error"] for p in pts]
+        best = int(np.argmin(e))
+        fall = fit_slope(q[:best + 1], e[:best + 1])
+        tail = fit_slope(q[-FLOOR_POINTS:], e[-FLOOR_POINTS:]) if len(pts) >= FLOOR_POINTS else \
+            {"slope": None}
+        flat = tail["slope"] is not None and tail["slope"] > FLAT_SLOPE
+        row = {"curve": [[qi, ei] for qi, ei in zip(q, e)], "best_error": e[best], "best_queries": q[best],
+               "falling_slope": fall["slope"], "floor": float(np.median(e[-FLOOR_POINTS:])) if flat else None}
+        if m["method"] != "monte_carlo":
+            ahead = next((qi for qi, ei in zip(q, e) if mc_ok and ei < _mc_error(mc, qi)), None)
+            row["qae_ahead_from"] = ahead
+            log_n = (math.log(max(e[best], 1e-300)) - mc["intercept"]) / mc["slope"] if mc_ok else None
+            row["mc_overtakes_at"] = None if log_n is None or log_n > 700 else math.exp(log_n)
+        out[m["method"]] = row
+    return out
+
+
+def pk_deviation(problem, p2: float, cache_dir) -> tuple[float, float | None]:
+    """(lam per Q from Q's {cx, u} counts, max_k |P_k - closed form|) over the P_k table the study
+    computed for ``depolarizing:p2`` (None if it computed none)."""
+    from qfp_circuits.estimators.noisy import GoodProbabilityTable
+    from qfp_circuits.studies.noise_study import grover_depolarizing_rate
+    from qfp_circuits.theory import depolarized_good_probability
+    from statevector.noise import noise_model_from_spec, spec_identity
+
+    spec = f"depolarizing:{p2!r}"
+    lam = grover_depolarizing_rate(problem, p2)
+    table = GoodProbabilityTable(problem, noise_model_from_spec(spec), spec_identity(spec), cache_dir)
+    if not table.probabilities:
+        return lam, None
+    k = np.arange(len(table.probabilities))
+    closed = depolarized_good_probability(problem.amplitude, k, lam)
+    return lam, float(np.max(np.abs(np.array(table.probabilities) - closed)))
+
+
+@dataclass
+class SweepConfig:
+    """The sweep: one noisy complexity study per two-qubit error, on one problem."""
+
+    two_qubit_errors: tuple[float, ...] = (1e-5, 1e-4, 1e-3, 1e-2)
+    eps: tuple[float, ...] = tuple(float(e) for e in np.logspace(-1, -3, 6))
+    trials: int = 8
+    seed: int = 0
+    methods: tuple[str, ...] = NOISY_DEFAULT_METHODS
+    problem: str = "paper"
+    num_index_qubits: int = 5
+
+    def __post_init__(self):
+        self.two_qubit_errors = tuple(self.two_qubit_errors)
+        if not self.two_qubit_errors:
+            raise ValueError("two_qubit_errors must list at least one gate error")
+        for p in self.two_qubit_errors:
+            if isinstance(p, bool) or not isinstance(p, (int, float)) or not 0 < p <= 16 / 15:
+                raise ValueError(f"every two-qubit error must be in (0, 16/15], got {p!r}")
+        if "monte_carlo" not in self.methods:
+            raise ValueError(f"the sweep compares with Monte Carlo: methods must include 'monte_carlo', "
+                             f"got {self.methods!r}")
+        self.study(self.two_qubit_errors[0])  # validates the rest
+
+    def study(self, p2: float) -> StudyConfig:
+        return StudyConfig(eps=tuple(self.eps), trials=self.trials, seed=self.seed,
+                           methods=tuple(self.methods),
+                           problems=(self.problem,), num_index_qubits=self.num_index_qubits,
+                           noise=f"depolarizing:{float(p2)!r}")
+
+
+def point_dir(out, p2: float) -> Path:
+    return Path(out) / f"p2_{float(p2)!r}"
+
+
+def _sweep_point(task) -> dict:
+    """Worker body: one gate error's study (resumed), its noise summary and its P_k deviation."""
+    from qfp_circuits.studies.complexity import run_study, summarize
+
+    config, p2, out = task
+    folder = point_dir(out, p2)
+    rows = run_study(config.study(p2), folder, progress=False)
+    summary = summarize(rows)
+    write_json(folder / "complexity_summary.json", summary)
+    lam, dev = pk_deviation(make_problem(config.problem, config.num_index_qubits), p2, folder / "noisy_pk")
+    return {"two_qubit_error": float(p2), "lambda_per_Q": lam, "pk_max_deviation": dev,
+            "methods": noise_summary(summary, config.problem)}
+
+
+def run_sweep(config: SweepConfig, out, jobs: int = 1, ray_address: str | None = None) -> list[dict]:
+    """Every point of the sweep (resumed where it stopped); writes ``sweep.csv``, ``sweep.json``."""
+    out = Path(out)
+    points = map_tasks(_sweep_point, [(config, p2, str(out)) for p2 in config.two_qubit_errors], jobs,
+                       ray_address)
+    rows = [{"two_qubit_error": pt["two_qubit_error"], "lambda_per_Q": pt["lambda_per_Q"],
+             "pk_max_deviation": pt["pk_max_deviation"], "method": method,
+             **{k: r.get(k) for k in SWEEP_COLUMNS[4:]}}
+            for pt in points for method, r in pt["methods"].items()]
+    write_json(out / "sweep.json", {"config": {**asdict(config), "noise": "depolarizing:P2 (P1 = P2/10)"},
+                                    "points": points})
+    lines = [",".join(SWEEP_COLUMNS)] + [",".join("" if r[c] is None else str(r[c]) for c in SWEEP_COLUMNS)
+                                         for r in rows]
+    atomic_write_text(out / "sweep.csv", "\n".join(lines) + "\n")
+    return rows
+
+
+def read_sweep_csv(path) -> list[dict]:
+    """The rows of a ``sweep.csv`` (numbers as floats, empty cells as None)."""
+    with open(path, newline="") as f:
+        return [{k: (v if k == "method" else (None if v == "" else float(v))) for k, v in r.items()}
+                for r in csv.DictReader(f)]
+
+
+def plot_sweep(rows: list[dict], path, title: str) -> Path:
+    """Two panels against the two-qubit error: best precision reached per method, and the queries at
+    which Monte Carlo overtakes each quantum method."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4.2))
+    for method in dict.fromkeys(r["method"] for r in rows):
+        rs = sorted((r for r in rows if r["method"] == method), key=lambda r: r["two_qubit_error"])
+        x = [r["two_qubit_error"] for r in rs]
+        a1.plot(x, [r["best_error"] for r in rs], "o-", ms=4, label=method)
+        if method != "monte_carlo":
+            a2.plot(x, [r["mc_overtakes_at"] or np.nan for r in rs], "o-", ms=4, label=method)
+    a1.set(xscale="log", yscale="log", xlabel="two-qubit gate error p2 (one-qubit p2/10)",
+           ylabel="best median |error| reached", title="best precision")
+    a2.set(xscale="log", yscale="log", xlabel="two-qubit gate error p2",
+           ylabel="queries where Monte Carlo reaches it", title="Monte Carlo overtakes QAE at")
+    for ax in (a1, a2):
+        ax.legend(fontsize=7)
+    fig.suptitle(title, fontsize=9)
+    fig.tight_layout()
+    path = Path(path)
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+    return path

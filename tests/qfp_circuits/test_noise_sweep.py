@@ -1,0 +1,107 @@
+"""The noisy query study (complexity --noise) and the gate-error sweep: rules, resume, parallel = serial."""
+
+import math
+
+import pytest
+
+from qfp_circuits.studies.complexity import StudyConfig, run_study
+from qfp_circuits.studies.noise_sweep import SweepConfig, noise_summary, point_dir, read_sweep_csv, run_sweep
+
+TINY = dict(eps=(0.1, 0.03), trials=2, num_index_qubits=2)
+
+
+def _summary(curves: dict, mc=(0.0, -0.5)) -> dict:
+    """A complexity summary with the given (queries, median error) curves; Monte Carlo a power law."""
+    methods = {}
+    for name, pts in curves.items():
+        points = [{"mean_oracle_queries": q, "median_abs_error": e} for q, e in pts]
+        methods[f"paper/{name}"] = {"problem": "paper", "method": name, "slope": None, "intercept": None,
+                                    "points": points}
+    methods["paper/monte_carlo"] = {"problem": "paper", "method": "monte_carlo", "intercept": mc[0],
+                                    "slope": mc[1],
+                                    "points": [{"mean_oracle_queries": q, "median_abs_error": q ** -0.5}
+                                               for q in (10, 100, 1000)]}
+    return {"methods": methods}
+
+
+def test_noise_summary_rules_on_constructed_curves():
+    falling = [(10, 0.1), (100, 0.01), (1000, 0.001), (10_000, 1e-4)]
+    floored = [(10, 0.1), (100, 0.01), (1000, 0.005), (10_000, 0.006), (100_000, 0.005)]
+    out = noise_summary(_summary({"iqae": falling, "mlae": floored}))
+    iq, ml = out["iqae"], out["mlae"]
+    assert iq["falling_slope"] == pytest.approx(-1.0) and iq["floor"] is None and iq["best_error"] == 1e-4
+    assert iq["qae_ahead_from"] == 10  # 0.1 < 10^-0.5, Monte Carlo's error at 10 queries
+    assert ml["floor"] == pytest.approx(0.005) and ml["best_queries"] == 1000
+    assert ml["falling_slope"] == pytest.approx(
+        (math.log(0.005) - math.log(0.1)) / (math.log(1000) - math.log(10)), rel=0.2)
+    assert ml["mc_overtakes_at"] == pytest.approx(0.005 ** -2)  # MC error N^-1/2 reaches the best error
+    assert "qae_ahead_from" not in out["monte_carlo"]
+    never = noise_summary(_summary({"canonical": [(10, 0.5), (100, 0.5), (1000, 0.5)]}))["canonical"]
+    behind = noise_summary(_summary({"iqae": [(10, 0.9), (100, 0.2), (1000, 0.02)]}))["iqae"]
+    assert behind["qae_ahead_from"] == 1000 and behind["floor"] is None
+    assert never["qae_ahead_from"] is None and never["floor"] == 0.5
+
+
+def test_noisy_study_resumes_and_refuses_another_spec(tmp_path):
+    cfg = StudyConfig(methods=("iqae", "mlae", "mlae_noise_aware", "canonical", "monte_carlo"),
+                      problems=("paper",), noise="depolarizing:0.001", **TINY)
+    rows = run_study(cfg, tmp_path, progress=False)
+    sources = {r["source"] for r in rows if r["method"] == "canonical"}
+    assert sources == {"noisy-qpe-global-depolarizing-approx"}
+    assert {r["source"] for r in rows if r["method"] == "iqae"} == {"noisy"}
+    assert list((tmp_path / "noisy_pk").glob("noisy_pk_*.npz"))
+    again = run_study(cfg, tmp_path, progress=False)
+    assert again == rows
+    other = StudyConfig(methods=("iqae",), problems=("paper",), noise="depolarizing:0.002", **TINY)
+    with pytest.raises(ValueError, match=r"noise \('depolarizing:0.001' there, 'depolarizing:0.002' now\)"):
+        run_study(other, tmp_path, progress=False)
+    with pytest.raises(ValueError, match="noise \\('depolarizing:0.001' there, None now\\)"):
+        run_study(StudyConfig(methods=("iqae",), problems=("paper",), **TINY), tmp_path, progress=False)
+
+
+def test_complexity_cli_noise(tmp_path, capsys):
+    from qfp_circuits.cli import main
+
+    out = tmp_path / "c"
+    assert main(["complexity", "--noise", "depolarizing:1e-3", "--index-qubits", "2", "--eps", "0.1", "0.03",
+                 "0.01", "--trials", "2", "--out", str(out), "--no-plot"]) == 0
+    lines = (out / "noise_summary.csv").read_text().splitlines()
+    assert lines[0].startswith("problem,method,best_error") and len(lines) == 6
+    capsys.readouterr()
+    assert main(["complexity", "--noise", str(tmp_path / "nope.json"), "--out", str(tmp_path / "d")]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("qfpflow complexity: error: noise model file") and "nope.json" in err
+
+
+def test_sweep_parallel_equals_serial_and_resumes(tmp_path):
+    cfg = SweepConfig(two_qubit_errors=(1e-3, 3e-2), methods=("mlae", "mlae_noise_aware", "monte_carlo"),
+                      eps=(0.1, 0.03, 0.01), trials=2, num_index_qubits=2)
+    serial = run_sweep(cfg, tmp_path / "serial")
+    parallel = run_sweep(cfg, tmp_path / "parallel", jobs=2)
+    assert serial == parallel
+    for p2 in cfg.two_qubit_errors:
+        assert (point_dir(tmp_path / "serial", p2) / "complexity_trials.csv").read_text() == \
+            (point_dir(tmp_path / "parallel", p2) / "complexity_trials.csv").read_text()
+    # a kill mid-row: the torn last line is dropped and the point is completed on the rerun
+    trials = point_dir(tmp_path / "serial", 3e-2) / "complexity_trials.csv"
+    text = trials.read_text()
+    trials.write_text(text[: text.rstrip("\n").rfind("\n") + 20])
+    assert run_sweep(cfg, tmp_path / "serial") == serial
+    rows = read_sweep_csv(tmp_path / "serial" / "sweep.csv")
+    assert [r["method"] for r in rows] == [r["method"] for r in serial]
+    assert all(r["pk_max_deviation"] is not None and r["pk_max_deviation"] > 0 for r in rows)
+
+
+def test_sweep_config_is_checked():
+    with pytest.raises(ValueError, match="monte_carlo"):
+        SweepConfig(methods=("mlae",))
+    with pytest.raises(ValueError, match="two-qubit error"):
+        SweepConfig(two_qubit_errors=(0.0,))
+
+
+@pytest.mark.slow
+def test_sweep_on_ray_equals_serial(tmp_path):
+    pytest.importorskip("ray")
+    cfg = SweepConfig(two_qubit_errors=(1e-3, 3e-2), methods=("mlae", "monte_carlo"), eps=(0.1, 0.03, 0.01),
+                      trials=2, num_index_qubits=2)
+    assert run_sweep(cfg, tmp_path / "ray", ray_address="local") == run_sweep(cfg, tmp_path / "serial")
