@@ -19,10 +19,16 @@ With ``seed`` an integer, every ``run`` starts a fresh ``numpy.random.default_rn
 same counts, bit for bit); with a ``Generator`` the runs continue its stream; with ``None``, fresh
 entropy.
 
-**Noise.** ``Sampler(channels=f)`` takes a per-instruction hook: ``f(inst)`` returns the Kraus channels
-``[(kraus_matrices, qubits), ...]`` to apply after the gate ``inst`` (see
-:mod:`statevector.trajectory`); every shot then follows a trajectory through them. A noise model
-plugs in there (a ``noise_model=`` keyword would turn the model into such a hook).
+**Noise.** ``Sampler(noise_model=model)`` (a :class:`statevector.noise.NoiseModel`) runs as Aer's
+sampler with that model: each circuit is transpiled to the model's basis first (measure, reset and
+barriers pass through), every gate is followed by its error as a Kraus channel that each shot
+branches on (grouped trajectories, :mod:`statevector.trajectory`), and the model's readout errors
+act on the recorded bits of each clbit's last measurement. Not supported (a ValueError, not a silent
+difference from Aer): quantum errors on ``measure`` or ``reset`` instructions, readout errors on a
+circuit with classical conditions, and a multi-qubit readout error on a circuit that measures one of
+its qubits into two clbits.
+``Sampler(channels=f)`` is the lower-level hook: ``f(inst)`` returns the Kraus channels
+``[(kraus_matrices, qubits), ...]`` to apply after the gate ``inst``.
 """
 
 from __future__ import annotations
@@ -236,15 +242,28 @@ class SamplerJob:
 class Sampler:
     """Shots of circuits with measurements: ``Sampler(seed=7).run([qc], shots=1000).result()``."""
 
-    def __init__(self, *, default_shots: int = 1024, seed=None, method: str = "fast", channels=None):
+    def __init__(self, *, default_shots: int = 1024, seed=None, method: str = "fast", channels=None,
+                 noise_model=None):
+        from .noise import NoiseModel
+
         self.default_shots = check_shots(default_shots, "default_shots")
         as_generator(seed)  # validated now, used per run
         if channels is not None and not callable(channels):
             raise TypeError("channels must be a callable inst -> [(kraus_matrices, qubits), ...], "
                             f"got {channels!r}")
+        if noise_model is not None:
+            if not isinstance(noise_model, NoiseModel):
+                raise ValueError(f"noise_model must be a statevector.noise.NoiseModel, got {noise_model!r}")
+            if channels is not None:
+                raise ValueError("give either noise_model or channels, not both")
+            bad = sorted({"measure", "reset"} & set(noise_model.quantum_error_instructions))
+            if bad:
+                raise ValueError(f"quantum errors on {bad} instructions are not supported by this sampler "
+                                 "(errors after gates and readout errors are)")
         self.seed = seed
         self.method = method
         self.channels = channels
+        self.noise_model = noise_model
 
     def run(self, pubs, *, shots: int | None = None) -> SamplerJob:
         """Sample each pub; ``shots`` (or the pub's own, or ``default_shots``) shots each."""
@@ -258,13 +277,50 @@ class Sampler:
             circuit, pub_shots = _coerce_pub(pub)
             n = check_shots(pub_shots if pub_shots is not None else
                             (shots if shots is not None else self.default_shots))
-            bits = sample_clbits(circuit, n, rng, method=self.method, channels=self.channels)
+            if self.noise_model is None:
+                bits = sample_clbits(circuit, n, rng, method=self.method, channels=self.channels)
+            else:
+                bits = _noisy_clbits(circuit, n, rng, self.method, self.noise_model)
             fields, start = {}, 0
             for reg in circuit.cregs:
                 fields[reg.name] = BitArray.from_bool_array(bits[:, start:start + reg.size], "little")
                 start += reg.size
             results.append(SamplerPubResult(DataBin(**fields), {"shots": n, "circuit_metadata": {}}))
         return SamplerJob(PrimitiveResult(results))
+
+
+def _noisy_clbits(circuit, shots: int, rng, method: str, model) -> np.ndarray:
+    """``sample_clbits`` of ``circuit`` as it runs under ``model`` (Sampler's noise semantics)."""
+    from .noise import apply_readout, kraus_channels, to_basis
+
+    channels = None
+    if model.has_quantum_errors():
+        circuit, channels = to_basis(circuit, model.basis_gates), kraus_channels(model)
+    bits = sample_clbits(circuit, shots, rng, method=method, channels=channels)
+    last = {}  # clbit -> the qubit of its last measurement
+    for inst in circuit.data:
+        if inst.kind == "measure":
+            last[inst.clbits[0]] = inst.qubits[0]
+    if not model.readout_errors(sorted(set(last.values()))):
+        return bits
+    if any(inst.condition is not None for inst in circuit.data):
+        raise ValueError("readout errors on a circuit with classical conditions are not supported by this "
+                         "sampler (the conditions would read the bits before their readout error)")
+    clbits, qubits = list(last), list(last.values())
+    # one joint draw when every qubit's measurement is a separate clbit (multi-qubit readout errors act
+    # jointly); else one draw per measurement, which needs every readout error to be a 1-qubit one
+    groups = [(clbits, qubits)] if len(set(qubits)) == len(qubits) else [([c], [q]) for c, q in last.items()]
+    if len(groups) > 1 and any(len(qs) > 1 for qs, _ in model.readout_errors(sorted(set(qubits)))):
+        raise ValueError("a multi-qubit readout error on a circuit that measures one of its qubits into two "
+                         "clbits is not supported by this sampler")
+    for cs, qs in groups:
+        values = np.zeros(shots, dtype=np.int64)
+        for i, c in enumerate(cs):
+            values |= bits[:, c].astype(np.int64) << i
+        values = apply_readout(values, model, qs, rng)
+        for i, c in enumerate(cs):
+            bits[:, c] = (values >> i) & 1
+    return bits
 
 
 def _coerce_pub(pub):

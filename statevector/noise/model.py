@@ -87,6 +87,11 @@ class NoiseModel:
         return sorted(names)
 
     @property
+    def quantum_error_instructions(self) -> list[str]:
+        """The instruction names that carry a quantum error (all-qubit or qubit-specific)."""
+        return sorted(set(self._default) | set(self._local))
+
+    @property
     def noise_qubits(self) -> list[int]:
         return sorted(self._noise_qubits)
 
