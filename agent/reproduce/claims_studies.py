@@ -1,6 +1,7 @@
 """Claims about the quantum and classical studies, declared and measured here: query complexity
-(``complexity/complexity_summary.json``), FP densities (``data/fp_distributions.json``), scaling with d
-and the qubit ablation (``data/scaling_*``, ``data/qubit_ablation.csv``) and the 2-D phase portrait."""
+(``complexity/complexity_summary.json``), the NISQ remark (``noise/sweep.json``), FP densities
+(``data/fp_distributions.json``), scaling with d and the qubit ablation (``data/scaling_*``,
+``data/qubit_ablation.csv``) and the 2-D phase portrait."""
 
 from __future__ import annotations
 
@@ -14,6 +15,12 @@ __all__ = ["complexity_specs", "specs"]
 
 SUMMARY = "complexity/complexity_summary.json"
 FP = "data/fp_distributions.json"
+NOISE = "noise/sweep.json"
+NISQ_ERROR = 1e-3
+"""The two-qubit gate error the NISQ remark is judged at (good hardware today; one-qubit 1e-4)."""
+SIMULATED = ("iqae", "mlae", "mlae_noise_aware")
+"""The estimators the noisy sweep runs on simulated noisy circuits (canonical QAE there is a labelled
+global-depolarising approximation and is shown, not judged)."""
 QUANTUM = ("canonical", "canonical_mle", "iqae", "mlae")
 
 
@@ -112,6 +119,36 @@ def _algorithm1(c: Context, spec: ClaimSpec) -> Measured:
     )
 
 
+def _nisq(c: Context, spec: ClaimSpec) -> Measured:
+    sweep = c.json(NOISE)
+    if not sweep:
+        return Measured("n/a", cannot=f"its input {NOISE} is missing")
+    n = sweep["config"]["num_index_qubits"]
+    parts, at = [], None
+    for pt in sorted(sweep["points"], key=lambda p: p["two_qubit_error"]):
+        ms = pt["methods"]
+        desc = ", ".join(
+            f"{k} best {fmt(ms[k]['best_error'])}, ahead of MC "
+            + ("nowhere" if ms[k].get("qae_ahead_from") is None else f"from {fmt(ms[k]['qae_ahead_from'])}")
+            + f", MC overtakes at {fmt(ms[k].get('mc_overtakes_at'))}"
+            for k in SIMULATED if k in ms)
+        parts.append(f"p2 = {pt['two_qubit_error']:g} (lambda {pt['lambda_per_Q']:.3g}/Q): {desc}")
+        if math.isclose(pt["two_qubit_error"], NISQ_ERROR):
+            at = ms
+    ours = f"paper problem, n = {n}, depolarizing p2 (p1 = p2/10), {sweep['config']['trials']} trials: " + \
+        "; ".join(parts)
+    if at is None or n != 7:
+        return Measured(ours, cannot=f"the sweep needs the paper's n = 7 and p2 = {NISQ_ERROR:g} (this one: "
+                                     f"n = {n}, p2 = {[p['two_qubit_error'] for p in sweep['points']]})")
+    ahead = [k for k in SIMULATED if k in at and at[k].get("qae_ahead_from") is not None]
+    return Measured(
+        ours, ok=bool(ahead),
+        why=f"holds if at p2 = {NISQ_ERROR:g} some estimator run on the simulated noisy circuits (iqae, "
+        "mlae, mlae_noise_aware) has a smaller median error than Monte Carlo at some query count of the "
+        f"study (the advantage survives in part: {ahead or 'none does'}); does not hold if none has (the "
+        "advantage is gone, not partly offset). Each gate's error follows it, Q transpiled to {cx, u}")
+
+
 def complexity_specs() -> list[ClaimSpec]:
     """The query-complexity claims (first in the report)."""
     return [
@@ -141,6 +178,15 @@ def complexity_specs() -> list[ClaimSpec]:
             "predicate",
             SUMMARY,
             _three_orders,
+        ),
+        ClaimSpec(
+            "nisq_gate_overhead_partially_offsets",
+            "Discussion, Quantum Advantage in Practice",
+            "on near-term NISQ devices, gate overhead partially offsets this advantage",
+            "partially offset",
+            "predicate",
+            NOISE,
+            _nisq,
         ),
         ClaimSpec(
             "remark_algorithm1_O(1/eps)",

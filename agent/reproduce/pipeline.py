@@ -6,6 +6,8 @@ Layout of ``out``::
 
     runs/<key>/                 one agent.training.train directory per (agent, variant, backend, start)
     complexity/                 qfp_circuits.complexity study (trials CSV/JSON, summary, its own PNG)
+    noise/                      qfp_circuits.noise_sweep on the paper's problem (sweep.csv/json/png, a
+                                study folder per gate error)
     data/fp_distributions.json  V, rho* exact / circuit / Algorithm 1 / FP PDE at n = 7 and 9, evolution
     data/fp_order.json          the FP solver against the continuum on [a, b]: errors, observed order
     data/phase.json             drift field and 2-D stationary density (scaling.phase_portrait)
@@ -224,6 +226,33 @@ def stage_complexity(out: Path, scale: Scale, progress: bool = True) -> None:
     write_json(cdir / "complexity_summary.json", summary)
 
 
+def noise_config(scale: Scale):
+    """The noisy sweep of the NISQ claim: the paper's problem at its n = 7 (quick: p2 = 1e-3 only; full:
+    1e-3 and 1e-2; at 1e-4 the noisy state needs thousands of Grover operators to settle, too long for a
+    stage), a 3-qubit stand-in at tiny scale."""
+    from qfp_circuits.studies.complexity import QUICK_EPS, QUICK_TRIALS
+    from qfp_circuits.studies.noise_sweep import SweepConfig
+
+    if scale.noise == "tiny":
+        return SweepConfig(two_qubit_errors=(1e-3,), eps=(0.1, 0.03), trials=2, num_index_qubits=2,
+                           methods=("mlae", "mlae_noise_aware", "monte_carlo"))
+    if scale.noise == "quick":
+        return SweepConfig(two_qubit_errors=(1e-3,), eps=QUICK_EPS, trials=QUICK_TRIALS, num_index_qubits=7)
+    return SweepConfig(two_qubit_errors=(1e-3, 1e-2),
+                       eps=tuple(float(e) for e in np.logspace(-1, -3.5, 8)), trials=24, num_index_qubits=7)
+
+
+def stage_noise(out: Path, scale: Scale, progress: bool = True) -> None:
+    """qfp_circuits.noise_sweep (``qfpflow noise``) into ``out/noise``."""
+    from qfp_circuits.studies.noise_sweep import plot_sweep, run_sweep
+
+    config = noise_config(scale)
+    rows = run_sweep(config, out / "noise")
+    plot_sweep(rows, out / "noise" / "sweep.png",
+               f"paper problem, n = {config.num_index_qubits}, depolarizing p2 (p1 = p2/10), "
+               f"{config.trials} trials per point")
+
+
 def stage_ablation(out: Path, scale: Scale, progress: bool = True) -> None:
     from qfp_circuits.studies.scaling import qubit_ablation, write_rows_csv
 
@@ -365,6 +394,7 @@ def run_pipeline(
         ("fp_order", stage_fp_order, [out / "data" / "fp_order.json"]),
         ("phase", stage_phase, [out / "data" / "phase.json"]),
         ("complexity", stage_complexity, [out / "complexity" / "complexity_summary.json"]),
+        ("noise", stage_noise, [out / "noise" / "sweep.csv"]),
         ("ablation", stage_ablation, [out / "data" / "qubit_ablation.csv"]),
         ("scaling", stage_scaling, [out / "data" / "scaling_exponents.json"]),
     ]

@@ -73,6 +73,8 @@ class Scale:
     sb3: SB3Budget = field(default_factory=SB3Budget)
     complexity: str = "quick"
     """"tiny", "quick" (qfpflow complexity --quick) or "full" (its defaults)."""
+    noise: str = "quick"
+    """The noisy query sweep (agent.reproduce.pipeline.noise_config): "tiny", "quick" or "full"."""
     scaling: ScalingStudy = field(default_factory=ScalingStudy)
     ablation_n: tuple[int, ...] = tuple(range(3, 9))
     ablation_seeds: tuple[int, ...] = (0, 1)
@@ -111,6 +113,7 @@ SCALES: dict[str, Scale] = {
         backends=("circuit", "exact"),
         sb3=SB3Budget(learning_starts=190, batch_size=16),
         complexity="tiny",
+        noise="tiny",
         scaling=ScalingStudy(
             dims=(1, 2), repeats=1, n_per_dim=2, m=3, n_classical=3, projection_eval_qubits=4
         ),
@@ -136,6 +139,7 @@ SCALES: dict[str, Scale] = {
         sweep_seeds=3,
         sb3_episodes=400,
         complexity="full",
+        noise="full",
         scaling=ScalingStudy(dims=(1, 2, 3, 4), repeats=5),
         ablation_n=tuple(range(3, 11)),
         ablation_seeds=(0, 1, 2, 3, 4),

@@ -182,16 +182,19 @@ def plot_sweep(rows: list[dict], path, title: str) -> Path:
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4.2))
     for method in dict.fromkeys(r["method"] for r in rows):
         rs = sorted((r for r in rows if r["method"] == method), key=lambda r: r["two_qubit_error"])
-        x = [r["two_qubit_error"] for r in rs]
-        a1.plot(x, [r["best_error"] for r in rs], "o-", ms=4, label=method)
-        if method != "monte_carlo":
-            a2.plot(x, [r["mc_overtakes_at"] or np.nan for r in rs], "o-", ms=4, label=method)
-    a1.set(xscale="log", yscale="log", xlabel="two-qubit gate error p2 (one-qubit p2/10)",
-           ylabel="best median |error| reached", title="best precision")
-    a2.set(xscale="log", yscale="log", xlabel="two-qubit gate error p2",
-           ylabel="queries where Monte Carlo reaches it", title="Monte Carlo overtakes QAE at")
+        label = method + (" (global-depolarising approx.)" if method == "canonical" else "")
+        for ax, key in ((a1, "best_error"), (a2, "mc_overtakes_at")):
+            pts = [(r["two_qubit_error"], r.get(key)) for r in rs if (r.get(key) or 0) > 0]
+            if pts and not (ax is a2 and method == "monte_carlo"):
+                ax.plot(*zip(*pts), "o-", ms=4, label=label)
+    a1.set(xlabel="two-qubit gate error p2 (one-qubit p2/10)", ylabel="best median |error| reached",
+           title="best precision")
+    a2.set(xlabel="two-qubit gate error p2", ylabel="queries where Monte Carlo reaches it",
+           title="Monte Carlo overtakes QAE at")
     for ax in (a1, a2):
-        ax.legend(fontsize=7)
+        if ax.lines:  # log axes need positive data
+            ax.set(xscale="log", yscale="log")
+            ax.legend(fontsize=7)
     fig.suptitle(title, fontsize=9)
     fig.tight_layout()
     path = Path(path)

@@ -24,6 +24,7 @@ REQUIRED_CLAIMS = (
     "quadratic_query_speedup",
     "speedup_1000x_at_eps_1e-3",
     "remark_algorithm1_O(1/eps)",
+    "nisq_gate_overhead_partially_offsets",
     "table1_quantfpflow_mean_return",
     "table1_sac_peak",
     "table1_ddpg_global_rate",
@@ -308,7 +309,7 @@ def test_micro_end_to_end_pipeline_and_rerun_skips(tmp_path):
     assert (out / "complexity" / "complexity_summary.json").stat().st_mtime_ns == stamp
     assert (out / "runs" / "quantfpflow-corrected-circuit-origin" / "episodes.csv").read_text() == episodes
     stages = json.loads((out / "stages.json").read_text())
-    assert {"fp", "phase", "complexity", "ablation", "scaling", "train", "outputs"} <= set(stages)
+    assert {"fp", "phase", "complexity", "noise", "ablation", "scaling", "train", "outputs"} <= set(stages)
     with pytest.raises(ValueError, match="holds a 'tiny' run"):
         run_pipeline(out, "quick", jobs=1, progress=False)
 

@@ -105,3 +105,14 @@ def test_sweep_on_ray_equals_serial(tmp_path):
     cfg = SweepConfig(two_qubit_errors=(1e-3, 3e-2), methods=("mlae", "monte_carlo"), eps=(0.1, 0.03, 0.01),
                       trials=2, num_index_qubits=2)
     assert run_sweep(cfg, tmp_path / "ray", ray_address="local") == run_sweep(cfg, tmp_path / "serial")
+
+
+def test_qfpflow_noise_sweep_cli(tmp_path, capsys):
+    from qfp_circuits.cli import main
+
+    assert main(["noise", "--index-qubits", "2", "--two-qubit-errors", "1e-3", "--eps", "0.1", "0.03",
+                 "--trials", "2", "--methods", "mlae", "monte_carlo", "--out", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert "mlae" in out and "wrote" in out
+    assert (tmp_path / "sweep.png").stat().st_size > 1000
+    assert len(read_sweep_csv(tmp_path / "sweep.csv")) == 2
