@@ -227,17 +227,19 @@ def stage_complexity(out: Path, scale: Scale, progress: bool = True) -> None:
 
 
 def noise_config(scale: Scale):
-    """The noisy sweep of the NISQ claim: the paper's problem at its n = 7 (quick: p2 = 1e-3 only; full:
-    1e-3 and 1e-2; at 1e-4 the noisy state needs thousands of Grover operators to settle, too long for a
-    stage), a 3-qubit stand-in at tiny scale."""
-    from qfp_circuits.studies.complexity import QUICK_EPS, QUICK_TRIALS
+    """The noisy sweep of the NISQ claim: the paper's problem at its n = 7 (quick: p2 = 1e-3 only, eps
+    down to 1e-2; full: 1e-3 and 1e-2, eps down to 3e-4; at 1e-4 the noisy state needs thousands of
+    Grover operators to settle, too long for a stage), a 3-qubit stand-in at tiny scale."""
+    from qfp_circuits.studies.complexity import QUICK_TRIALS
     from qfp_circuits.studies.noise_sweep import SweepConfig
 
     if scale.noise == "tiny":
         return SweepConfig(two_qubit_errors=(1e-3,), eps=(0.1, 0.03), trials=2, num_index_qubits=2,
                            methods=("mlae", "mlae_noise_aware", "monte_carlo"))
     if scale.noise == "quick":
-        return SweepConfig(two_qubit_errors=(1e-3,), eps=QUICK_EPS, trials=QUICK_TRIALS, num_index_qubits=7)
+        # down to eps = 1e-2 only: the noisy P_k table stays short (the stage took 62 s on the loaded box)
+        return SweepConfig(two_qubit_errors=(1e-3,), eps=(0.1, 0.0316, 0.01), trials=QUICK_TRIALS,
+                           num_index_qubits=7)
     return SweepConfig(two_qubit_errors=(1e-3, 1e-2),
                        eps=tuple(float(e) for e in np.logspace(-1, -3.5, 8)), trials=24, num_index_qubits=7)
 

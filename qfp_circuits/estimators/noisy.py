@@ -14,8 +14,8 @@ killed study resumes without recomputing it. Once ``max |rho_{k+1} - rho_k| <= t
 reached the channel's fixed point and every later ``P_k`` is the last one (``converged_at``).
 
 Canonical QAE's circuit (QPE with m evaluation qubits, ``2^m - 1`` controlled Q) does not fit a
-density matrix here (the paper's problem at m = 3 is 11 qubits and 5604 CX; the studies need m up
-to 11), so ``qpe_distribution`` is a labelled approximation: the noiseless distribution (Brassard et
+density matrix here (the paper's problem at m = 3 is 11 qubits and 5604 CX; the studies size it m =
+5..13), so ``qpe_distribution`` is a labelled approximation: the noiseless distribution (Brassard et
 al.'s closed form, checked against the simulated circuit by ``qfpflow verify``) under one global
 depolarising channel of the whole circuit, ``F P(y) + (1 - F) / 2^m``, with ``F`` the product over
 the transpiled circuit's gates of each gate error's depolarising fidelity ``(Tr S - 1) / (d^2 - 1)``

@@ -493,10 +493,10 @@ def summarize(rows: list[dict], ratio_eps: float = 1e-3) -> dict:
                 continue
             mc_q, q_a = at_target(mc, "mean_oracle_queries"), at_target(qm, "mean_oracle_queries")
             q_q = at_target(qm, "mean_grover_applications")
-            # queries at which the fitted line reaches ratio_eps; None where it never does in floats
-            # (a flat or rising curve, as under noise)
-            logs = [None if m["slope"] in (None, 0) else (math.log(ratio_eps) - m["intercept"]) / m["slope"]
-                    for m in (mc, qm)]
+            # queries at which the fitted line reaches ratio_eps; None where it never does (a flat or
+            # rising line, as under noise, or beyond floats)
+            logs = [None if m["slope"] is None or m["slope"] >= 0 else
+                    (math.log(ratio_eps) - m["intercept"]) / m["slope"] for m in (mc, qm)]
             at_error = [None if v is None or v > 700 else math.exp(v) for v in logs]
             entry[f"monte_carlo/{q}"] = {
                 "equal_guarantee": q in EQUAL_GUARANTEE,

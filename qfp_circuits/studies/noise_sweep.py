@@ -182,7 +182,8 @@ def plot_sweep(rows: list[dict], path, title: str) -> Path:
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4.2))
     for method in dict.fromkeys(r["method"] for r in rows):
         rs = sorted((r for r in rows if r["method"] == method), key=lambda r: r["two_qubit_error"])
-        label = method + (" (global-depolarising approx.)" if method == "canonical" else "")
+        label = method + {"canonical": " (global-depolarising approx.)",
+                          "monte_carlo": " (noiseless: at its largest N)"}.get(method, "")
         for ax, key in ((a1, "best_error"), (a2, "mc_overtakes_at")):
             pts = [(r["two_qubit_error"], r.get(key)) for r in rs if (r.get(key) or 0) > 0]
             if pts and not (ax is a2 and method == "monte_carlo"):
