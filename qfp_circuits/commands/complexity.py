@@ -120,7 +120,8 @@ def _noise_outputs(summary: dict, config, out: Path) -> None:
 
 
 def run(args) -> int:
-    from qfp_circuits.studies.complexity import plot_study, run_study, summarize
+    from qfp_circuits.studies.complexity import run_study, summarize
+    from qfp_circuits.studies.complexity_plot import plot_study
 
     config = config_from_args(args)
     out = Path(args.out)

@@ -66,7 +66,7 @@ __all__ = [
     "COLUMNS", "CONFIDENCE", "DETERMINISTIC_METHODS", "EQUAL_GUARANTEE", "METHODS", "NOISE_METHODS",
     "NOISY_DEFAULT_METHODS", "PROBLEMS",
     "QUICK_EPS", "QUICK_TRIALS", "QUANTUM_METHODS", "ROW_SETTINGS", "StudyConfig", "canonical_eval_qubits",
-    "fit_slope", "make_problem", "mc_samples", "mlae_eval_qubits", "plot_study", "quadrature_points",
+    "fit_slope", "make_problem", "mc_samples", "mlae_eval_qubits", "quadrature_points",
     "read_rows", "run_study", "summarize",
 ]
 
@@ -513,12 +513,3 @@ def summarize(rows: list[dict], ratio_eps: float = 1e-3) -> dict:
                                                          "num_oracle_queries)"},
                        "by_problem": ratios},
             "problems": problems}
-
-
-# --- plot -----------------------------------------------------------------------------------------
-def plot_study(rows: list[dict], summary: dict, path: str | Path, num_index_qubits: int = 7) -> Path:
-    """Log-log |error| vs oracle queries, one panel per problem, with the two theory lines
-    (:func:`qfp_circuits.studies.complexity_plot.plot_study`)."""
-    from qfp_circuits.studies import complexity_plot
-
-    return complexity_plot.plot_study(rows, summary, path, num_index_qubits)

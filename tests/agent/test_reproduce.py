@@ -296,7 +296,8 @@ def test_claims_and_report_on_a_fake_run_directory(tmp_path):
 def test_load_run_reads_only_the_seeds_that_ended(tmp_path):
     _write_fake_dir(tmp_path, "sac", "origin", 5)
     d = tmp_path / "runs" / "sac-origin"
-    (d / "config.json").write_text(json.dumps({"agent": "sac", "seeds": [0, 1], "config": {"start": "origin"}}))
+    (d / "config.json").write_text(
+        json.dumps({"agent": "sac", "seeds": [0, 1], "config": {"start": "origin"}}))
     with open(d / "episodes.csv", "a", newline="") as f:  # seed 1 in flight: 2 episodes, checkpoint running
         for e in range(2):
             csv.writer(f).writerow([1, e, 7.0, 900.0, 0.0, 1.0, 0.0, 1.7, 200, 0.1, 0, 0, 0.3])

@@ -15,11 +15,11 @@ from qfp_circuits.studies.complexity import (
     make_problem,
     mc_samples,
     mlae_eval_qubits,
-    plot_study,
     read_rows,
     run_study,
     summarize,
 )
+from qfp_circuits.studies.complexity_plot import plot_study
 from qfp_circuits.theory import bhmt_error_bound
 
 TINY = dict(eps=(0.1, 0.04, 0.015), trials=3, methods=("iqae", "monte_carlo"), problems=("paper",))
