@@ -24,6 +24,7 @@ REQUIRED_CLAIMS = (
     "quadratic_query_speedup",
     "speedup_1000x_at_eps_1e-3",
     "remark_algorithm1_O(1/eps)",
+    "nisq_gate_overhead_partially_offsets",
     "table1_quantfpflow_mean_return",
     "table1_sac_peak",
     "table1_ddpg_global_rate",
@@ -332,7 +333,8 @@ def test_micro_end_to_end_pipeline_and_rerun_skips(tmp_path, monkeypatch):
     assert (out / "complexity" / "complexity_summary.json").stat().st_mtime_ns == stamp
     assert (out / "runs" / "quantfpflow-corrected-circuit-origin" / "episodes.csv").read_text() == episodes
     stages = json.loads((out / "stages.json").read_text())
-    assert {"fp", "phase", "bonus", "complexity", "ablation", "scaling", "train", "outputs"} <= set(stages)
+    want = {"fp", "phase", "bonus", "complexity", "noise", "ablation", "scaling", "train", "outputs"}
+    assert want <= set(stages)
     with pytest.raises(ValueError, match="holds a 'tiny' run"):
         run_pipeline(out, "quick", jobs=1, progress=False)
     # --report-only while a run is "still training": nothing trained, the seed in flight not read
