@@ -92,17 +92,24 @@ ROWS = [
     Row("complexity", "--methods", ("bogus",)), Row("complexity", "--problems", ("bogus",)),
     Row("complexity", "--engine", ("bogus",)), Row("complexity", "--max-circuit-m", (*COUNT, "25")),
     Row("complexity", "--out", (*DIR_OUT, "{complexity_truncated}", "{complexity_binary}")),
+    Row("complexity", "--noise", ("bogus", "depolarizing:2", "depolarizing:nan", "depolarizing:-1", *FILES)),
+    Row("complexity", "--index-qubits", (*COUNT, "13")),
     # ---- annealed
     *[Row("annealed", opt, vals) for opt, vals in PROBLEM],
     Row("annealed", *LONG_LITERAL[:2], named=LONG_LITERAL[2]),
     Row("annealed", "--grover", (*NONNEG, "100000000")), Row("annealed", "--anneal", (*COUNT, "100000000")),
     Row("annealed", "--out", ("{directory}", "{under_file}")),
     # ---- noise
-    *[Row("noise", opt, vals) for opt, vals in PROBLEM],
-    Row("noise", *LONG_LITERAL[:2], named=LONG_LITERAL[2]),
+    # the sweep runs a named --problem; the problem options are the closed-form slice's
+    *[Row("noise", opt, vals, ("--closed-form",)) for opt, vals in PROBLEM],
+    Row("noise", *LONG_LITERAL[:2], ("--closed-form",), named=LONG_LITERAL[2]),
     Row("noise", "--two-qubit-errors", ("-1", "1", "nan", "inf", "abc")),
     Row("noise", "--shots", (*COUNT, "10000001")), Row("noise", "--seeds", (*COUNT, "10001")),
     Row("noise", "--max-m", (*COUNT, "15")), Row("noise", "--out", DIR_OUT),
+    Row("noise", "--eps", ("0", "-1", "0.5", "nan", "inf", "1e-300", "abc")),
+    Row("noise", "--trials", (*COUNT, "10001")), Row("noise", "--seed", ("-1", *INT_TEXT)),
+    Row("noise", "--methods", ("bogus",)), Row("noise", "--problem", ("bogus",)),
+    Row("noise", "--jobs", (*COUNT, "257")), Row("noise", "--ray", ("bogus://x",)),
     # ---- train
     Row("train", "--agent", ("bogus",)), Row("train", "--episodes", (*COUNT, "1000001")),
     Row("train", "--seeds", ("-1", str(2**32), *INT_TEXT)),
