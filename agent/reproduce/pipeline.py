@@ -6,8 +6,11 @@ Layout of ``out``::
 
     runs/<key>/                 one agent.training.train directory per (agent, variant, backend, start)
     complexity/                 qfp_circuits.complexity study (trials CSV/JSON, summary, its own PNG)
+    noise/                      qfp_circuits.noise_sweep on the paper's problem (sweep.csv/json/png, a
+                                study folder per gate error)
     data/fp_distributions.json  V, rho* exact / circuit / Algorithm 1 / FP PDE at n = 7 and 9, evolution
     data/fp_order.json          the FP solver against the continuum on [a, b]: errors, observed order
+    data/bonus_by_backend.json  the bonus alpha log(1/rho*) of every density backend on the agent's grid
     data/phase.json             drift field and 2-D stationary density (scaling.phase_portrait)
     data/qubit_ablation.csv     scaling.qubit_ablation rows
     data/scaling_time.csv       scaling.time_vs_dimension rows; data/scaling_exponents.json their fits
@@ -35,6 +38,7 @@ from agent.reproduce.provenance import git_commit, machine_info
 from agent.reproduce.registry import RUNS, expand
 from agent.reproduce.report import write_report
 from agent.reproduce.scales import SCALES, Scale
+from agent.training import MAX_JOBS, check_ray_address
 from qfp_circuits.paths import output_dir
 
 __all__ = ["SCALES", "Scale", "TrainRun", "run_pipeline", "train_runs"]
@@ -184,6 +188,21 @@ def stage_fp_order(out: Path, scale: Scale, progress: bool = True) -> None:
     )
 
 
+BONUS_REFRESHES = 20
+"""Refreshes of each density backend's bonus grid in stage ``bonus`` (training: one per 10 episodes)."""
+
+
+def stage_bonus(out: Path, scale: Scale, progress: bool = True) -> None:
+    """The bonus alpha log(1/rho*) each density backend of the scale gives on the agent's grid
+    (``agent.fp_bonus.bonus_by_backend``, the paper's config), over BONUS_REFRESHES refreshes."""
+    from agent.fp_bonus import bonus_by_backend
+    from agent.quantfpflow.config import QuantFPFlowConfig
+
+    backends = tuple(dict.fromkeys(("exact", "circuit", *scale.backends)))
+    write_json(out / "data" / "bonus_by_backend.json",
+               bonus_by_backend(QuantFPFlowConfig(), backends, refreshes=BONUS_REFRESHES))
+
+
 def stage_phase(out: Path, scale: Scale, progress: bool = True) -> None:
     from qfp_circuits.studies.scaling import PHASE_POTENTIAL, phase_portrait
 
@@ -222,6 +241,35 @@ def stage_complexity(out: Path, scale: Scale, progress: bool = True) -> None:
     summary = summarize(rows)
     summary["config"] = dataclasses.asdict(config)
     write_json(cdir / "complexity_summary.json", summary)
+
+
+def noise_config(scale: Scale):
+    """The noisy sweep of the NISQ claim: the paper's problem at its n = 7 (quick: p2 = 1e-3 only, eps
+    down to 1e-2; full: 1e-3 and 1e-2, eps down to 3e-4; at 1e-4 the noisy state needs thousands of
+    Grover operators to settle, too long for a stage), a 3-qubit stand-in at tiny scale."""
+    from qfp_circuits.studies.complexity import QUICK_TRIALS
+    from qfp_circuits.studies.noise_sweep import SweepConfig
+
+    if scale.noise == "tiny":
+        return SweepConfig(two_qubit_errors=(1e-3,), eps=(0.1, 0.03), trials=2, num_index_qubits=2,
+                           methods=("mlae", "mlae_noise_aware", "monte_carlo"))
+    if scale.noise == "quick":
+        # down to eps = 1e-2 only: the noisy P_k table stays short (the stage took 62 s on the loaded box)
+        return SweepConfig(two_qubit_errors=(1e-3,), eps=(0.1, 0.0316, 0.01), trials=QUICK_TRIALS,
+                           num_index_qubits=7)
+    return SweepConfig(two_qubit_errors=(1e-3, 1e-2),
+                       eps=tuple(float(e) for e in np.logspace(-1, -3.5, 8)), trials=24, num_index_qubits=7)
+
+
+def stage_noise(out: Path, scale: Scale, progress: bool = True) -> None:
+    """qfp_circuits.noise_sweep (``qfpflow noise``) into ``out/noise``."""
+    from qfp_circuits.studies.noise_sweep import plot_sweep, run_sweep
+
+    config = noise_config(scale)
+    rows = run_sweep(config, out / "noise")
+    plot_sweep(rows, out / "noise" / "sweep.png",
+               f"paper problem, n = {config.num_index_qubits}, depolarizing p2 (p1 = p2/10), "
+               f"{config.trials} trials per point")
 
 
 def stage_ablation(out: Path, scale: Scale, progress: bool = True) -> None:
@@ -362,8 +410,9 @@ def run_pipeline(
     sc = sc.with_seeds(seeds)
     sc = sc.with_agents(agents)
     jobs = min(2, os.cpu_count() or 1) if jobs is None else int(jobs)
-    if jobs < 1:
-        raise ValueError(f"--jobs must be >= 1, but is {jobs}")
+    if not 1 <= jobs <= MAX_JOBS:
+        raise ValueError(f"--jobs must be in 1..{MAX_JOBS}, but is {jobs}")
+    check_ray_address(ray_address)  # before any stage runs
     out = output_dir(out)
     stages = _Stages(out)
     meta_path = out / "run_meta.json"
@@ -382,13 +431,17 @@ def run_pipeline(
         "git_commit": git_commit(),
         "started": time.strftime("%Y-%m-%d %H:%M:%S %Z"),
         "first_started": old_meta.get("first_started") or time.strftime("%Y-%m-%d %H:%M:%S %Z"),
+        # the earlier invocations stay on record while this one runs (it may be killed before the end)
+        "invocations": old_meta.get("invocations", []),
     }
     write_json(meta_path, meta)
     compute = [
         ("fp", stage_fp, [out / "data" / "fp_distributions.json"]),
         ("fp_order", stage_fp_order, [out / "data" / "fp_order.json"]),
         ("phase", stage_phase, [out / "data" / "phase.json"]),
+        ("bonus", stage_bonus, [out / "data" / "bonus_by_backend.json"]),
         ("complexity", stage_complexity, [out / "complexity" / "complexity_summary.json"]),
+        ("noise", stage_noise, [out / "noise" / "sweep.csv"]),
         ("ablation", stage_ablation, [out / "data" / "qubit_ablation.csv"]),
         ("scaling", stage_scaling, [out / "data" / "scaling_exponents.json"]),
     ]

@@ -8,10 +8,13 @@ from dataclasses import dataclass, field
 
 from agent.reproduce.registry import RUNS
 
-__all__ = ["SCALES", "SB3Budget", "Scale", "ScalingStudy"]
+__all__ = ["MAX_SEEDS", "SCALES", "SB3Budget", "Scale", "ScalingStudy"]
 
 AGENTS = tuple(dict.fromkeys(s.agent for s in RUNS))
 """Every agent name the registry trains (the choices of ``--agents``)."""
+
+MAX_SEEDS = 1000
+"""``--seeds K`` trains seeds 0..K-1 of every agent: at most 1000 (the paper runs 10)."""
 
 
 def _set(obj) -> dict:
@@ -73,6 +76,8 @@ class Scale:
     sb3: SB3Budget = field(default_factory=SB3Budget)
     complexity: str = "quick"
     """"tiny", "quick" (qfpflow complexity --quick) or "full" (its defaults)."""
+    noise: str = "quick"
+    """The noisy query sweep (agent.reproduce.pipeline.noise_config): "tiny", "quick" or "full"."""
     scaling: ScalingStudy = field(default_factory=ScalingStudy)
     ablation_n: tuple[int, ...] = tuple(range(3, 9))
     ablation_seeds: tuple[int, ...] = (0, 1)
@@ -85,8 +90,8 @@ class Scale:
         """The scale with ``k`` seeds for QuantFPFlow and Random and at most ``k`` for SB3 (None: as is)."""
         if k is None:
             return self
-        if k < 1:
-            raise ValueError(f"--seeds must be >= 1, but is {k}")
+        if not 1 <= k <= MAX_SEEDS:
+            raise ValueError(f"--seeds must be in 1..{MAX_SEEDS}, but is {k}")
         return dataclasses.replace(self, qfp_seeds=k, random_seeds=k, sb3_seeds=min(self.sb3_seeds, k),
                                    sweep_seeds=min(self.sweep_seeds, k))
 
@@ -111,6 +116,7 @@ SCALES: dict[str, Scale] = {
         backends=("circuit", "exact"),
         sb3=SB3Budget(learning_starts=190, batch_size=16),
         complexity="tiny",
+        noise="tiny",
         scaling=ScalingStudy(
             dims=(1, 2), repeats=1, n_per_dim=2, m=3, n_classical=3, projection_eval_qubits=4
         ),
@@ -136,6 +142,7 @@ SCALES: dict[str, Scale] = {
         sweep_seeds=3,
         sb3_episodes=400,
         complexity="full",
+        noise="full",
         scaling=ScalingStudy(dims=(1, 2, 3, 4), repeats=5),
         ablation_n=tuple(range(3, 11)),
         ablation_seeds=(0, 1, 2, 3, 4),
