@@ -160,9 +160,10 @@ def test_cx_counts():
     for g in ("cz", "cy", "ch"):  # reflections need one CX
         assert transpile(_circ(2, lambda qc, g=g: getattr(qc, g)(0, 1))).count_ops()["cx"] == 1
     assert transpile(_circ(2, lambda qc: qc.cp(0.3, 0, 1))).count_ops()["cx"] == 2
-    for k in range(3, 8):  # mcx without ancillas: 2^(k+1) - 2
-        counts = count_ops_transpiled(_circ(k + 1, lambda qc, k=k: qc.mcx(list(range(k)), k)))
-        assert counts["cx"] == 2 ** (k + 1) - 2
+    # mcx without ancillas (statevector.mcx): the dense 2^(k+1) - 2 up to k = 4, then O(k^2)
+    mcx_cx = [count_ops_transpiled(_circ(k + 1, lambda qc, k=k: qc.mcx(list(range(k)), k)))["cx"]
+              for k in range(3, 9)]
+    assert mcx_cx == [14, 30, 54, 86, 130, 190]
     ucry7 = _circ(8, lambda qc: qc.ucry(np.linspace(0, 1, 128), list(range(1, 8)), 0))
     assert count_ops_transpiled(ucry7)["cx"] == 128
     assert count_ops_transpiled(_circ(4, lambda qc: qc.unitary(np.eye(16), range(4))))["cx"] == 168
@@ -281,3 +282,24 @@ def test_controlled_conjugation_controls_only_the_middle(basis):
     assert out.count_ops()["cx"] < plain // 2
     check(_circ(5, lambda qc: qc.append(cg.power(3).control(2, ctrl_state=1), [4, 3, 0, 1, 2])), basis)
 
+
+
+def test_commuting_layers_pair_across_each_other():
+    """``x0 x1 x2 x3 . V . x0 x1 x2 x3``: the layers pair although their single gates cross, so only V
+    is controlled; a layer that does not undo the first (one y for an x) leaves its gates controlled."""
+    def body(last):
+        def build(qc):
+            qc.x([0, 1, 2, 3])
+            qc.h(3)
+            qc.mcx([0, 1, 2], 3)
+            qc.h(3)
+            qc.x([0, 1, 2])
+            getattr(qc, last)(3)
+        return _circ(4, build).to_gate("S0like")
+    mcx4 = count_ops_transpiled(_circ(5, lambda qc: qc.mcx([4, 0, 1, 2], 3)))["cx"]
+    for last, extra in (("x", 0), ("y", 1)):
+        gate = body(last)
+        out = check(_circ(5, lambda qc, g=gate: qc.append(g.control(1), [4, 0, 1, 2, 3])), ("cx", "u"))
+        assert out.count_ops()["cx"] >= mcx4 + extra
+        if last == "x":
+            assert out.count_ops()["cx"] == mcx4
