@@ -29,8 +29,9 @@ import numpy as np
 from qfp_circuits.estimators.canonical import CanonicalQAE
 from qfp_circuits.estimators.engines import make_engine
 from qfp_circuits.estimators.results import Cost
-from qfp_circuits.physics.annealed import run_annealed
+from qfp_circuits.physics.annealed import MAX_INVERSIONS, run_annealed
 from qfp_circuits.physics.problem import FPProblem, exp_or_none
+from statevector.limits import MAX_SHOTS
 
 __all__ = ["DensityEstimate", "DensityBackend", "CircuitBackend", "AnalyticBackend", "AnnealedBackend",
            "ExactBackend", "BACKENDS", "make_backend", "BackendConfig", "QAEBackendConfig",
@@ -174,7 +175,7 @@ class QAEBackendConfig(BackendConfig):
     backends: ClassVar[tuple[str, ...]] = ("circuit", "analytic")
     # 8: theta/pi on a 2^-8 grid, the benchmark point we chose (the paper does not give this number)
     eval_qubits: int = knob(8, "QAE evaluation qubits m (theta/pi read on a 2^-m grid)", 1, 24)
-    shots: int = knob(16, "QAE shots per density refresh; each refresh re-samples them", 1)
+    shots: int = knob(16, "QAE shots per density refresh; each refresh re-samples them", 1, MAX_SHOTS)
 
 
 @dataclass(frozen=True)
@@ -183,9 +184,9 @@ class AnnealedBackendConfig(BackendConfig):
 
     backends: ClassVar[tuple[str, ...]] = ("annealed",)
     grover_iterations: int = knob(5, "Grover iterations of Algorithm 1 (inner loop, lines 5-8)", 0,
-                                  arg="n_grover")
+                                  MAX_INVERSIONS, arg="n_grover")
     annealing_steps: int = knob(6, "annealing steps of Algorithm 1 (schedule linspace(0.3 beta, beta, "
-                                   "steps))", 1, arg="n_anneal")
+                                   "steps))", 1, MAX_INVERSIONS, arg="n_anneal")
 
 
 @dataclass(frozen=True)

@@ -30,10 +30,12 @@ from .gates import (
     UCRYGate,
     UnitaryGate,
 )
+from .limits import check_shots
 from .memory import check_amplitudes, format_count
 from .noise.errors import QuantumError
 from .noise.model import noisy_steps
 from .operator import Operator
+from .peaks import DENSITY_OVERHEAD, DENSITY_PEAK_COPIES
 from .rng import as_generator
 from .simulate import apply_operation
 from .state import Statevector, marginal_probabilities
@@ -41,11 +43,13 @@ from .state import Statevector, marginal_probabilities
 __all__ = ["DensityMatrix", "require_density_memory", "conjugate_gate", "marginal_probabilities"]
 
 
-def require_density_memory(num_qubits: int, copies: int = 3) -> None:
-    """Refuse, before allocating, a density matrix this machine cannot hold (``copies`` working arrays
-    of 4^n complex128 entries; not a measured model yet), through :mod:`statevector.memory`."""
+def require_density_memory(num_qubits: int, copies: float = DENSITY_PEAK_COPIES) -> None:
+    """Refuse, before allocating, a density matrix this machine cannot hold: ``copies`` working arrays of
+    4^n complex128 entries plus a fixed allowance (the measured model of :mod:`statevector.peaks`: 2.25
+    copies while a circuit evolves it; 1 to build one from a state)."""
     check_amplitudes(2 * num_qubits, copies,
-                     f"a {format_count(num_qubits)}-qubit density matrix ({copies} working copies)")
+                     f"a {format_count(num_qubits)}-qubit density matrix ({copies:g} working copies)",
+                     overhead=DENSITY_OVERHEAD)
 
 
 #: What ``evolve`` and ``from_instruction`` accept, for the error that refuses anything else.
@@ -326,8 +330,7 @@ class DensityMatrix:
 
     def sample_counts(self, shots: int, qargs=None, seed=None) -> dict[str, int]:
         """Counts of ``shots`` measurements of ``qargs`` (seeded: same seed, same counts)."""
-        if isinstance(shots, bool) or not isinstance(shots, (int, np.integer)) or shots < 1:
-            raise ValueError(f"shots must be a positive integer, got {shots!r}")
+        shots = check_shots(shots)
         probs = np.clip(self.probabilities(qargs), 0.0, None)
         counts = as_generator(seed).multinomial(int(shots), probs / probs.sum())
         k = probs.size.bit_length() - 1

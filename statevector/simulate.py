@@ -27,8 +27,15 @@ from .apply import apply_dense, apply_diagonal, apply_matrix
 from .blas import blas_threads
 from .dispatch import apply_leaf, reference_matrix, standard_matrix
 from .fusion import fuse
-from .gates import Barrier, CircuitGate, ControlledGate, Gate, PowerGate
+from .gates import (
+    Barrier,
+    CircuitGate,
+    ControlledGate,
+    Gate,
+    PowerGate,
+)
 from .instruction import Instruction
+from .limits import check_gate_count
 from .memory import KERNEL_OVERHEAD, check_amplitudes
 
 __all__ = ["METHODS", "run_circuit", "apply_operation", "unitary", "flat_size", "standard_matrix",
@@ -227,6 +234,7 @@ def apply_operation(psi, n, op, qubits, controls=(), ctrl_state=0, method="fast"
         if method == "fast" and _use_matrix_power(op, 1 << (n - op.num_qubits - len(controls))):
             apply_matrix(psi, n, _power_matrix(op), qubits, controls, ctrl_state)
         else:
+            check_gate_count(op.exponent * flat_size(op.base), f"walking {op.name} gate by gate")
             for _ in range(op.exponent):
                 apply_operation(psi, n, op.base, qubits, controls, ctrl_state, method)
     elif isinstance(op, CircuitGate):

@@ -25,8 +25,8 @@ figures and claims-as-data removes them); its layer rule is checked all the same
 
 
 STATEVECTOR_RANKS = (
-    ("memory", "blas", "apply", "rng"),  # allocation guards, BLAS threads, numpy kernels, seeds
-    ("gates", "classical", "instruction"),  # data: gates, measure/reset/registers, Instruction
+    ("memory", "limits", "peaks", "blas", "apply", "rng"),  # allocation and size guards, kernels, seeds
+    ("gates", "classical", "instruction", "mcx"),  # data: gates, measure/reset/registers, Instruction
     ("dispatch", "fusion", "simulate"),  # running instruction lists (no circuit class needed)
     ("conjugation", "decompose", "draw"),  # rewriting and drawing over gates and instructions
     ("circuit", "circuit_classical"),  # the QuantumCircuit builder: its methods call the ranks below

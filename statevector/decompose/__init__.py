@@ -6,8 +6,9 @@
   transpiled circuit.
 """
 
+from .context import SUPPORTED_BASES, TranspileContext
 from .counts import count_ops_transpiled, depth_transpiled
-from .passes import SUPPORTED_BASES, TranspileContext, decompose, flatten, transpile, transpile_exact
+from .passes import decompose, flatten, transpile, transpile_exact
 from .rules import UCRZGate, expand, zyz_angles
 
 __all__ = [

@@ -8,7 +8,7 @@ from collections import Counter
 import numpy as np
 
 from ..gates import Barrier, ControlledGate, Gate, PowerGate
-from .passes import TranspileContext
+from .context import TranspileContext
 from .rules import expand
 
 __all__ = ["count_ops_transpiled", "depth_transpiled"]

@@ -12,13 +12,12 @@ from __future__ import annotations
 from ..classical import Measure, Reset
 from ..gates import Barrier, ControlledGate, Gate, StandardGate
 from ..instruction import Instruction
+from ..limits import check_gate_count
+from .context import SUPPORTED_BASES, TranspileContext
+from .counts import count_ops_transpiled
 from .rules import expand
 
 __all__ = ["decompose", "transpile", "transpile_exact", "TranspileContext", "flatten", "SUPPORTED_BASES"]
-
-#: Minimal bases :func:`transpile` supports; any superset of one of them is accepted too.
-SUPPORTED_BASES = (frozenset({"cx", "u"}), frozenset({"cx", "ry", "rz"}))
-
 
 # ---- one level: decompose ---------------------------------------------------------------------------
 
@@ -45,62 +44,22 @@ def decompose(circuit, reps: int = 1):
         raise ValueError(f"reps must be a non-negative integer, got {reps!r}")
     out = circuit.copy()
     for _ in range(reps):
-        data = []
+        data, changed = [], False
         for inst in out.data:
             if _kept_by_decompose(inst.operation):
                 data.append(inst)
                 continue
+            changed = True
             subs, _ = expand(inst.operation, "u")
             data.extend(Instruction(g, tuple(inst.qubits[q] for q in qs), (), inst.condition)
                         for g, qs in subs)
         out.data = data
+        if not changed:  # every later rep would be the same no-op: reps=10**9 returns at once
+            break
     return out
 
 
 # ---- full expansion: transpile -------------------------------------------------------------------------
-
-class TranspileContext:
-    """A basis and the memo tables of one transpile / count / depth call (or of one export)."""
-
-    def __init__(self, basis_gates):
-        if isinstance(basis_gates, str):
-            basis_gates = (basis_gates,)
-        basis = frozenset(basis_gates)
-        if SUPPORTED_BASES[0] <= basis:
-            self.mode = "u"
-        elif SUPPORTED_BASES[1] <= basis:
-            self.mode = "rot"
-        else:
-            raise ValueError(
-                f"basis_gates {sorted(basis)} must contain {{'cx', 'u'}} or {{'cx', 'ry', 'rz'}} "
-                "(e.g. ('cx', 'u') or ('cx', 'ry', 'rz', 'h', 'x'))"
-            )
-        self.basis = basis
-        self.memo: dict = {}
-
-    def is_leaf(self, op: Gate) -> bool:
-        if isinstance(op, (Measure, Reset)):  # non-unitary: passed through as they are
-            return True
-        if isinstance(op, StandardGate):
-            return op.name in self.basis
-        if isinstance(op, ControlledGate) and isinstance(op.base, StandardGate):
-            return op.ctrl_state == (1 << op.num_ctrl_qubits) - 1 and op.name in self.basis
-        return False
-
-    def key(self, op: Gate):
-        if isinstance(op, StandardGate):
-            return ("s", op.name, op.params)
-        if isinstance(op, ControlledGate):
-            return ("c", self.key(op.base), op.num_ctrl_qubits, op.ctrl_state)
-        return ("o", id(op))
-
-    def cached(self, table: str, op: Gate, compute):
-        key = (table, self.key(op))
-        hit = self.memo.get(key)
-        if hit is None:
-            hit = self.memo[key] = (compute(), op)  # keep op alive so that its id stays unique
-        return hit[0]
-
 
 def flatten(op: Gate, ctx: TranspileContext):
     """``(leaves, phase)``: the basis gates of ``op`` on its local qubits, and the dropped phase."""
@@ -121,6 +80,8 @@ def flatten(op: Gate, ctx: TranspileContext):
 
 def transpile_exact(circuit, basis_gates=("cx", "u")) -> tuple:
     """``(out, phase)`` with ``Operator(circuit) = e^{i phase} Operator(out)``; see transpile."""
+    check_gate_count(sum(count_ops_transpiled(circuit, basis_gates).values()),
+                     f"transpiling {circuit.name!r} to {tuple(basis_gates)}")  # counted without building
     ctx = TranspileContext(basis_gates)
     out = circuit.copy_empty_like()
     phase = 0.0

@@ -88,6 +88,11 @@ class NoiseModel:
         return sorted(names)
 
     @property
+    def quantum_error_instructions(self) -> list[str]:
+        """The instruction names that carry a quantum error (all-qubit or qubit-specific)."""
+        return sorted(set(self._default) | set(self._local))
+
+    @property
     def noise_qubits(self) -> list[int]:
         return sorted(self._noise_qubits)
 
@@ -152,6 +157,10 @@ class NoiseModel:
             raise ValueError(f"the all-qubit error for {name!r} acts on {error.num_qubits} qubit(s) but the "
                              f"instruction acts on {len(qubits)}: {list(qubits)}")
         return error
+
+    def all_qubit_quantum_error(self, name: str) -> QuantumError | None:
+        """The error added for ``name`` on all qubits (None: none), qubit-specific ones aside."""
+        return self._default.get(name)
 
     # ---- readout errors --------------------------------------------------------------------------
     def add_all_qubit_readout_error(self, error, warnings: bool = True) -> None:
