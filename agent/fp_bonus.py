@@ -56,6 +56,18 @@ class FPBonus:
         self.oracle_queries = self.out_of_domain_steps = 0
         return counts
 
+    def state_dict(self) -> dict:
+        """Step and refresh counts, the counts not yet taken and the bonus grid (JSON values)."""
+        return {"steps": self.steps, "n_refresh": self.n_refresh, "oracle_queries": self.oracle_queries,
+                "out_of_domain_steps": self.out_of_domain_steps,
+                "grid": None if self.grid is None else self.grid.tolist()}
+
+    def load_state_dict(self, state: dict) -> None:
+        """Inverse of ``state_dict``: the grid is restored, not re-estimated (no backend call)."""
+        for key in ("steps", "n_refresh", "oracle_queries", "out_of_domain_steps"):
+            setattr(self, key, int(state[key]))
+        self.grid = None if state["grid"] is None else np.array(state["grid"], dtype=np.float64)
+
     def refresh(self) -> None:
         """One backend call; the bonus grid -alpha log rho*-hat."""
         seed = int(np.random.SeedSequence([self.seed, 7, self.n_refresh]).generate_state(1, np.uint64)[0])
@@ -98,6 +110,14 @@ class FPBonusReward(gym.Wrapper):
         obs, info = self.env.reset(seed=seed, options=options)
         self._x1 = float(obs[0])
         return obs, info
+
+    def state_dict(self) -> dict:
+        """x_1 of the current state and the bonus's state (JSON values)."""
+        return {"x1": self._x1, "bonus": self.bonus.state_dict()}
+
+    def load_state_dict(self, state: dict) -> None:
+        self._x1 = None if state["x1"] is None else float(state["x1"])
+        self.bonus.load_state_dict(state["bonus"])
 
     def step(self, action):
         if self._x1 is None:

@@ -1,29 +1,29 @@
 """One seed's run: build the env and the agent, train, append each episode to the run directory and
 checkpoint after it. ``train_seed`` is what ``agent.training.train`` runs per seed, in this process or
-in a worker (``agent.parallel``).
+in a worker (``agent.parallel``). Checkpoints go through ``agent.common.checkpoint`` (JSON, plus an npz
+for the arrays of an SB3 agent's state).
 """
 
 from __future__ import annotations
 
 import dataclasses
-import json
 from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
 
 from agent.baselines.random import RandomAgent
+from agent.common.checkpoint import write_checkpoint
 from agent.common.env import ENV_ID, register_env
 from agent.common.protocol import TrainingStopped
 from agent.common.rundir import EpisodeWriter
 from agent.quantfpflow import QuantFPFlow, QuantFPFlowConfig
-from qfp_circuits.files import atomic_write_text
 
 __all__ = ["AGENTS", "SB3_AGENTS", "SeedTask", "make_agent", "make_env", "train_seed"]
 
 AGENTS = ("quantfpflow", "sac", "ddpg", "random", "sac-fp")
 SB3_AGENTS = ("sac", "ddpg", "sac-fp")
-"""Agents built on stable-baselines3 (not resumed mid-seed; ``agent_kwargs`` go to SB3)."""
+"""Agents built on stable-baselines3 (``agent_kwargs`` go to SB3; their checkpoints keep arrays in an npz)."""
 
 
 def make_env(config: QuantFPFlowConfig) -> gym.Env:
@@ -58,7 +58,8 @@ class SeedTask:
     config: QuantFPFlowConfig
     seed: int
     checkpoint: dict | None
-    """The seed's checkpoint to continue from (None: from scratch)."""
+    """The seed's checkpoint to continue from, its ``agent_state`` with the npz arrays joined in
+    (``agent.common.checkpoint.read_agent_state``); None: from scratch."""
     agent_kwargs: dict
 
 
@@ -80,16 +81,17 @@ def train_seed(task: SeedTask, rows_dir, ck_path=None, backend=None, bar=None) -
         agent.load_state_dict(ck["agent_state"])
         done = int(ck["episodes_done"])
     resumable = hasattr(agent, "state_dict")
-    last = {"episodes_done": done, "agent_state": ck["agent_state"] if ck else None}
+    last = {"episodes_done": done, "state": ck["agent_state"] if ck else None}
 
     with EpisodeWriter(rows_dir, seed) as writer:
 
         def on_episode(metrics, extra) -> bool:
             writer.write(metrics, extra)
             last["episodes_done"] = metrics.episode + 1
-            last["agent_state"] = agent.state_dict() if resumable else None
+            last["state"] = agent.state_dict() if resumable else None
             fin = last["episodes_done"] >= config.episodes
-            atomic_write_text(ck_path, json.dumps({"status": "finished" if fin else "running", **last}))
+            write_checkpoint(ck_path, {"status": "finished" if fin else "running",
+                                       "episodes_done": last["episodes_done"]}, last["state"], ended=fin)
             if bar is not None:
                 bar.update(1)
                 bar.set_postfix(seed=seed, ret=f"{metrics.ret:.1f}", glob=f"{metrics.global_rate:.2f}")
@@ -99,7 +101,8 @@ def train_seed(task: SeedTask, rows_dir, ck_path=None, backend=None, bar=None) -
             agent.learn(config.episodes - done, callback=on_episode)
         except TrainingStopped as exc:
             msg = str(exc)
-            atomic_write_text(ck_path, json.dumps({"status": "stopped", "message": msg, **last}))
+            record = {"status": "stopped", "message": msg, "episodes_done": last["episodes_done"]}
+            write_checkpoint(ck_path, record, last["state"], ended=True)
             return {"status": "stopped", "episodes_done": last["episodes_done"], "message": msg}
         finally:
             env.close()

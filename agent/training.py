@@ -14,11 +14,20 @@ Files in ``out_dir``:
   bins + 1)``, ``below`` counting x_1 < low and ``above`` x_1 >= high; a row sums to the episode's
   ``steps``. ``read_visitation`` reads it back.
 * ``checkpoints/seed_<s>.json``: written atomically (tmp + fsync + os.replace) after every episode
-  (after both CSV rows): status (running / finished / stopped), episodes done and, for QuantFPFlow and
-  Random, the agent's full state (parameters, density cache, bit-generator states of the agent and the
-  env; JSON, no pickle). A run killed at any moment loses at most the episode in flight, and
+  (after both CSV rows): status (running / finished / stopped), episodes done and the agent's full state,
+  no pickle (``agent.common.checkpoint``). QuantFPFlow and Random: parameters, density cache,
+  bit-generator states of the agent and the env, all in the JSON. SB3 agents (sac, ddpg, sac-fp):
+  networks, optimisers, replay buffer, SB3's counters and last observation, the torch / numpy / Python
+  / action-space RNG states, OU noise, env, FP bonus and entropy RNG (``agent.baselines.sb3_state``),
+  the arrays in ``checkpoints/seed_<s>.<episodes>.npz`` beside the JSON (written first, atomically,
+  named and checksummed in the JSON; the previous one deleted after the JSON is replaced). A seed's npz
+  is deleted when the seed ends (finished or stopped; its JSON then has ``agent_state`` null), so a
+  finished run holds none. A run killed at any moment loses at most the episode in flight, and
   ``resume=True`` continues to the same rows in both CSVs as an uninterrupted run (``wall_time``
-  aside): rows of episodes past a seed's checkpoint are dropped from both files on resume. A resume
+  aside): rows of episodes past a seed's checkpoint are dropped from both files on resume. A running
+  checkpoint with no agent state (SB3 seeds written before SB3 state was saved) restarts that seed
+  from scratch (its rows dropped first), and so does one whose npz is missing or not the one its JSON
+  names (a RuntimeWarning says so; the npz files are not committed with a run). A resume
   may extend the run by more seeds (the old seed list a prefix of the new one, everything else equal):
   the seeds already there are kept and the new ones trained, with the rows those of a run of all seeds.
 * ``summary.json`` (written when the run ends; a resumed run rewrites it): per seed ``table1_metrics``
@@ -38,9 +47,12 @@ Ray task (any node; nothing is written there): the task returns the seed's rows 
 and the parent writes and merges them, so a killed Ray run loses the seeds in flight, not only their
 current episode. Either way the CSVs (``wall_time`` aside) equal a serial run's.
 
-SB3 agents (sac, ddpg) are not resumed mid-seed: SB3's ``model.save`` zip holds pickled parts and
-this project never loads pickles from disk, so on resume their unfinished seeds are re-run from
-scratch (their rows dropped first) and finished seeds are kept.
+SB3 seeds are driven one ``model.learn`` call per episode (``agent.baselines.sb3``), the boundary where
+SB3 has stored and trained on the last transition, so the state saved there is consistent; the rows
+equal those of the single ``model.learn`` call earlier code made (tested), so runs written by it
+continue unchanged. Saving an SB3 state writes the replay buffer's filled rows every episode: at the
+paper's scale (80,000 transitions at the end of a seed) the npz grows to a few MB
+(``benchmarks/bench_checkpoint.py`` times it).
 
 A ``TrainingStopped`` (non-finite parameters, sigma overflow, a zero density) ends that seed: its
 finished episodes stay in the CSVs, its checkpoint is marked "stopped" with the message, the
@@ -54,6 +66,7 @@ import json
 import platform
 import shutil
 import sys
+import warnings
 from importlib import metadata
 from pathlib import Path
 from typing import Any
@@ -61,6 +74,7 @@ from typing import Any
 import numpy as np
 from tqdm.auto import tqdm
 
+from agent.common.checkpoint import read_agent_state, remove_arrays
 from agent.common.env import ENV_ID
 from agent.common.metrics import run_summary
 from agent.common.rundir import (
@@ -86,7 +100,8 @@ __all__ = ["AGENTS", "CSV_COLUMNS", "VISITATION", "VISITATION_COLUMNS", "make_ag
            "read_episodes", "read_visitation", "resume_mismatch", "run_record", "train", "train_seed",
            "visitation_counts"]
 
-RESUMABLE = ("quantfpflow", "random")
+RESUMABLE = ("quantfpflow", "random", "sac", "ddpg", "sac-fp")
+"""Agents whose unfinished seeds continue from their checkpoint on resume (every agent now)."""
 FINAL_EPISODES = paper.FINAL_EPISODES
 """Table 1 averages over the final 80 episodes (fewer if a seed has fewer)."""
 
@@ -248,12 +263,21 @@ def _train_into(out: Path, agent_name: str, config: QuantFPFlowConfig, seeds: li
         ck = read_json(ck_path) if (resume and ck_path.exists()) else None
         if ck is None:
             done[seed] = 0
-        elif ck["status"] in ("finished", "stopped") or agent_name in RESUMABLE:
+        elif ck["status"] in ("finished", "stopped"):
             done[seed] = int(ck["episodes_done"])
-        else:  # an unfinished SB3 seed restarts from scratch
+        elif agent_name in RESUMABLE and ck.get("agent_state") is not None:
+            try:
+                ck = {**ck, "agent_state": read_agent_state(ck_path, ck)}
+                done[seed] = int(ck["episodes_done"])
+            except ValueError as exc:  # its npz lost (e.g. not committed with the run): that seed restarts
+                warnings.warn(f"{exc}; seed {seed} restarts from scratch", RuntimeWarning, stacklevel=3)
+                done[seed] = 0
+        else:  # a running seed without a state (older code could not save an SB3 agent) restarts
             done[seed] = 0
         if done[seed] == 0:
             ck = None
+        if resume:  # an npz a kill left behind (one the JSON does not name)
+            remove_arrays(ck_path, keep=(ck or {}).get("arrays", {}).get("file"))
         states[seed] = ck
         if ck is not None:
             status[seed] = {"status": ck["status"], "message": ck.get("message")}
@@ -284,6 +308,7 @@ def _train_into(out: Path, agent_name: str, config: QuantFPFlowConfig, seeds: li
 
             def on_seed_end(seed: int, result: dict) -> None:
                 done[seed] = result["episodes_done"]
+                remove_arrays(out / "checkpoints" / f"seed_{seed}.json")  # a Ray task's seed ended elsewhere
                 merge_rows(out, seeds, done, staged_seeds=[seed])
                 _record(status, seed, result, bar)
 

@@ -14,16 +14,25 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["atomic_write_text", "jsonable", "write_json"]
+__all__ = ["atomic_write_bytes", "atomic_write_text", "jsonable", "write_json"]
 
 
 def atomic_write_text(path, text: str) -> None:
     """Replace ``path`` by ``text`` atomically (tmp + flush + fsync + os.replace); makes the parent."""
+    _atomic_write(path, text, "w")
+
+
+def atomic_write_bytes(path, data: bytes) -> None:
+    """``atomic_write_text`` for binary content (e.g. an ``.npz`` built in memory)."""
+    _atomic_write(path, data, "wb")
+
+
+def _atomic_write(path, data, mode: str) -> None:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(path.name + ".tmp")
-    with open(tmp, "w") as f:
-        f.write(text)
+    with open(tmp, mode) as f:
+        f.write(data)
         f.flush()
         os.fsync(f.fileno())
     os.replace(tmp, path)

@@ -21,10 +21,16 @@ All run on ``device="cpu"``; ``SB3Agent`` sets ``torch.set_num_threads(torch_thr
 process-wide setting): for these tiny MLPs one thread is ~40x faster than two on a loaded 2-core
 box. A non-finite network parameter at an episode's end raises
 ``TrainingStopped``, and so does the env's refusal of the NaN actions such a network produces.
+
+Resume: ``learn`` drives SB3 one ``model.learn`` call per episode, and ``state_dict()`` between
+episodes holds the model's whole training state (``agent.baselines.sb3_state``), the env's state and
+RNG, the FP bonus's state and the entropy RNG; ``load_state_dict`` on an agent built alike continues
+bit for bit (``agent.training`` checkpoints it after every episode).
 """
 
 from __future__ import annotations
 
+import copy
 import time
 from typing import Any
 
@@ -73,16 +79,18 @@ class SB3Agent:
             from agent.fp_bonus import FPBonus, FPBonusReward
 
             self.fp_bonus = FPBonus(self.config, self.seed, backend=backend)
-            env = FPBonusReward(env, self.fp_bonus)
+            env = self._bonus_env = FPBonusReward(env, self.fp_bonus)
         if name in ("sac", "sac-fp"):
             self.hyperparameters = {**SAC_KWARGS, **overrides}
-            self.model = SAC("MlpPolicy", env, seed=self.seed, device="cpu", **self.hyperparameters)
+            # deep copies: SB3 writes into policy_kwargs (use_sde), which would change the caller's run record
+            kwargs = copy.deepcopy(self.hyperparameters)
+            self.model = SAC("MlpPolicy", env, seed=self.seed, device="cpu", **kwargs)
         elif name == "ddpg":
             self.hyperparameters = {**DDPG_KWARGS, "ou_sigma": OU_SIGMA, "ou_theta": OU_THETA, "ou_dt": OU_DT,
                                     **overrides}
             noise = OrnsteinUhlenbeckActionNoise(mean=np.zeros(m), sigma=OU_SIGMA * np.ones(m),
                                                  theta=OU_THETA, dt=OU_DT)
-            kwargs = {k: v for k, v in self.hyperparameters.items() if not k.startswith("ou_")}
+            kwargs = copy.deepcopy({k: v for k, v in self.hyperparameters.items() if not k.startswith("ou_")})
             self.model = DDPG("MlpPolicy", env, action_noise=noise, seed=self.seed, device="cpu", **kwargs)
         else:
             raise ValueError(f"SB3 agent name must be 'sac', 'sac-fp' or 'ddpg', but is {name!r}")
@@ -93,15 +101,24 @@ class SB3Agent:
         return self.model.predict(obs, deterministic=deterministic)
 
     def learn(self, total_episodes: int, callback: EpisodeCallback | None = None) -> SB3Agent:
+        """One ``model.learn(total_timesteps=horizon, reset_num_timesteps=False)`` call per episode (the
+        first call resets): when it returns, SB3 has stored and trained on the episode's last transition,
+        so ``state_dict()`` is consistent there, and ``callback`` runs then. The rows equal those of one
+        ``model.learn`` call over all episodes with the callback at each episode's last step (tested): the
+        calls' only other effects are an OU-noise reset that the episode end did already and a learning
+        rate schedule's progress (SB3's constant schedule here)."""
         from stable_baselines3.common.callbacks import BaseCallback
+        from stable_baselines3.common.logger import Logger
 
-        outer = self
-        target = self.episodes_done + int(total_episodes)
+        outer, horizon = self, self.config.horizon
+        if self.model.verbose == 0:  # SB3 would make an empty tmp log folder per learn call
+            self.model.set_logger(Logger(folder=None, output_formats=[]))
 
-        class _Episodes(BaseCallback):
+        class _Episode(BaseCallback):
             def _on_training_start(self) -> None:
                 self.buf: dict[str, list] = {k: [] for k in ("r", "bonus", "g", "l", "x1", "ent", "var")}
                 self.t0 = time.perf_counter()
+                self.ended = None
 
             def _on_step(self) -> bool:
                 info = self.locals["infos"][0]
@@ -115,22 +132,61 @@ class SB3Agent:
                     h, var = outer._sac_entropy(self.model._last_obs)
                     b["ent"].append(h)
                     b["var"].append(var)
-                if not self.locals["dones"][0]:
-                    return True
-                return outer._end_episode(self, callback) and outer.episodes_done < target
+                if self.locals["dones"][0]:
+                    if len(b["r"]) != horizon:
+                        raise RuntimeError(f"an episode ended after {len(b['r'])} steps; SB3Agent runs one "
+                                           f"model.learn call per episode of exactly {horizon} steps")
+                    self.ended = outer._end_episode(b, self.t0)
+                return True
 
-        if total_episodes > 0:
-            collector = _Episodes()
+        collector = _Episode()
+        for _ in range(int(total_episodes)):
             try:
-                steps = int(total_episodes) * self.config.horizon
-                self.model.learn(total_timesteps=steps, callback=collector,
+                self.model.learn(total_timesteps=horizon, callback=collector,
                                  reset_num_timesteps=self.episodes_done == 0, progress_bar=False)
             except ValueError as exc:  # the env refuses the NaN actions a non-finite network produces
                 if self._finite():
                     raise
                 step = len(collector.buf["r"]) if hasattr(collector, "buf") else 0
                 raise self._stopped(step) from exc
+            if collector.ended is None:
+                raise RuntimeError(f"model.learn ran {horizon} steps without ending an episode")
+            self.episodes_done += 1
+            if callback is not None and callback(*collector.ended) is False:
+                break
         return self
+
+    def state_dict(self) -> dict[str, Any]:
+        """Everything a resumed seed needs to continue bit for bit (``agent.baselines.sb3_state`` for the
+        model; the env's state and RNG, the FP bonus's, the entropy RNG): JSON values and numpy arrays,
+        which ``agent.common.checkpoint`` stores in an npz. Taken between episodes (after ``learn``'s
+        callback or return)."""
+        from agent.baselines import sb3_state
+
+        return {"format": "sb3-v1", "name": self.name, "seed": self.seed, "episodes_done": self.episodes_done,
+                "model": sb3_state.capture(self.model), "env": self.env.unwrapped.state_dict(),
+                "time_limit": _elapsed_steps(self.env),
+                "fp_bonus": None if self.fp_bonus is None else self._bonus_env.state_dict(),
+                "entropy_rng": self._entropy_rng.bit_generator.state}
+
+    def load_state_dict(self, state: dict[str, Any]) -> None:
+        """Inverse of ``state_dict`` on an agent built with the same name, seed, config and overrides.
+        SB3's env stack is reset first (wrappers in their state at an episode's start, the VecEnv's
+        one-time seed used up), then the env, bonus, model and RNG states are written over it."""
+        from agent.baselines import sb3_state
+
+        if state.get("format") != "sb3-v1" or state["name"] != self.name or state["seed"] != self.seed:
+            raise ValueError(f"not an SB3Agent state of {self.name!r} seed {self.seed}: format "
+                             f"{state.get('format')!r}, name {state.get('name')!r}, "
+                             f"seed {state.get('seed')!r}")
+        self.model.env.reset()
+        self.env.unwrapped.load_state_dict(state["env"])
+        _set_elapsed_steps(self.env, state["time_limit"])
+        if self.fp_bonus is not None:
+            self._bonus_env.load_state_dict(state["fp_bonus"])
+        sb3_state.restore(self.model, state["model"])
+        self._entropy_rng.bit_generator.state = state["entropy_rng"]
+        self.episodes_done = int(state["episodes_done"])
 
     def _finite(self) -> bool:
         return all(bool(p.detach().isfinite().all()) for p in self.model.policy.parameters())
@@ -150,24 +206,42 @@ class SB3Agent:
         h = squashed_gaussian_entropy(mean, log_std, self._entropy_rng, ENTROPY_SAMPLES)
         return float(h), float(np.mean(np.exp(2 * log_std)))
 
-    def _end_episode(self, cb, callback) -> bool:
-        b = cb.buf
+    def _end_episode(self, b: dict[str, list], t0: float) -> tuple[EpisodeMetrics, dict]:
+        """The finished episode's (metrics, extra) from the steps collected in ``b`` since ``t0``."""
         n = len(b["r"])
         if self.name != "ddpg":
             ent, var = float(np.mean(b["ent"])), float(np.mean(b["var"]))
         else:
             ent = ou_stationary_entropy(np.full(self.config.action_dim, OU_SIGMA), OU_THETA, OU_DT)
             var = OU_SIGMA**2 / (2 * OU_THETA - OU_THETA**2 * OU_DT)
-        now = time.perf_counter()
         metrics = EpisodeMetrics.from_steps(self.seed, self.episodes_done, np.asarray(b["r"]),
                                             np.asarray(b["bonus"]), np.asarray(b["g"]), np.asarray(b["l"]),
-                                            np.full(n, ent), now - cb.t0)
+                                            np.full(n, ent), time.perf_counter() - t0)
         if not self._finite():
             raise self._stopped(n - 1)
-        self.episodes_done += 1
-        cb.buf = {k: [] for k in b}
-        cb.t0 = now
         queries, ood = self.fp_bonus.take_counts() if self.fp_bonus is not None else (0, 0)
         extra = {"oracle_queries": queries, "out_of_domain_steps": ood, "sigma_sq": var,
                  "x1": tuple(float(v) for v in b["x1"])}
-        return callback is None or callback(metrics, extra) is not False
+        return metrics, extra
+
+
+def _time_limits(env):
+    import gymnasium as gym
+
+    while isinstance(env, gym.Wrapper):
+        if isinstance(env, gym.wrappers.TimeLimit):
+            yield env
+        env = env.env
+
+
+def _elapsed_steps(env) -> list[int]:
+    """The step counts of the TimeLimit wrappers around the bare env (0 at an episode boundary)."""
+    return [int(w._elapsed_steps) for w in _time_limits(env)]
+
+
+def _set_elapsed_steps(env, counts: list[int]) -> None:
+    limits = list(_time_limits(env))
+    if len(limits) != len(counts):
+        raise ValueError(f"the checkpoint has {len(counts)} TimeLimit wrappers, this env {len(limits)}")
+    for w, n in zip(limits, counts):
+        w._elapsed_steps = int(n)

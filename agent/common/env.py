@@ -140,6 +140,20 @@ class MultimodalRewardEnv(gym.Env):
             raise RuntimeError("call reset() before reading the state")
         return self._state.copy()
 
+    def state_dict(self) -> dict[str, Any]:
+        """s_t (None before the first reset) and the state of ``np_random``: what a resumed run needs to
+        continue this env's trajectory (JSON values; floats round-trip exactly)."""
+        return {"state": None if self._state is None else self._state.tolist(),
+                "rng": self.np_random.bit_generator.state}
+
+    def load_state_dict(self, state: dict[str, Any]) -> None:
+        """Inverse of ``state_dict``."""
+        rng = state["rng"]
+        gen = np.random.Generator(getattr(np.random, rng["bit_generator"])())
+        gen.bit_generator.state = rng
+        self.np_random = gen
+        self._state = None if state["state"] is None else np.array(state["state"], dtype=np.float64)
+
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
         super().reset(seed=seed)
         options = dict(options or {})

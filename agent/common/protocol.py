@@ -4,7 +4,8 @@
 (a False return stops) and returns the agent; ``extra`` holds :data:`EXTRA_KEYS` and ``"x1"`` (a tuple
 of floats, x_1 of the state each step's reward was evaluated at, the env's ``info["x1"]``).
 ``predict(obs, deterministic)`` returns ``(action, None)`` as SB3's does. Agents that can resume
-mid-run also have ``state_dict()`` / ``load_state_dict(state)`` (JSON-able, never pickles).
+mid-run (all of them) also have ``state_dict()`` / ``load_state_dict(state)``: JSON values, plus numpy
+arrays for the SB3 agents, which ``agent.common.checkpoint`` stores in an npz; never pickles.
 """
 
 from __future__ import annotations

@@ -433,33 +433,36 @@ def test_out_that_is_a_file_or_holds_orphan_checkpoints_is_refused(tmp_path):
         train("random", CFG, [0], 1, tmp_path / "orphan", resume=True, progress=False)
 
 
-@pytest.mark.slow
-def test_sigkill_at_random_moments_and_resume_equals_uninterrupted(tmp_path):
-    """A real kill (SIGKILL of a training process at seeded random moments, no handler runs), resumed
-    each time, ends with the rows of an uninterrupted run."""
+def sigkill_and_resume(tmp_path, agent_name, cfg, seeds, episodes, agent_kwargs=None, launches=8, seed=2024):
+    """Train into ``tmp_path/killed`` in subprocesses, each SIGKILLed (no handler runs) at a seeded random
+    moment after it has written a row, resumed each time; then one runs to the end. Asserts that a kill
+    landed mid-run and that the rows and summary equal those of an uninterrupted run in ``tmp_path/full``.
+    Returns the killed run's folder."""
     import os
     import signal
     import subprocess
     import sys
     import time
 
-    cfg = dataclasses.replace(CFG, backend="exact")
-    train("quantfpflow", cfg, [0, 1], 30, tmp_path / "full", progress=False)
+    train(agent_name, cfg, seeds, episodes, tmp_path / "full", progress=False, agent_kwargs=agent_kwargs)
     out = tmp_path / "killed"
     script = (
-        "import sys; from agent.quantfpflow import QuantFPFlowConfig; "
+        "import json, sys; from agent.quantfpflow import QuantFPFlowConfig; "
         "from agent.training import train; "
-        "train('quantfpflow', QuantFPFlowConfig.from_dict(__import__('json').loads(sys.argv[2])), "
-        "[0, 1], 30, sys.argv[1], resume=True, progress=False)"
+        "train(sys.argv[3], QuantFPFlowConfig.from_dict(json.loads(sys.argv[2])), json.loads(sys.argv[4]), "
+        "int(sys.argv[5]), sys.argv[1], resume=True, progress=False, agent_kwargs=json.loads(sys.argv[6]))"
     )
+    args = [str(out), json.dumps(cfg.to_dict()), agent_name, json.dumps(seeds), str(episodes),
+            json.dumps(agent_kwargs or {})]
     env = {**os.environ, "PYTHONPATH": os.pathsep.join([os.getcwd(), os.environ.get("PYTHONPATH", "")])}
-    rng = np.random.default_rng(2024)
+    rng = np.random.default_rng(seed)
     kills, seen = 0, []
+    total = len(seeds) * episodes
 
     def launch():
-        return subprocess.Popen([sys.executable, "-c", script, str(out), json.dumps(cfg.to_dict())], env=env)
+        return subprocess.Popen([sys.executable, "-c", script, *args], env=env)
 
-    for _ in range(8):
+    for _ in range(launches):
         proc, before = launch(), len(read_episodes(out / "episodes.csv"))
         deadline = time.monotonic() + 120
         # wait until this process has made progress, then kill it a seeded random moment later
@@ -476,8 +479,16 @@ def test_sigkill_at_random_moments_and_resume_equals_uninterrupted(tmp_path):
     else:
         proc = launch()
     assert proc.wait(timeout=300) == 0
-    assert kills >= 1 and any(0 < n < 60 for n in seen), seen  # at least one kill landed mid-run
+    assert kills >= 1 and any(0 < n < total for n in seen), seen  # at least one kill landed mid-run
     assert _rows(out) == _rows(tmp_path / "full")
     assert json.loads((out / "summary.json").read_text()) == json.loads(
         (tmp_path / "full" / "summary.json").read_text()
     )
+    return out
+
+
+@pytest.mark.slow
+def test_sigkill_at_random_moments_and_resume_equals_uninterrupted(tmp_path):
+    """A real kill (SIGKILL of a training process at seeded random moments, no handler runs), resumed
+    each time, ends with the rows of an uninterrupted run."""
+    sigkill_and_resume(tmp_path, "quantfpflow", dataclasses.replace(CFG, backend="exact"), [0, 1], 30)

@@ -1,0 +1,272 @@
+"""SB3 seeds (sac, ddpg, sac-fp) resume mid-seed bit for bit, without pickle.
+
+Tiny budgets: 30-step episodes, nets of 16 x 16, learning from step 40 with batches of 16, so the
+episodes cross the warm-up, train, and the resumed ones draw from restored RNGs and replay buffers."""
+
+import json
+import shutil
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from agent.baselines.sb3 import ENTROPY_EVERY, SB3Agent
+from agent.common import checkpoint
+from agent.common.rundir import read_episodes
+from agent.quantfpflow import QuantFPFlowConfig
+from agent.runner import make_env
+from agent.training import train
+from tests.agent.test_training import _rows, sigkill_and_resume
+
+CFG = QuantFPFlowConfig(horizon=30, backend="exact")
+AGENTS = ["sac", "ddpg", "sac-fp"]
+COMMITTED = Path(__file__).resolve().parents[2] / "docs" / "results" / "full" / "runs"
+
+
+def kw():
+    """Fresh each time: SB3 writes into policy_kwargs."""
+    return {"learning_starts": 40, "batch_size": 16, "policy_kwargs": {"net_arch": [16, 16]}}
+
+
+def _no_wall(pairs):
+    out = []
+    for metrics, extra in pairs:
+        row = metrics.to_row()
+        row.pop("wall_time")
+        out.append((row, extra))
+    return out
+
+
+def _single_call(agent: SB3Agent, episodes: int):
+    """The driving of SB3 before checkpoints existed: one model.learn over all episodes, the episode's rows
+    taken at its last step (before SB3 stores that transition), stopping after the last episode."""
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    got = []
+
+    class Collect(BaseCallback):
+        def _on_training_start(self):
+            self.buf = {k: [] for k in ("r", "bonus", "g", "l", "x1", "ent", "var")}
+            self.t0 = time.perf_counter()
+
+        def _on_step(self):
+            info, b = self.locals["infos"][0], self.buf
+            for key, value in (("r", info["env_reward"]), ("bonus", info.get("fp_bonus", 0.0)),
+                               ("g", info["in_global"]), ("l", info["in_local"]), ("x1", info["x1"])):
+                b[key].append(value)
+            if agent.name != "ddpg" and (len(b["r"]) - 1) % ENTROPY_EVERY == 0:
+                h, var = agent._sac_entropy(self.model._last_obs)
+                b["ent"].append(h)
+                b["var"].append(var)
+            if not self.locals["dones"][0]:
+                return True
+            got.append(agent._end_episode(b, self.t0))
+            agent.episodes_done += 1
+            self._on_training_start()
+            return agent.episodes_done < episodes
+
+    agent.model.learn(total_timesteps=episodes * CFG.horizon, callback=Collect(), progress_bar=False)
+    return _no_wall(got)
+
+
+def _learn(agent: SB3Agent, episodes: int, stop_after: int | None = None):
+    got = []
+
+    def cb(metrics, extra):
+        got.append((metrics, extra))
+        return stop_after is None or len(got) < stop_after
+
+    agent.learn(episodes, callback=cb)
+    return _no_wall(got)
+
+
+def _agent(name, seed=3):
+    return SB3Agent(name, make_env(CFG), CFG, seed=seed, **kw())
+
+
+@pytest.mark.parametrize("name", AGENTS)
+def test_one_learn_call_per_episode_gives_the_rows_of_one_call_for_all(name):
+    """The committed 10-seed results were made by one model.learn call per seed: the per-episode calls
+    that make checkpoints consistent must not change a row."""
+    reference = _single_call(_agent(name), 4)
+    assert len(reference) == 4 and len({r["return"] for r, _ in reference}) == 4
+    assert _learn(_agent(name), 4) == reference
+
+
+@pytest.mark.parametrize("name", AGENTS)
+def test_state_dict_into_a_fresh_agent_continues_bit_for_bit(name):
+    """Stop after 2 of 4 episodes (callback returns False), carry the state through the npz format into a
+    new agent (fresh torch/numpy RNG draws in between), and the last 2 episodes equal an unbroken run's."""
+    full = _learn(_agent(name), 4)
+    first = _agent(name)
+    head = _learn(first, 4, stop_after=2)
+    json_state, arrays = checkpoint.split_arrays(first.state_dict())
+    json_state = json.loads(json.dumps(json_state))  # what the JSON file holds
+    state = checkpoint.join_arrays(json_state, {k: np.array(v) for k, v in arrays.items()})
+    np.random.default_rng(0).random(5)
+    np.random.random(7)
+    import torch
+
+    torch.rand(3)
+    second = _agent(name)
+    second.load_state_dict(state)
+    assert second.episodes_done == 2
+    tail = _learn(second, 2)
+    assert head + tail == full
+    other = _agent(name, seed=4)
+    with pytest.raises(ValueError, match="seed 4"):
+        other.load_state_dict(state)
+
+
+def _interrupting(monkeypatch, seed, episode):
+    original = SB3Agent.learn
+
+    def dying(self, total_episodes, callback=None):
+        def cb(m, e):
+            callback(m, e)
+            if self.seed == seed and m.episode == episode:
+                raise KeyboardInterrupt
+
+        return original(self, total_episodes, cb)
+
+    monkeypatch.setattr(SB3Agent, "learn", dying)
+
+
+@pytest.mark.parametrize("name", AGENTS)
+def test_kill_and_resume_equals_uninterrupted(tmp_path, monkeypatch, name):
+    train(name, CFG, [0, 1], 4, tmp_path / "full", progress=False, agent_kwargs=kw())
+    part = tmp_path / "part"
+    with monkeypatch.context() as mp:
+        _interrupting(mp, 1, 1)
+        with pytest.raises(KeyboardInterrupt):
+            train(name, CFG, [0, 1], 4, part, progress=False, agent_kwargs=kw())
+    ck = json.loads((part / "checkpoints" / "seed_1.json").read_text())
+    assert ck["status"] == "running" and ck["episodes_done"] == 2 and ck["arrays"]["file"] == "seed_1.2.npz"
+    assert sorted(p.name for p in (part / "checkpoints").iterdir()) == ["seed_0.json", "seed_1.2.npz",
+                                                                       "seed_1.json"]
+    with open(part / "episodes.csv", "a") as f:  # a kill between the row and the checkpoint
+        f.write(open(tmp_path / "full" / "episodes.csv").read().splitlines()[7] + "\n")
+    (part / "checkpoints" / "seed_1.3.npz.tmp").write_bytes(b"torn")  # a kill mid-write of the next npz
+    train(name, CFG, [0, 1], 4, part, resume=True, progress=False, agent_kwargs=kw())
+    assert _rows(part) == _rows(tmp_path / "full")
+    assert json.loads((part / "summary.json").read_text()) == json.loads(
+        (tmp_path / "full" / "summary.json").read_text())
+    # finished seeds keep no arrays: nothing of MB size stays in a finished run
+    assert sorted(p.name for p in (part / "checkpoints").iterdir()) == ["seed_0.json", "seed_1.json"]
+    assert json.loads((part / "checkpoints" / "seed_1.json").read_text())["agent_state"] is None
+
+
+def test_killed_parallel_run_resumes_from_the_npz(tmp_path, monkeypatch):
+    """jobs=2 (workers as threads here, so that the patch reaches them): a worker's checkpoint and npz land
+    in out/checkpoints, the resumed task carries the arrays, and the finished run holds no npz."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    from agent import parallel
+
+    train("ddpg", CFG, [0, 1], 3, tmp_path / "full", progress=False, agent_kwargs=kw())
+    part = tmp_path / "part"
+    threads = lambda max_workers, mp_context: ThreadPoolExecutor(1)  # noqa: E731
+    monkeypatch.setattr(parallel, "ProcessPoolExecutor", threads)
+    with monkeypatch.context() as mp:
+        _interrupting(mp, 1, 0)
+        with pytest.raises(KeyboardInterrupt):
+            train("ddpg", CFG, [0, 1], 3, part, progress=False, jobs=2, agent_kwargs=kw())
+    assert (part / "checkpoints" / "seed_1.1.npz").exists()
+    train("ddpg", CFG, [0, 1], 3, part, resume=True, progress=False, jobs=2, agent_kwargs=kw())
+    assert _rows(part) == _rows(tmp_path / "full")
+    assert sorted(p.name for p in (part / "checkpoints").iterdir()) == ["seed_0.json", "seed_1.json"]
+
+
+def test_old_format_checkpoint_restarts_its_seed(tmp_path, monkeypatch):
+    """A running checkpoint from before SB3 state was saved (agent_state null, no npz) restarts that seed
+    from scratch; so does one whose npz is lost (a RuntimeWarning names it); rows end as uninterrupted."""
+    train("sac", CFG, [0], 3, tmp_path / "full", progress=False, agent_kwargs=kw())
+    for case in ("old", "lost"):
+        part = tmp_path / case
+        with monkeypatch.context() as mp:
+            _interrupting(mp, 0, 1)
+            with pytest.raises(KeyboardInterrupt):
+                train("sac", CFG, [0], 3, part, progress=False, agent_kwargs=kw())
+        ck_path = part / "checkpoints" / "seed_0.json"
+        (part / "checkpoints" / "seed_0.2.npz").unlink()
+        if case == "old":
+            ck_path.write_text(json.dumps({"status": "running", "episodes_done": 2, "agent_state": None}))
+            train("sac", CFG, [0], 3, part, resume=True, progress=False, agent_kwargs=kw())
+        else:
+            with pytest.warns(RuntimeWarning, match=r"seed_0\.2\.npz is missing; seed 0 restarts"):
+                train("sac", CFG, [0], 3, part, resume=True, progress=False, agent_kwargs=kw())
+        assert _rows(part) == _rows(tmp_path / "full")
+
+
+def test_resuming_a_copy_of_a_committed_sac_run_keeps_its_config_and_finished_seeds(tmp_path, monkeypatch):
+    """The committed full-scale SAC run (old code: running seeds with agent_state null) resumes with the
+    same config.json record, keeps its finished seeds, and restarts its unfinished ones from scratch.
+    Training is replaced by a recorder: no seed is trained here."""
+    import agent.training as training
+
+    src = COMMITTED / "sac-origin"
+    out = tmp_path / "sac-origin"
+    shutil.copytree(src, out)
+    old = json.loads((src / "config.json").read_text())
+    cks = {int(p.stem.split("_")[1]): json.loads(p.read_text()) for p in (src / "checkpoints").glob("*.json")}
+    finished = [s for s in old["seeds"] if cks.get(s, {}).get("status") == "finished"]
+    assert finished and all(cks[s]["agent_state"] is None for s in cks)  # as the old code wrote them
+    tasks = []
+
+    class Recorded(Exception):
+        pass
+
+    def recorder(task, *args, **kwargs):
+        tasks.append(task)
+        raise Recorded
+
+    monkeypatch.setattr(training, "train_seed", recorder)
+    config = QuantFPFlowConfig.from_dict(old["config"])
+    with pytest.raises(Recorded):
+        train("sac", config, old["seeds"], None, out, resume=True, progress=False)
+    new = json.loads((out / "config.json").read_text())
+    new.pop("versions")
+    assert new == {k: v for k, v in old.items() if k != "versions"}
+    assert tasks[0].seed == next(s for s in old["seeds"] if s not in finished) and tasks[0].checkpoint is None
+    rows = read_episodes(out / "episodes.csv")
+    per_seed = {s: sum(r["seed"] == str(s) for r in rows) for s in old["seeds"]}
+    assert per_seed == {s: (cks[s]["episodes_done"] if s in finished else 0) for s in old["seeds"]}
+
+
+def test_checkpoint_arrays_round_trip_and_refusals(tmp_path):
+    state = {"a": np.arange(6, dtype=np.float32).reshape(2, 3), "b": [1, {"c": np.array([True, False])}],
+             "d": None, "e": 0.1}
+    ck_path = tmp_path / "seed_0.json"
+    checkpoint.write_checkpoint(ck_path, {"status": "running", "episodes_done": 5}, state, ended=False)
+    ck = json.loads(ck_path.read_text())
+    assert ck["agent_state"]["b"][1]["c"] == {"__npz__": "b/1/c"} and ck["arrays"]["file"] == "seed_0.5.npz"
+    back = checkpoint.read_agent_state(ck_path, ck)
+    assert back["a"].dtype == np.float32 and np.array_equal(back["a"], state["a"])
+    assert back["b"][1]["c"].tolist() == [True, False] and back["e"] == 0.1 and back["d"] is None
+    checkpoint.write_checkpoint(ck_path, {"status": "running", "episodes_done": 6}, state, ended=False)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["seed_0.6.npz", "seed_0.json"]
+    ck = json.loads(ck_path.read_text())
+    data = bytearray((tmp_path / "seed_0.6.npz").read_bytes())
+    data[len(data) // 2] ^= 0xFF  # one byte changed
+    (tmp_path / "seed_0.6.npz").write_bytes(bytes(data))
+    with pytest.raises(ValueError, match=r"seed_0\.6\.npz is not the arrays file"):
+        checkpoint.read_agent_state(ck_path, ck)
+    checkpoint.write_checkpoint(ck_path, {"status": "finished", "episodes_done": 7}, state, ended=True)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["seed_0.json"]
+    assert json.loads(ck_path.read_text()) == {"status": "finished", "episodes_done": 7, "agent_state": None}
+    with pytest.raises(ValueError, match="is missing"):
+        checkpoint.read_agent_state(ck_path, ck)
+    with pytest.raises(ValueError, match="__npz__"):
+        checkpoint.split_arrays({"x": {"__npz__": 1}})
+    plain = {"w": [0.5, 1.5]}  # a JSON-only state (QuantFPFlow, Random) is written as before
+    checkpoint.write_checkpoint(ck_path, {"status": "finished", "episodes_done": 1}, plain, ended=True)
+    assert json.loads(ck_path.read_text()) == {"status": "finished", "episodes_done": 1, "agent_state": plain}
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["sac-fp"])
+def test_sigkill_at_random_moments_and_resume_equals_uninterrupted(tmp_path, name):
+    """Real kills of an SB3 run (sac-fp: SAC plus the bonus wrapper, the largest state), resumed each time."""
+    out = sigkill_and_resume(tmp_path, name, CFG, [0, 1], 4, agent_kwargs=kw(), launches=2, seed=7)
+    assert sorted(p.name for p in (out / "checkpoints").iterdir()) == ["seed_0.json", "seed_1.json"]
