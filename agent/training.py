@@ -51,8 +51,9 @@ SB3 seeds are driven one ``model.learn`` call per episode (``agent.baselines.sb3
 SB3 has stored and trained on the last transition, so the state saved there is consistent; the rows
 equal those of the single ``model.learn`` call earlier code made (tested), so runs written by it
 continue unchanged. Saving an SB3 state writes the replay buffer's filled rows every episode: at the
-paper's scale (80,000 transitions at the end of a seed) the npz grows to a few MB
-(``benchmarks/bench_checkpoint.py`` times it).
+end of a paper-scale seed (80,000 transitions) the npz is 7-8 MB and the save about 1-1.5 % of an
+episode's time (``benchmarks/bench_checkpoint.py``, figures in benchmarks/README.md), so it is written
+after every episode.
 
 A ``TrainingStopped`` (non-finite parameters, sigma overflow, a zero density) ends that seed: its
 finished episodes stay in the CSVs, its checkpoint is marked "stopped" with the message, the

@@ -81,6 +81,24 @@ def _learn(agent: SB3Agent, episodes: int, stop_after: int | None = None):
     return _no_wall(got)
 
 
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["ddpg"])
+def test_committed_quick_rows_are_reproduced(tmp_path, name):
+    """The committed quick-scale runs were written by the single model.learn call: their first two
+    episodes (paper settings, SB3 defaults: one learn boundary crossed, where DDPG's OU noise is reset
+    once more) come out of today's code unchanged. (sac: the tiny-net test above; both agents' whole
+    12-episode quick seeds were checked once the same way.)"""
+    src = COMMITTED.parents[1] / "quick" / "runs" / f"{name}-origin"
+    old = json.loads((src / "config.json").read_text())
+    train(name, QuantFPFlowConfig.from_dict(old["config"]), [0], 2, tmp_path, progress=False)
+    committed = [r for r in read_episodes(src / "episodes.csv") if r["seed"] == "0"][:2]
+    for r in committed:
+        r.pop("wall_time")
+    header, *vis = (src / "visitation.csv").read_text().splitlines()
+    vis = [line for line in vis if line.startswith("0,")][:2]
+    assert _rows(tmp_path) == (committed, "\n".join([header, *vis]) + "\n")
+
+
 def _agent(name, seed=3):
     return SB3Agent(name, make_env(CFG), CFG, seed=seed, **kw())
 
