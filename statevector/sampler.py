@@ -35,8 +35,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from .circuit import QuantumCircuit
 from .limits import check_shots
-from .state import as_generator
+from .noise import NoiseModel, apply_readout, kraus_channels, to_basis
+from .rng import as_generator
 from .trajectory import sample_clbits
 
 __all__ = ["Sampler", "BitArray", "DataBin", "SamplerPubResult", "PrimitiveResult", "SamplerJob"]
@@ -238,8 +240,6 @@ class Sampler:
 
     def __init__(self, *, default_shots: int = 1024, seed=None, method: str = "fast", channels=None,
                  noise_model=None):
-        from .noise import NoiseModel
-
         self.default_shots = check_shots(default_shots, "default_shots")
         as_generator(seed)  # validated now, used per run
         if channels is not None and not callable(channels):
@@ -261,8 +261,6 @@ class Sampler:
 
     def run(self, pubs, *, shots: int | None = None) -> SamplerJob:
         """Sample each pub; ``shots`` (or the pub's own, or ``default_shots``) shots each."""
-        from .circuit import QuantumCircuit
-
         if isinstance(pubs, (QuantumCircuit, tuple)):
             raise TypeError("run takes a list of pubs (circuits or tuples), e.g. run([qc]); got a single one")
         rng = self.seed if isinstance(self.seed, np.random.Generator) else as_generator(self.seed)
@@ -285,8 +283,6 @@ class Sampler:
 
 def _noisy_clbits(circuit, shots: int, rng, method: str, model) -> np.ndarray:
     """``sample_clbits`` of ``circuit`` as it runs under ``model`` (Sampler's noise semantics)."""
-    from .noise import apply_readout, kraus_channels, to_basis
-
     channels = None
     if model.has_quantum_errors():
         circuit, channels = to_basis(circuit, model.basis_gates), kraus_channels(model)
@@ -318,8 +314,6 @@ def _noisy_clbits(circuit, shots: int, rng, method: str, model) -> np.ndarray:
 
 
 def _coerce_pub(pub):
-    from .circuit import QuantumCircuit
-
     if isinstance(pub, QuantumCircuit):
         return pub, None
     if isinstance(pub, tuple) and 1 <= len(pub) <= 3 and isinstance(pub[0], QuantumCircuit):

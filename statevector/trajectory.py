@@ -30,7 +30,10 @@ from __future__ import annotations
 import numpy as np
 
 from .apply import apply_dense
+from .circuit import QuantumCircuit
+from .peaks import check_sampler
 from .simulate import apply_operation, run_circuit
+from .state import Statevector
 
 __all__ = ["sample_clbits", "plan"]
 
@@ -72,8 +75,6 @@ def branch_copies(steps) -> int:
 
 
 def _segment(circuit, instructions):
-    from .circuit import QuantumCircuit
-
     seg = QuantumCircuit(circuit.num_qubits, name=f"{circuit.name}-segment")
     seg.data = list(instructions)
     return seg
@@ -114,9 +115,6 @@ def sample_clbits(circuit, shots: int, rng: np.random.Generator, method: str = "
                   channels=None) -> np.ndarray:
     """The clbits of ``shots`` shots of ``circuit`` from |0...0>: a ``(shots, num_clbits)`` uint8 array
     (column j is clbit j)."""
-    from .peaks import check_sampler
-    from .state import Statevector
-
     n = circuit.num_qubits
     steps, terminal = plan(circuit, channels)
     # the state, its kernels' spare and the terminal probabilities, the branch stack, the per-shot arrays

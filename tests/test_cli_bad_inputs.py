@@ -104,7 +104,8 @@ ROWS = [
     *[Row("noise", opt, vals, ("--closed-form",)) for opt, vals in PROBLEM],
     Row("noise", *LONG_LITERAL[:2], ("--closed-form",), named=LONG_LITERAL[2]),
     Row("noise", "--two-qubit-errors", ("-1", "1", "nan", "inf", "abc")),
-    Row("noise", "--shots", (*COUNT, "10000001")), Row("noise", "--seeds", (*COUNT, "10001")),
+    Row("noise", "--shots", (*COUNT, "10000001")),
+    Row("noise", "--num-seeds", (*COUNT, "10001"), ("--closed-form",)),
     Row("noise", "--max-m", (*COUNT, "15")), Row("noise", "--out", DIR_OUT),
     Row("noise", "--eps", ("0", "-1", "0.5", "nan", "inf", "1e-300", "abc")),
     Row("noise", "--trials", (*COUNT, "10001")), Row("noise", "--seed", ("-1", *INT_TEXT)),
@@ -120,15 +121,17 @@ ROWS = [
     *[Row("train", opt, ("bogus",)) for opt in ("--backend", "--variant", "--start", "--fp-potential")],
     *[Row("train", opt, vals, ("--agent", "quantfpflow")) for opt, vals in (
         ("--index-qubits", (*COUNT, "21")), ("--eval-qubits", (*COUNT, "25")),
-        ("--shots", (*COUNT, str(2**53 + 1))), ("--alpha", ("-1", "nan", "inf", "abc")))],
+        ("--shots", (*COUNT, str(2**53 + 1))), ("--alpha", ("-1", "nan", "inf", "abc")),
+        ("--grover-iterations", ("-1", HUGE, "1000001", *INT_TEXT)),
+        ("--annealing-steps", (*COUNT, "1000001")))],
     # ---- reproduce, and its target table1
-    Row("reproduce", "--seeds", (*COUNT, "1001")), Row("reproduce", "--jobs", (*COUNT, "257")),
+    Row("reproduce", "--num-seeds", (*COUNT, "1001")), Row("reproduce", "--jobs", (*COUNT, "257")),
     Row("reproduce", "--agents", ("bogus",)), Row("reproduce", "--out", DIR_OUT),
     Row("reproduce", "--out", ("{reproduce_truncated}",), named="run_meta.json"),
     Row("reproduce", "--ray", ("bogus://x",), ("--jobs", "1")),
     Row("reproduce", None, (["bogus"], ["--quick", "--full"])),
     Row("reproduce", "--episodes", (*COUNT, "1000001"), ("table1",)),
-    Row("reproduce", "--seeds", (*COUNT, "1001"), ("table1",)),
+    Row("reproduce", "--num-seeds", (*COUNT, "1001"), ("table1",)),
     Row("reproduce", "--jobs", (*COUNT, "257"), ("table1",)),
     Row("reproduce", "--out", DIR_OUT, ("table1",)),
 ]
@@ -138,8 +141,11 @@ BASE = {"qae": ["--index-qubits", "3"], "circuit": [], "verify": [], "annealed":
                   "--no-progress"],
         "reproduce": ["--out", "{fresh}", "--no-progress", "--episodes", "1"]}
 """Arguments that make each subcommand runnable; a row's arguments come after them (the last one wins)."""
-WITHOUT_BAD_VALUES = {("circuit", "name"), ("reproduce", "target")}
-"""Positionals whose values are the targets (covered as such below)."""
+WITHOUT_BAD_VALUES = {("circuit", "name"), ("reproduce", "target"),
+                      ("reproduce", "--seeds"), ("noise", "--seeds")}
+"""Positionals whose values are the targets (covered as such below), and the deprecated ``--seeds K``
+spelling of ``--num-seeds`` (the same argument, whose rows run under the new name; the alias prints its
+warning line before the error)."""
 
 
 def _cases():

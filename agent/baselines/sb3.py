@@ -8,7 +8,11 @@ Both share QuantFPFlow's episode API (agent.common.protocol): ``learn(total_epis
   buffer_size 1e6, learning_starts 100, batch_size 256, tau 0.005, gamma 0.99, train_freq 1,
   gradient_steps 1, net_arch [256, 256]. Entropy: ``squashed_gaussian_entropy`` of the actor's mean and
   log_std at the visited state every ``ENTROPY_EVERY`` = 10 steps (the state the action is taken in),
-  1024 Monte Carlo samples, averaged over the episode's sampled steps.
+  1024 Monte Carlo samples, averaged over the episode's sampled steps. That state is the observation
+  SB3 acts on, tracked through its public callback API (no private ``_last_obs``): the env's
+  ``state`` when a ``learn`` starts afresh (SB3 has just reset the env), then each step's
+  ``new_obs`` from the callback's ``locals`` once SB3 goes on; a ``learn`` that stops at an episode's
+  end leaves it where SB3 leaves its own (the last step's state), and the next ``learn`` goes on from it.
 * DDPG: ``stable_baselines3.DDPG("MlpPolicy", action_noise=OrnsteinUhlenbeckActionNoise(mean=0,
   sigma=0.2))`` (the paper's sigma_OU; SB3's theta 0.15, dt 1e-2), otherwise SB3 defaults
   (learning_rate 1e-3, buffer 1e6, learning_starts 100, batch 256, train_freq 1, gradient_steps 1,
@@ -95,6 +99,8 @@ class SB3Agent:
         else:
             raise ValueError(f"SB3 agent name must be 'sac', 'sac-fp' or 'ddpg', but is {name!r}")
         self.episodes_done = 0
+        self.obs: np.ndarray | None = None
+        """The observation SB3 acts on next (None before the first ``learn``)."""
         self._entropy_rng = np.random.default_rng(np.random.SeedSequence([self.seed, 11]))
 
     def predict(self, obs, deterministic: bool = False):
@@ -119,6 +125,8 @@ class SB3Agent:
                 self.buf: dict[str, list] = {k: [] for k in ("r", "bonus", "g", "l", "x1", "ent", "var")}
                 self.t0 = time.perf_counter()
                 self.ended = None
+                if outer.episodes_done == 0 or outer.obs is None:  # SB3 reset the env (or a resume)
+                    outer.obs = np.asarray(self.training_env.get_attr("state"), dtype=np.float32)
 
             def _on_step(self) -> bool:
                 info = self.locals["infos"][0]
@@ -129,9 +137,10 @@ class SB3Agent:
                 b["l"].append(info["in_local"])
                 b["x1"].append(info["x1"])
                 if outer.name != "ddpg" and (len(b["r"]) - 1) % ENTROPY_EVERY == 0:
-                    h, var = outer._sac_entropy(self.model._last_obs)
+                    h, var = outer._sac_entropy(outer.obs)
                     b["ent"].append(h)
                     b["var"].append(var)
+                outer.obs = self.locals["new_obs"]  # SB3 stores the transition and acts on new_obs next
                 if self.locals["dones"][0]:
                     if len(b["r"]) != horizon:
                         raise RuntimeError(f"an episode ended after {len(b['r'])} steps; SB3Agent runs one "

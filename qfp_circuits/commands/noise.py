@@ -20,6 +20,7 @@ import argparse
 import json
 from dataclasses import asdict
 
+from qfp_circuits.commands.options import add_num_seeds
 from qfp_circuits.commands.problem_args import add_problem_args, problem_from_args
 from qfp_circuits.paths import output_dir
 
@@ -48,7 +49,7 @@ def add_parser(subparsers):
     g = p.add_argument_group("--closed-form (the first slice)")
     g.add_argument("--closed-form", action="store_true", help="MLAE on the global-depolarising formula")
     g.add_argument("--shots", type=int, default=100, help="shots per MLAE circuit (default 100)")
-    g.add_argument("--seeds", type=int, default=20, help="seeded trials per point (default 20)")
+    add_num_seeds(g, 20, "seeded trials per point (default 20)")
     g.add_argument("--max-m", type=int, default=11, help="MLAE schedules m = 2..MAX_M (default 11)")
     add_problem_args(p, index_qubits=5)  # the sweep's n: 5 (the paper's 7 costs ~20x per Q)
     p.set_defaults(func=run)
@@ -87,7 +88,7 @@ def run(args) -> int:
     bad = [e for e in args.two_qubit_errors if not 0 < e < 1]
     if bad:
         raise ValueError(f"--two-qubit-errors must lie in (0, 1), got {bad}")
-    for name, value, low, high in (("--shots", args.shots, 1, 10**7), ("--seeds", args.seeds, 1, 10**4),
+    for name, value, low, high in (("--shots", args.shots, 1, 10**7), ("--num-seeds", args.seeds, 1, 10**4),
                                    ("--max-m", args.max_m, 2, 14), ("--jobs", args.jobs, 1, 256),
                                    ("--trials", args.trials, 1, 10**4)):
         if not low <= value <= high:

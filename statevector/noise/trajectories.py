@@ -23,12 +23,12 @@ from __future__ import annotations
 import numpy as np
 
 from ..apply import apply_1q, apply_dense
-from ..density import marginal_probabilities
 from ..limits import check_shots
 from ..memory import available_bytes
 from ..peaks import check_trajectories
+from ..rng import as_generator
 from ..simulate import apply_operation
-from ..state import as_generator
+from ..state import marginal_probabilities
 from .model import NoiseModel, noisy_steps
 
 __all__ = ["trajectory_samples", "trajectory_counts", "apply_readout", "raw_trajectory_samples",

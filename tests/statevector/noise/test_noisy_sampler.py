@@ -78,11 +78,11 @@ def test_unsupported_noise_is_refused():
     model = ours.NoiseModel()
     model.add_all_qubit_quantum_error(ours.depolarizing_error(0.1, 1), ["measure"])
     with pytest.raises(ValueError, match="measure"):
-        Sampler(noise_model=model)
+        Sampler(seed=0, noise_model=model)
     with pytest.raises(ValueError, match="NoiseModel"):
-        Sampler(noise_model="depolarizing:1e-3")
+        Sampler(seed=0, noise_model="depolarizing:1e-3")
     with pytest.raises(ValueError, match="not both"):
-        Sampler(noise_model=ours.NoiseModel(), channels=lambda inst: [])
+        Sampler(seed=0, noise_model=ours.NoiseModel(), channels=lambda inst: [])
     qc = QuantumCircuit(2, 3)
     qc.measure(0, 0)
     qc.measure(0, 1)
@@ -90,7 +90,7 @@ def test_unsupported_noise_is_refused():
     readout = ours.NoiseModel()
     readout.add_readout_error(ours.ReadoutError(np.full((4, 4), 0.25)), [0, 1])
     with pytest.raises(ValueError, match="two clbits"):
-        Sampler(noise_model=readout).run([qc], shots=10)
+        Sampler(seed=0, noise_model=readout).run([qc], shots=10)
     cond = QuantumCircuit(1, 1)
     cond.measure(0, 0)
     cond.x(0).c_if(0, 1)
@@ -98,4 +98,4 @@ def test_unsupported_noise_is_refused():
     flip = ours.NoiseModel()
     flip.add_all_qubit_readout_error(ours.ReadoutError([[0.9, 0.1], [0.1, 0.9]]))
     with pytest.raises(ValueError, match="classical conditions"):
-        Sampler(noise_model=flip).run([cond], shots=10)
+        Sampler(seed=0, noise_model=flip).run([cond], shots=10)
