@@ -81,6 +81,20 @@ def _atomic_savez(path: Path, **arrays) -> None:
     os.replace(tmp, path)
 
 
+def _fingerprint(*circuits) -> str:
+    """sha256 (16 hex) of the gates, qubits and parameters of ``circuits`` as they run: a change in how
+    A or Q is built or transpiled (e.g. a new multi-controlled-X synthesis) gives a new cache key."""
+    h = hashlib.sha256()
+    for qc in circuits:
+        for inst in qc.data:
+            params = ",".join(repr(round(float(p), 14)) if np.isscalar(p) else
+                              hashlib.sha256(np.round(np.asarray(p, dtype=complex), 14).tobytes()).hexdigest()
+                              for p in inst.operation.params)
+            h.update(f"{inst.operation.name}({params}){inst.qubits};".encode())
+        h.update(b"|")
+    return h.hexdigest()[:16]
+
+
 class GoodProbabilityTable:
     """``P_0, P_1, ...`` of one (noise model, problem), extended on demand and cached on disk.
 
@@ -96,7 +110,8 @@ class GoodProbabilityTable:
         self.num_work_qubits = circuits.num_work_qubits
         self._a = to_basis(circuits.oracle, noise_model.basis_gates)
         self._q = to_basis(circuits.grover, noise_model.basis_gates)
-        desc = {"noise": identity, "potential": problem.potential_text, "D": problem.D,
+        desc = {"noise": identity, "circuits": _fingerprint(self._a, self._q),
+                "potential": problem.potential_text, "D": problem.D,
                 "domain": list(problem.domain), "num_index_qubits": problem.num_index_qubits,
                 "dim": problem.dim, "tol": tol, "global_error": None if global_error is None else
                 hashlib.sha256(np.round(global_error.to_superop(), 14).tobytes()).hexdigest()}

@@ -112,6 +112,17 @@ def test_disk_cache_is_reused_and_checked(tmp_path, monkeypatch):
     path = table.path
     other = GoodProbabilityTable(problem, model, "other spec", tmp_path)
     assert other.path != path and other.probabilities == []
+    # the key follows the circuits as they run: another synthesis of A or Q may not reuse the cache
+    import qfp_circuits.estimators.noisy as noisy
+
+    def padded(qc, basis):  # the same unitary, built with more gates
+        out = noisy_to_basis(qc, basis)
+        return out.compose(out.inverse()).compose(out)
+
+    noisy_to_basis = noisy.to_basis
+    monkeypatch.setattr(noisy, "to_basis", padded)
+    rebuilt = GoodProbabilityTable(problem, model, "s", tmp_path)
+    assert rebuilt.path != path and rebuilt.probabilities == []
 
 
 def test_bad_powers_are_refused():
