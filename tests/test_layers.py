@@ -19,9 +19,9 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 LAYERS = ("statevector", "qfp_circuits", "agent")
-EXEMPT = ("agent.reproduce",)
-"""agent/reproduce still has its known cycle and private imports (its rewrite into studies, analysis,
-figures and claims-as-data removes them); its layer rule is checked all the same."""
+EXEMPT: tuple[str, ...] = ()
+"""Packages exempt from the cycle and private-import checks (none: agent/reproduce's last cycle, claims
+<-> the claim modules, was hidden in a function until the gathering moved to claims_all)."""
 
 
 STATEVECTOR_RANKS = (

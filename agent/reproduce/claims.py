@@ -2,7 +2,8 @@
 the paper, the claim's text, the paper's value, the rule that judges it, the file behind our number) with
 the function that measures it, and one renderer that turns a spec and its measurement into a row.
 
-The specs are declared where they are measured: :mod:`agent.reproduce.claims_table1` (Table 1),
+The specs are declared where they are measured (and gathered, in report order, by
+:mod:`agent.reproduce.claims_all`): :mod:`agent.reproduce.claims_table1` (Table 1),
 :mod:`agent.reproduce.claims_agents` and :mod:`agent.reproduce.claims_visitation` (every other claim
 about trained agents) and
 :mod:`agent.reproduce.claims_studies` (query complexity, FP densities, scaling, phase portrait); the
@@ -30,7 +31,6 @@ __all__ = [
     "Context",
     "fmt",
     "interval_text",
-    "measure_claims",
     "render",
     "write_claims",
 ]
@@ -146,31 +146,6 @@ def render(spec: ClaimSpec, m: Measured, command: str) -> Claim:
         command,
         spec.rule,
     )
-
-
-def all_specs(ctx: Context) -> list[ClaimSpec]:
-    """Every claim, in report order (some specs are generated from the scale's runs)."""
-    from agent.reproduce import claims_agents, claims_studies, claims_table1, claims_visitation
-
-    return (
-        claims_studies.complexity_specs()
-        + claims_table1.specs()
-        + claims_agents.specs(ctx)
-        + claims_visitation.specs()
-        + claims_studies.specs()
-    )
-
-
-def measure_claims(out, runs, scale, meta: dict, numbers: dict) -> list[Claim]:
-    """Every claim, measured from the files under ``out`` and the figure numbers ``numbers``."""
-    ctx = Context(out, runs, scale, meta, numbers)
-    rows = [render(s, s.measure(ctx, s), ctx.command) for s in all_specs(ctx)]
-    ids = [r.id for r in rows]
-    if len(ids) != len(set(ids)):
-        raise ValueError(
-            f"claim ids must be unique, but {sorted({i for i in ids if ids.count(i) > 1})} repeat"
-        )
-    return rows
 
 
 def write_claims(out, rows: list[Claim]) -> None:

@@ -10,7 +10,8 @@ from tqdm.auto import tqdm
 
 from agent.reproduce import analysis as an
 from agent.reproduce import analysis_studies as st
-from agent.reproduce.claims import measure_claims, write_claims
+from agent.reproduce.claims import write_claims
+from agent.reproduce.claims_all import measure_claims
 from agent.reproduce.data import load_runs
 from agent.reproduce.io import read_csv, read_json, write_json
 from agent.reproduce.report import write_report

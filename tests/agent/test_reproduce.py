@@ -13,7 +13,8 @@ import numpy as np
 import pytest
 
 from agent.reproduce import analysis, analysis_studies, figures
-from agent.reproduce.claims import measure_claims, write_claims
+from agent.reproduce.claims import write_claims
+from agent.reproduce.claims_all import measure_claims
 from agent.reproduce.data import VIS_BINS, RunData, kl_smoothed, load_run, rho_star_bins, smooth
 from agent.reproduce.outputs import draw_figures, figure_numbers
 from agent.reproduce.pipeline import SCALES, run_pipeline, stage_fp, stage_phase

@@ -9,7 +9,8 @@ import sys
 from pathlib import Path
 
 from agent.reproduce import registry
-from agent.reproduce.claims import Context, all_specs
+from agent.reproduce.claims import Context
+from agent.reproduce.claims_all import all_specs
 from agent.reproduce.pipeline import SCALES, train_runs
 from agent.reproduce.rules import RULES
 
@@ -26,7 +27,8 @@ def test_claims_and_report_need_no_matplotlib_and_run_under_OO(tmp_path):
     code = f"""
 import sys
 sys.modules["matplotlib"] = None  # any import of it fails
-from agent.reproduce.claims import measure_claims, write_claims
+from agent.reproduce.claims import write_claims
+from agent.reproduce.claims_all import measure_claims
 from agent.reproduce.data import load_runs
 from agent.reproduce.outputs import figure_numbers
 from agent.reproduce.pipeline import SCALES
