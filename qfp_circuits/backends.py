@@ -152,9 +152,10 @@ class BackendConfig:
             value, low, high = getattr(self, f.name), f.metadata["low"], f.metadata["high"]
             if not isinstance(value, numbers.Integral) or isinstance(value, bool):
                 raise ValueError(f"{f.name} must be an int, but is {value!r}")
-            if value < low or (high is not None and value > high):
-                allowed = f"[{low}, {high}]" if high is not None else f">= {low}"
-                raise ValueError(f"{f.name} must be an int {allowed}, but is {value!r}")
+            if value < low:
+                raise ValueError(f"{f.name} must be an int >= {low}, but is {value!r}")
+            if high is not None and value > high:
+                raise ValueError(f"{f.name} must be an int [{low}, {high}], but is {value!r}")
             object.__setattr__(self, f.name, int(value))
 
     def knobs(self) -> dict[str, Any]:
