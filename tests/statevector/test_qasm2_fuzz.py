@@ -1,0 +1,92 @@
+"""Hostile OpenQASM 2: a fuzz test of ``statevector.qasm2.loads`` (random bytes, and grammar-aware
+mutations of the 48 valid programs of ``qasm_corpus/``): nothing hangs (a time limit per example),
+nothing but the documented :class:`QASM2ParseError` is raised, and no code runs (an audit hook watches
+for exec, imports, file opens and process starts while a program is parsed)."""
+
+from __future__ import annotations
+
+import sys
+import threading
+import time
+from pathlib import Path
+
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from statevector import QuantumCircuit
+from statevector.qasm2 import QASM2ParseError, loads
+
+_CORPUS = sorted((Path(__file__).parent / "qasm_corpus").glob("*.qasm"))
+_VALID = [p.read_text() for p in _CORPUS]
+_TOKENS = [";", "(", ")", "[", "]", "{", "}", ",", "->", "==", "q", "c", "q[0]", "q[99999]", "c[1]",
+           "qreg q[10001];", "creg c[4];", "gate g a { h a; }", "g q[0];", "opaque o a;", "o q[0];",
+           "if(c==1)", "measure", "reset", "barrier", "U(0,0,0)", "CX", "cx", "u3(pi,pi/2,1e999)",
+           "pi", "1e999", "1/0", "0/0", "1" * 400, "-", "*", "/", "^", "sin(", "ln(", "sqrt(", "exp(",
+           "include \"qelib1.inc\";", "include \"/etc/passwd\";", "OPENQASM 3.0;", "__import__('os')",
+           "open('f')", "\x00", "é", "\n", "//", "/*", "\"", "'"]
+_FORBIDDEN = {"exec", "compile", "import", "open", "os.system", "subprocess.Popen", "os.posix_spawn",
+              "os.exec"}
+_watch = threading.local()
+_seen: list[str] = []
+
+
+def _audit(event, args):
+    if getattr(_watch, "on", False) and event in _FORBIDDEN:
+        _seen.append(f"{event} {args!r:.120}")
+
+
+sys.addaudithook(_audit)
+
+
+def _check(text: str) -> None:
+    start = time.perf_counter()
+    _watch.on = True
+    try:
+        try:
+            qc = loads(text)
+        except QASM2ParseError as exc:
+            assert str(exc)  # a message (with line:column), never an empty error
+            qc = None
+    finally:
+        _watch.on = False
+    assert qc is None or isinstance(qc, QuantumCircuit)
+    assert not _seen, _seen  # no audited action during parsing
+    assert time.perf_counter() - start < 2.0
+
+
+def test_the_corpus_parses():
+    assert len(_VALID) >= 40
+    for text in _VALID:
+        _check(text)
+
+
+@settings(max_examples=300, deadline=2000, database=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.binary(max_size=400))
+def test_fuzz_random_bytes(data):
+    _check(data.decode("utf-8", errors="replace"))
+    _check("OPENQASM 2.0;\n" + data.decode("latin-1"))
+
+
+@st.composite
+def _mutated(draw):
+    text = draw(st.sampled_from(_VALID))
+    for _ in range(draw(st.integers(1, 6))):
+        i = draw(st.integers(0, len(text)))
+        j = draw(st.integers(i, min(len(text), i + 12)))
+        kind = draw(st.sampled_from(["insert", "delete", "replace", "repeat"]))
+        token = draw(st.sampled_from(_TOKENS))
+        if kind == "insert":
+            text = text[:i] + token + text[i:]
+        elif kind == "delete":
+            text = text[:i] + text[j:]
+        elif kind == "replace":
+            text = text[:i] + token + text[j:]
+        else:
+            text = text[:i] + text[i:j] * draw(st.integers(2, 300)) + text[j:]
+    return text
+
+
+@settings(max_examples=400, deadline=2000, database=None, suppress_health_check=[HealthCheck.too_slow])
+@given(_mutated())
+def test_fuzz_grammar_aware_mutations(text):
+    _check(text)
