@@ -32,7 +32,12 @@ from .gates import (
     UnitaryGate,
 )
 
-__all__ = ["draw_text", "gate_label", "format_param"]
+__all__ = ["MAX_DRAW_CELLS", "draw_text", "drawing_cells", "gate_label", "format_param"]
+
+MAX_DRAW_CELLS = 2 * 10**7
+"""At most 2 x 10^7 character cells per drawing (a 64-qubit QFT is 7 x 10^5): a hostile or huge circuit
+(10,000 qubits, gates spanning them all) is refused before any row is built, not drawn for minutes into
+gigabytes."""
 
 _STD_LABELS = {
     "id": "I", "h": "H", "x": "X", "y": "Y", "z": "Z", "s": "S", "sdg": "Sdg", "t": "T", "tdg": "Tdg",
@@ -239,6 +244,35 @@ def _column(layer, nrows: int, classical_row: int) -> list[str]:
     return ["".join(half.get(ch, ch) for ch in line) for line in col.rows]
 
 
+def drawing_cells(circuit, stop: int | None = None) -> int:
+    """An upper bound of the character cells :func:`draw_text` builds, from the wires each instruction
+    spans, the layers they fall into and each layer's widest label (a box is its label plus 4; a
+    condition's note its hex value plus 2), without rendering anything; counting ends early once the
+    spans alone pass ``stop``."""
+    n, nregs = circuit.num_qubits, len(circuit.cregs)
+    level = [0] * (n + nregs)
+    widths: list[int] = []
+    spans = 0
+    for inst in circuit.data:
+        wires = list(inst.qubits)
+        lo, hi = (min(wires), max(wires)) if wires else (0, 0)
+        width = len(gate_label(inst.operation)) + 4
+        if inst.clbits or inst.condition is not None:
+            hi = n + nregs - 1  # the connector runs down to the classical registers
+            if inst.condition is not None:
+                width = max(width, len(hex(inst.condition[1])) + 2)
+        k = max(level[lo:hi + 1])
+        for w in range(lo, hi + 1):
+            level[w] = k + 1
+        if k == len(widths):
+            widths.append(0)
+        widths[k] = max(widths[k], width)
+        spans += (2 * (hi - lo + 1) + 1) * width
+        if stop is not None and spans > stop:
+            return spans
+    return spans + (2 * (n + nregs) + 1) * (sum(widths) + 1)
+
+
 def draw_text(circuit, fold: int | None = 80) -> str:
     """A text drawing of ``circuit``; lines wrap at ``fold`` characters (``None`` or ``-1``: no wrap).
 
@@ -250,6 +284,11 @@ def draw_text(circuit, fold: int | None = 80) -> str:
     n = circuit.num_qubits
     if n == 0:
         return ""
+    cells = drawing_cells(circuit, stop=MAX_DRAW_CELLS)
+    if cells > MAX_DRAW_CELLS:
+        raise ValueError(f"drawing {circuit.name!r} ({n} qubits, {len(circuit.data)} instructions) would "
+                         f"build at least {cells:,} character cells; at most {MAX_DRAW_CELLS:,} are drawn: "
+                         "draw a part of the circuit, or ask for its counts, depth or JSON instead")
     nrows = 2 * (n + len(circuit.cregs)) + 1
     names = [f"{q.register.name}_{q.index}: " for q in circuit.qubits] + \
         [f"{r.name}: {r.size}/" for r in circuit.cregs]

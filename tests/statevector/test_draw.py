@@ -169,3 +169,22 @@ def test_classical_register_wires_measure_reset_and_condition():
     assert [line.rstrip() for line in draw_text(qc).splitlines()] == MEASURED.splitlines()
     lines = draw_text(qc).splitlines()
     assert len(lines) == 2 * (2 + 1) + 1
+
+
+def test_the_cell_bound_covers_every_corpus_drawing_and_refuses_a_huge_one_at_once():
+    import time
+    from pathlib import Path
+
+    from statevector.draw import MAX_DRAW_CELLS, drawing_cells
+    from statevector.qasm2 import loads
+
+    for path in sorted((Path(__file__).parent / "qasm_corpus").glob("*.qasm")):
+        qc = loads(path.read_text())
+        assert drawing_cells(qc) >= len(draw_text(qc, fold=None)), path.name
+    wide = QuantumCircuit(10_000)
+    for _ in range(2_000):
+        wide.cx(0, 9_999)  # each connector spans every wire
+    start = time.perf_counter()
+    with pytest.raises(ValueError, match=r"would build at least [\d,]+ character cells; at most 20,000,000"):
+        wide.draw()
+    assert time.perf_counter() - start < 5.0 and MAX_DRAW_CELLS == 2 * 10**7
