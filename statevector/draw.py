@@ -288,7 +288,7 @@ def draw_text(circuit, fold: int | None = 80) -> str:
     if cells > MAX_DRAW_CELLS:
         raise ValueError(f"drawing {circuit.name!r} ({n} qubits, {len(circuit.data)} instructions) would "
                          f"build at least {cells:,} character cells; at most {MAX_DRAW_CELLS:,} are drawn: "
-                         "draw a part of the circuit, or ask for its counts, depth or JSON instead")
+                         "draw a part of the circuit (count_ops() and depth() draw nothing)")
     nrows = 2 * (n + len(circuit.cregs)) + 1
     names = [f"{q.register.name}_{q.index}: " for q in circuit.qubits] + \
         [f"{r.name}: {r.size}/" for r in circuit.cregs]

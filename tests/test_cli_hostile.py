@@ -203,3 +203,13 @@ def test_file_helpers(tmp_path):
         (tmp_path / "f.json").write_text('{"a": [1,')
         read_json(tmp_path / "f.json")
 
+
+
+def test_a_circuit_too_large_to_draw_is_refused_but_still_counted(capsys, tmp_path):
+    path = tmp_path / "wide.qasm"
+    path.write_text('OPENQASM 2.0;\ninclude "qelib1.inc";\nqreg q[10000];\n' + "cx q[0],q[9999];\n" * 2000)
+    _error(capsys, ["circuit", "--qasm-file", str(path)], "would build at least", "at most 20,000,000")
+    code, out, _ = _run(capsys, ["circuit", "--qasm-file", str(path), "--json"])
+    info = json.loads(out)
+    assert code == 0 and info["drawing"] is None and "at most 20,000,000" in info["drawing_refused"]
+    assert info["depth"] == 2000

@@ -148,7 +148,10 @@ def run(args) -> int:
         print(json.dumps(out) if args.json else _fmt_counts(info))
         return 0
     if args.json:
-        info["drawing"] = qc.draw()
+        try:
+            info["drawing"] = qc.draw()
+        except ValueError as exc:  # too large to draw: the counts still come, the drawing says why not
+            info["drawing"], info["drawing_refused"] = None, str(exc)
         json.dump(info, sys.stdout)
         print()
         return 0
