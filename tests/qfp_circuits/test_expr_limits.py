@@ -2,8 +2,6 @@
 model's count of live arrays, and a fuzz test (random bytes and grammar-aware mutations of valid
 expressions): nothing hangs, nothing but ValueError is raised, no code runs."""
 
-import sys
-import threading
 import time
 
 import numpy as np
@@ -13,6 +11,7 @@ from hypothesis import strategies as st
 
 from qfp_circuits.physics.expr import MAX_DEPTH, MAX_EXPRESSION_LENGTH, parse_potential, validate_expression
 from qfp_circuits.physics.problem import PAPER_POTENTIAL
+from tests.fuzzing import AuditWatch, mutations
 
 
 def test_length_is_checked_before_parsing():
@@ -79,22 +78,12 @@ _TOKENS = ["(", ")", "**", "*", "/", "+", "-", ",", ".", "[", "]", "x", "x9", "x
            "\x00", "é", "…", "#", "=", "==", "<", "x.real", "__class__", "()", "(" * 60, ")" * 60]
 _EXPR_ERRORS = (ValueError,)
 _FORBIDDEN = {"exec", "os.system", "subprocess.Popen", "os.posix_spawn", "os.exec", "open", "import"}
-_watch = threading.local()
-_seen: list[str] = []
-
-
-def _audit(event, args):
-    if getattr(_watch, "on", False) and event in _FORBIDDEN:
-        _seen.append(event)
-
-
-sys.addaudithook(_audit)
+_watch = AuditWatch(_FORBIDDEN)
 
 
 def _check_never_hangs_raises_or_runs(text: str) -> None:
     start = time.perf_counter()
-    _watch.on = True
-    try:
+    with _watch.on():
         try:
             pot = parse_potential(text)
         except _EXPR_ERRORS as exc:
@@ -103,10 +92,8 @@ def _check_never_hangs_raises_or_runs(text: str) -> None:
         x = np.linspace(-1, 1, 5)
         pts = np.stack([x] * pot.dim, axis=-1) if pot.dim > 1 else x
         out = pot(pts)
-    finally:
-        _watch.on = False
     assert out.shape == (5,) and out.dtype == np.float64
-    assert not _seen, _seen  # no audited action (exec, import, open, system) during parse or evaluation
+    assert not _watch.seen, _watch.seen  # no exec, import, open or system during parse or evaluation
     assert time.perf_counter() - start < 2.0
 
 
@@ -117,26 +104,7 @@ def test_fuzz_random_bytes(data):
     _check_never_hangs_raises_or_runs(data.decode("latin-1"))
 
 
-@st.composite
-def _mutated(draw):
-    text = draw(st.sampled_from(_VALID))
-    for _ in range(draw(st.integers(1, 6))):
-        i = draw(st.integers(0, len(text)))
-        j = draw(st.integers(i, min(len(text), i + 4)))
-        kind = draw(st.sampled_from(["insert", "delete", "replace", "repeat"]))
-        token = draw(st.sampled_from(_TOKENS))
-        if kind == "insert":
-            text = text[:i] + token + text[i:]
-        elif kind == "delete":
-            text = text[:i] + text[j:]
-        elif kind == "replace":
-            text = text[:i] + token + text[j:]
-        else:
-            text = text[:i] + text[i:j] * draw(st.integers(2, 300)) + text[j:]
-    return text
-
-
 @settings(max_examples=400, deadline=2000, database=None, suppress_health_check=[HealthCheck.too_slow])
-@given(_mutated())
+@given(mutations(_VALID, _TOKENS, span=4))
 def test_fuzz_grammar_aware_mutations(text):
     _check_never_hangs_raises_or_runs(text)

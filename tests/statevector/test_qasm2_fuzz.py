@@ -5,8 +5,6 @@ for exec, imports, file opens and process starts while a program is parsed)."""
 
 from __future__ import annotations
 
-import sys
-import threading
 import time
 from pathlib import Path
 
@@ -15,6 +13,7 @@ from hypothesis import strategies as st
 
 from statevector import QuantumCircuit
 from statevector.qasm2 import QASM2ParseError, loads
+from tests.fuzzing import AuditWatch, mutations
 
 _CORPUS = sorted((Path(__file__).parent / "qasm_corpus").glob("*.qasm"))
 _VALID = [p.read_text() for p in _CORPUS]
@@ -26,31 +25,19 @@ _TOKENS = [";", "(", ")", "[", "]", "{", "}", ",", "->", "==", "q", "c", "q[0]",
            "open('f')", "\x00", "é", "\n", "//", "/*", "\"", "'"]
 _FORBIDDEN = {"exec", "compile", "import", "open", "os.system", "subprocess.Popen", "os.posix_spawn",
               "os.exec"}
-_watch = threading.local()
-_seen: list[str] = []
-
-
-def _audit(event, args):
-    if getattr(_watch, "on", False) and event in _FORBIDDEN:
-        _seen.append(f"{event} {args!r:.120}")
-
-
-sys.addaudithook(_audit)
+_watch = AuditWatch(_FORBIDDEN, describe=lambda event, args: f"{event} {args!r:.120}")
 
 
 def _check(text: str) -> None:
     start = time.perf_counter()
-    _watch.on = True
-    try:
+    with _watch.on():
         try:
             qc = loads(text)
         except QASM2ParseError as exc:
             assert str(exc)  # a message (with line:column), never an empty error
             qc = None
-    finally:
-        _watch.on = False
     assert qc is None or isinstance(qc, QuantumCircuit)
-    assert not _seen, _seen  # no audited action during parsing
+    assert not _watch.seen, _watch.seen  # no audited action during parsing
     assert time.perf_counter() - start < 2.0
 
 
@@ -67,26 +54,7 @@ def test_fuzz_random_bytes(data):
     _check("OPENQASM 2.0;\n" + data.decode("latin-1"))
 
 
-@st.composite
-def _mutated(draw):
-    text = draw(st.sampled_from(_VALID))
-    for _ in range(draw(st.integers(1, 6))):
-        i = draw(st.integers(0, len(text)))
-        j = draw(st.integers(i, min(len(text), i + 12)))
-        kind = draw(st.sampled_from(["insert", "delete", "replace", "repeat"]))
-        token = draw(st.sampled_from(_TOKENS))
-        if kind == "insert":
-            text = text[:i] + token + text[i:]
-        elif kind == "delete":
-            text = text[:i] + text[j:]
-        elif kind == "replace":
-            text = text[:i] + token + text[j:]
-        else:
-            text = text[:i] + text[i:j] * draw(st.integers(2, 300)) + text[j:]
-    return text
-
-
 @settings(max_examples=400, deadline=2000, database=None, suppress_health_check=[HealthCheck.too_slow])
-@given(_mutated())
+@given(mutations(_VALID, _TOKENS, span=12))
 def test_fuzz_grammar_aware_mutations(text):
     _check(text)
