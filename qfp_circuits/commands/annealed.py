@@ -13,6 +13,7 @@ import csv
 import json
 
 from qfp_circuits.commands.problem_args import add_problem_args, problem_from_args
+from qfp_circuits.commands.table import field, text_table
 from qfp_circuits.paths import output_file
 from qfp_circuits.physics.annealed import annealed_knob_study
 
@@ -50,9 +51,9 @@ def run(args) -> int:
     if args.json:
         print(json.dumps(rows))
         return 0
-    print(f"{'anneal':>6} {'grover':>6} {'TV':>8} {'KL(exact||alg1)':>16} {'KL(alg1||exact)':>16} "
-          f"{'MSE':>10}")
-    for r in rows:
-        print(f"{r['n_anneal']:>6} {r['n_grover']:>6} {r['tv']:>8.4f} {r['kl_exact_to_annealed']:>16.4g} "
-              f"{r['kl_annealed_to_exact']:>16.4g} {r['mse']:>10.3g}")
+    print(text_table(rows, [("anneal", 6, field("n_anneal")), ("grover", 6, field("n_grover")),
+                            ("TV", 8, field("tv", ".4f")),
+                            ("KL(exact||alg1)", 16, field("kl_exact_to_annealed", ".4g")),
+                            ("KL(alg1||exact)", 16, field("kl_annealed_to_exact", ".4g")),
+                            ("MSE", 10, field("mse", ".3g"))]))
     return 0

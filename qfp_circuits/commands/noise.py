@@ -22,6 +22,7 @@ from dataclasses import asdict
 
 from qfp_circuits.commands.options import add_num_seeds
 from qfp_circuits.commands.problem_args import add_problem_args, problem_from_args
+from qfp_circuits.commands.table import field, text_table
 from qfp_circuits.paths import output_dir
 
 __all__ = ["add_parser", "run"]
@@ -71,17 +72,11 @@ def _run_closed_form(args) -> int:
         return 0
     counts = count_ops_transpiled(grover_operator(problem), ("cx", "u"))
     print(f"a = {problem.amplitude:.6f}, Var(p) = {problem.p.var():.4g}; one Q in {{cx, u}}: {counts}")
-    print(f"{'p2':>8} {'lambda/Q':>9} {'method':>12} {'floor':>10} {'QAE ahead from':>15} "
-          f"{'MC overtakes at':>16}")
-    for r in rows:
-        ahead = r.qae_ahead_from or "never"
-        print(f"{r.two_qubit_error:>8.0e} {r.lam:>9.4f} {r.method:>12} {r.floor:>10.2e} {ahead:>15} "
-              f"{r.mc_overtakes_at:>16}")
+    print(text_table(rows, [("p2", 8, field("two_qubit_error", ".0e")), ("lambda/Q", 9, field("lam", ".4f")),
+                            ("method", 12, field("method")), ("floor", 10, field("floor", ".2e")),
+                            ("QAE ahead from", 15, lambda r: str(r.qae_ahead_from or "never")),
+                            ("MC overtakes at", 16, field("mc_overtakes_at"))]))
     return 0
-
-
-def _fmt(v, spec: str = ".3g") -> str:
-    return "-" if v is None else format(v, spec)
 
 
 def run(args) -> int:
@@ -125,13 +120,13 @@ def run(args) -> int:
     if args.json:
         print(json.dumps(rows))
         return 0
-    print(f"{'p2':>8} {'lam/Q':>7} {'Pk dev':>8} {'method':>17} {'best err':>9} {'at N':>9} {'slope':>6} "
-          f"{'floor':>9} {'ahead from':>10} {'MC overtakes':>12}")
-    for r in rows:
-        dev = _fmt(r["pk_max_deviation"], ".2e")
-        print(f"{r['two_qubit_error']:>8.0e} {r['lambda_per_Q']:>7.4f} {dev:>8} "
-              f"{r['method']:>17} {r['best_error']:>9.2e} {r['best_queries']:>9.0f} "
-              f"{_fmt(r['falling_slope'], '.2f'):>6} {_fmt(r['floor'], '.2e'):>9} "
-              f"{_fmt(r.get('qae_ahead_from'), '.0f'):>10} {_fmt(r.get('mc_overtakes_at'), '.3g'):>12}")
+    print(text_table(rows, [("p2", 8, field("two_qubit_error", ".0e")),
+                            ("lam/Q", 7, field("lambda_per_Q", ".4f")),
+                            ("Pk dev", 8, field("pk_max_deviation", ".2e")), ("method", 17, field("method")),
+                            ("best err", 9, field("best_error", ".2e")),
+                            ("at N", 9, field("best_queries", ".0f")),
+                            ("slope", 6, field("falling_slope", ".2f")), ("floor", 9, field("floor", ".2e")),
+                            ("ahead from", 10, field("qae_ahead_from", ".0f")),
+                            ("MC overtakes", 12, field("mc_overtakes_at", ".3g"))]))
     print(f"wrote {args.out}/sweep.csv, sweep.json, sweep.png and one study folder per gate error")
     return 0

@@ -37,14 +37,15 @@ names the engine in its ``source`` column (the column keeps its name, so earlier
 Slopes: per (problem, method), ordinary least squares of ``log(median |error|)`` on
 ``log(mean N_A)`` over the eps points, with a 95 % Student-t interval on the slope; points whose
 median error is below ``ZERO_ERROR`` (round-off: exact answers) are left out of the fit.
+
+The trial rows on disk (their CSV/JSON format, the tolerant reader, the resume check) are in
+:mod:`qfp_circuits.studies.complexity_rows`; the noisy summary (floors, where Monte Carlo overtakes)
+in :mod:`qfp_circuits.studies.noise_sweep`.
 """
 
 from __future__ import annotations
 
-import csv
-import json
 import math
-import os
 import zlib
 from collections import defaultdict
 from dataclasses import dataclass, field
@@ -57,9 +58,15 @@ from qfp_circuits import paper
 from qfp_circuits.estimators import CanonicalQAE, IterativeQAE, MaximumLikelihoodQAE, NoiseAwareMLAE
 from qfp_circuits.estimators.classical import AdaptiveQuadrature, MonteCarlo, Quadrature, QuasiMonteCarlo
 from qfp_circuits.estimators.engines import ENGINES, AnalyticEngine, make_engine
-from qfp_circuits.files import atomic_write_text, write_json
-from qfp_circuits.paths import output_dir, read_csv_rows, read_json
 from qfp_circuits.physics.problem import FPProblem
+from qfp_circuits.studies.complexity_rows import (
+    COLUMNS,
+    ROW_SETTINGS,
+    RowWriter,
+    check_settings,
+    read_rows,
+    row_key,
+)
 from qfp_circuits.theory import bhmt_error_bound, median_repetitions
 
 __all__ = [
@@ -89,11 +96,6 @@ PROBLEMS = {
     "narrow": ("8*x**2", 0.1, (-4.0, 4.0)),
 }
 """Name -> (V, D, domain); n = 7 index qubits. ``narrow`` is a narrow well with a small a (~0.027)."""
-COLUMNS = ("problem", "method", "eps_target", "seed", "estimate", "a_exact", "abs_error",
-           "oracle_queries", "grover_applications", "shots", "potential_evaluations", "ci_low",
-           "ci_high", "covered", "source", "size")
-_INT = ("seed", "oracle_queries", "grover_applications", "shots", "potential_evaluations", "size")
-_FLOAT = ("eps_target", "estimate", "a_exact", "abs_error", "ci_low", "ci_high")
 CANONICAL_MLE_SHOTS = 16
 MLAE_SHOTS = 100
 QMC_MAX_SAMPLES = 2**22
@@ -289,116 +291,6 @@ def _row(problem_name, method, eps, seed, problem, result, source, size) -> dict
     }
 
 
-# --- rows on disk: CSV (source of truth) and a JSON list, both appended per trial -----------------
-def _parse(raw: dict) -> dict | None:
-    if any(raw.get(c) is None for c in COLUMNS):
-        return None  # a line cut short by an interrupted run
-    row: dict = {}
-    try:
-        for c in COLUMNS:
-            v = raw[c]
-            if c in _INT:
-                row[c] = int(v)
-            elif c in _FLOAT:
-                row[c] = None if v == "" else float(v)
-            elif c == "covered":
-                row[c] = None if v == "" else {"True": True, "False": False}[v]
-            else:
-                row[c] = v
-    except (ValueError, KeyError):
-        return None
-    return row
-
-
-def read_rows(csv_path: Path) -> list[dict]:
-    """The complete rows of a trials CSV (a truncated last line is dropped)."""
-    csv_path = Path(csv_path)
-    if not csv_path.exists():
-        return []
-    return [r for r in (_parse(raw) for raw in read_csv_rows(csv_path)) if r is not None]
-
-
-def _key(row: dict) -> tuple:
-    return row["problem"], row["method"], repr(float(row["eps_target"])), int(row["seed"])
-
-
-class _RowWriter:
-    """Appends each row to the CSV and to the JSON list (kept valid after every row), flushing both."""
-
-    def __init__(self, out: Path, rows: list[dict]):
-        output_dir(out)
-        self.csv_path, self.json_path = out / "complexity_trials.csv", out / "complexity_trials.json"
-        for path, text in ((self.csv_path, self._csv_text(rows)), (self.json_path, self._json_text(rows))):
-            atomic_write_text(path, text)
-        self.n = len(rows)
-
-    @staticmethod
-    def _csv_text(rows):
-        import io
-
-        buf = io.StringIO()
-        w = csv.DictWriter(buf, fieldnames=COLUMNS, lineterminator="\n")
-        w.writeheader()
-        for r in rows:
-            w.writerow({k: "" if r[k] is None else r[k] for k in COLUMNS})
-        return buf.getvalue()
-
-    @staticmethod
-    def _json_text(rows):
-        return "[\n" + ",\n".join(json.dumps(r) for r in rows) + "\n]\n"
-
-    def append(self, row: dict) -> None:
-        with open(self.csv_path, "a", newline="") as f:
-            csv.DictWriter(f, fieldnames=COLUMNS, lineterminator="\n").writerow(
-                {k: "" if row[k] is None else row[k] for k in COLUMNS})
-            f.flush()
-        with open(self.json_path, "r+b") as f:
-            f.seek(-3, os.SEEK_END)  # before "\n]\n"
-            f.write(((",\n" if self.n else "\n") + json.dumps(row) + "\n]\n").encode())
-            f.flush()
-        self.n += 1
-
-
-ROW_SETTINGS = ("source", "max_circuit_m", "num_index_qubits", "noise")
-"""Settings that change a row without changing its key (problem, method, eps, seed), by their names on
-disk: ``source`` is ``StudyConfig.engine`` (the files keep the earlier name, so older outputs resume);
-``noise`` is :func:`statevector.noise.spec_identity` of the spec (None: noiseless)."""
-
-
-def _row_settings(config: StudyConfig) -> dict:
-    from statevector.noise import spec_identity
-
-    return {"source": config.engine, "max_circuit_m": config.max_circuit_m,
-            "num_index_qubits": config.num_index_qubits,
-            "noise": None if config.noise is None else spec_identity(config.noise)}
-
-
-def _check_settings(out: Path, config: StudyConfig) -> None:
-    """Refuse to resume rows written under other ROW_SETTINGS; record them for a new output.
-
-    They are kept in ``complexity_study.json``; an output written before that file existed is
-    checked against its ``complexity_summary.json``'s ``config``.
-    """
-    wanted = _row_settings(config)
-    path, summary = out / "complexity_study.json", out / "complexity_summary.json"
-    old = None
-    for source in (path, summary):
-        if source.exists():
-            data = read_json(source)  # a truncated file is named
-            old = data if source == path else data.get("config")
-            break
-    if old is None and (out / "complexity_trials.csv").exists() and read_rows(out / "complexity_trials.csv"):
-        raise ValueError(f"{out} holds trials but no complexity_study.json saying how they were run; "
-                         f"use another --out")
-    if old is not None:
-        diff = [f"{k} ({old.get(k)!r} there, {v!r} now)" for k, v in wanted.items() if old.get(k) != v]
-        if diff:
-            raise ValueError(f"cannot resume {out}: its trials were run with other settings: "
-                             f"{', '.join(diff)}; use another --out")
-    output_dir(out)
-    write_json(path, wanted)
-
-
 def run_study(config: StudyConfig, out: str | Path, progress: bool = True) -> list[dict]:
     """Run (or resume) the study under ``out``; return the rows of this config (old and new): exactly
     its (problem, method, eps, seed) keys, so a resumed output with more trials or other seeds does
@@ -407,10 +299,10 @@ def run_study(config: StudyConfig, out: str | Path, progress: bool = True) -> li
     from tqdm import tqdm
 
     out = Path(out)
-    _check_settings(out, config)
+    check_settings(out, config)
     rows = read_rows(out / "complexity_trials.csv")
-    done = {_key(r) for r in rows}
-    writer = _RowWriter(out, rows)
+    done = {row_key(r) for r in rows}
+    writer = RowWriter(out, rows)
     tasks, keys = [], set()
     for pname in config.problems:
         for method in config.methods:
@@ -431,7 +323,7 @@ def run_study(config: StudyConfig, out: str | Path, progress: bool = True) -> li
         row = _row(pname, method, eps, seed, problems[pname], result, source, size)
         writer.append(row)
         rows.append(row)
-    return [r for r in rows if _key(r) in keys]
+    return [r for r in rows if row_key(r) in keys]
 
 
 # --- statistics -----------------------------------------------------------------------------------
