@@ -8,7 +8,12 @@ column qubits. A noise channel on k qubits acts through its local 4^k x 4^k supe
 virtual qubits (:func:`statevector.apply.apply_dense`); nothing of size 4^n x 4^n is ever built.
 
 Noise follows :mod:`statevector.noise` (Aer's semantics): ``from_instruction(circuit, noise_model)``
-transpiles the circuit to the model's basis and applies each instruction's error after it.
+transpiles the circuit to the model's basis and applies each instruction's error after it. A noisy
+circuit whose gates and errors act on at most three qubits (every basis of a noise model) runs in the
+Pauli basis instead (:mod:`statevector.ptm`): each gate and its error, fused with their neighbours
+into groups of up to two qubits, as one real transfer matrix, which is several times faster and
+needs 1.5 copies of the matrix instead of 2.25. :func:`evolve_density` picks either path by name
+(``method="pauli"`` or ``"superop"``, the plain path above, which the tests hold the other to).
 """
 
 from __future__ import annotations
@@ -18,6 +23,7 @@ import weakref
 
 import numpy as np
 
+from . import ptm
 from .apply import apply_dense
 from .circuit import as_circuit
 from .gates import (
@@ -35,12 +41,13 @@ from .memory import check_amplitudes, format_count
 from .noise.errors import QuantumError
 from .noise.model import noisy_steps
 from .operator import Operator
-from .peaks import DENSITY_OVERHEAD, DENSITY_PEAK_COPIES
+from .peaks import DENSITY_OVERHEAD, DENSITY_PAULI_COPIES, DENSITY_PEAK_COPIES
 from .rng import as_generator
 from .simulate import apply_operation
 from .state import Statevector, marginal_probabilities
 
-__all__ = ["DensityMatrix", "require_density_memory", "conjugate_gate", "marginal_probabilities"]
+__all__ = ["DensityMatrix", "evolve_density", "METHODS", "require_density_memory", "conjugate_gate",
+           "marginal_probabilities"]
 
 
 def require_density_memory(num_qubits: int, copies: float = DENSITY_PEAK_COPIES) -> None:
@@ -236,10 +243,7 @@ class DensityMatrix:
         ``noise_model`` (a :class:`~statevector.noise.NoiseModel`) after each instruction."""
         circ = as_circuit(instruction, _CIRCUIT_LIKE)
         n = circ.num_qubits
-        require_density_memory(n)
-        rho = np.zeros((1 << n, 1 << n), dtype=complex)
-        rho[0, 0] = 1.0
-        return cls._from_owned(_evolve(rho, circ, range(n), noise_model))
+        return cls._from_owned(_evolve(None, circ, range(n), noise_model, num_qubits=n))
 
     # ---- properties -----------------------------------------------------------------------------
     @property
@@ -301,8 +305,7 @@ class DensityMatrix:
             return DensityMatrix._from_owned(flat.reshape(self._data.shape))
         circ = as_circuit(other, _CIRCUIT_LIKE)
         qubits = self._check_qargs(qargs, circ.num_qubits)
-        require_density_memory(n)
-        return DensityMatrix._from_owned(_evolve(self._data.copy(), circ, qubits, noise_model))
+        return DensityMatrix._from_owned(_evolve(self._data, circ, qubits, noise_model))
 
     def _check_qargs(self, qargs, k: int) -> list[int]:
         n = self.num_qubits
@@ -349,13 +352,81 @@ class DensityMatrix:
         return Statevector(psi * (abs(psi[j]) / psi[j]))
 
 
-def _evolve(rho: np.ndarray, circ, qubits, noise_model) -> np.ndarray:
-    """Run ``circ`` (with noise) on ``qubits`` of the owned array ``rho`` (overwritten); return the
-    array that holds the result (rho itself or a second buffer of its size)."""
-    n = rho.shape[0].bit_length() - 1
+#: How :func:`evolve_density` runs a noisy circuit: ``"auto"`` (the Pauli path when the model has
+#: quantum errors and every gate and error is narrow enough, else the superoperator path), ``"pauli"``
+#: (:mod:`statevector.ptm`: fused real transfer matrices), ``"superop"`` (the plain reference path).
+METHODS = ("auto", "pauli", "superop")
+
+#: Pauli coefficients whose imaginary parts all lie within this are those of a Hermitian rho up to
+#: rounding, and only their real part is evolved; otherwise the imaginary (anti-Hermitian) part too.
+HERMITIAN_ATOL = 1e-13
+
+
+def evolve_density(rho, circuit, noise_model=None, qargs=None, method: str = "auto") -> DensityMatrix:
+    """``circuit`` (with the errors of ``noise_model``) applied to the DensityMatrix ``rho`` on ``qargs``
+    (default: all its qubits), by ``method`` (:data:`METHODS`); the paths agree to rounding."""
+    if method not in METHODS:
+        raise ValueError(f"method must be one of {METHODS}, got {method!r}")
+    rho = rho if isinstance(rho, DensityMatrix) else DensityMatrix(rho)
+    circ = as_circuit(circuit, _CIRCUIT_LIKE)
+    qubits = rho._check_qargs(qargs, circ.num_qubits)
+    return DensityMatrix._from_owned(_evolve(rho.data, circ, qubits, noise_model, method))
+
+
+def _evolve(source: np.ndarray | None, circ, qubits, noise_model, method: str = "auto",
+            num_qubits: int | None = None) -> np.ndarray:
+    """Run ``circ`` (with noise) on ``qubits`` of a copy of the density matrix ``source`` (None:
+    |0...0><0...0| of ``num_qubits`` qubits) and return the result; the memory guard of the path
+    taken runs before anything of the state's size is allocated."""
+    n = num_qubits if source is None else source.shape[0].bit_length() - 1
+    steps = noisy_steps(circ, noise_model)
+    pauli = method == "pauli" or (method == "auto" and noise_model is not None
+                                  and noise_model.has_quantum_errors())
+    if pauli and ptm.supports(steps):
+        require_density_memory(n, DENSITY_PAULI_COPIES)
+        return _evolve_pauli(None if source is None else source.copy(), n, steps, list(qubits))
+    if method == "pauli":
+        raise ValueError(f"the Pauli path takes gates and errors on at most {ptm.MAX_OP_QUBITS} qubits; "
+                         "this circuit has wider ones (use method='superop' or 'auto')")
+    require_density_memory(n)
+    if source is None:
+        rho = np.zeros((1 << n, 1 << n), dtype=complex)
+        rho[0, 0] = 1.0
+    else:
+        rho = source.copy()
+    return _evolve_superop(rho, n, steps, list(qubits))
+
+
+def _evolve_pauli(rho: np.ndarray | None, n: int, steps, mapping) -> np.ndarray:
+    """:mod:`statevector.ptm`: rho to Pauli coefficients (the Hermitian part real; an anti-Hermitian part,
+    if any, evolved beside it), the fused transfer matrices, and back into rho's buffer (so the peak
+    is that buffer and one or two real vectors of 4^n)."""
+    groups = ptm.fuse_steps(steps, mapping)
+    if rho is None:  # the Pauli coefficients of |0...0><0...0|: 1 on every string of I and Z, the diagonal
+        parts = [np.eye(1 << n).ravel()]
+        out = None
+    else:
+        out = ptm.to_pauli(rho.ravel(), n)
+        del rho
+        parts = [out.real.copy()]
+        if np.max(np.abs(out.imag), initial=0.0) > HERMITIAN_ATOL:
+            require_density_memory(n, DENSITY_PAULI_COPIES + 0.5)
+            parts.append(out.imag.copy())
+    for part in parts:
+        for mat, qs in groups:
+            ptm.apply_transfer(part, n, mat, qs)
+    if out is None:
+        out = np.empty(1 << (2 * n), dtype=complex)
+    out.real, out.imag = parts[0], parts[1] if len(parts) > 1 else 0.0
+    del parts
+    return ptm.from_pauli(out, n).reshape(1 << n, 1 << n)
+
+
+def _evolve_superop(rho: np.ndarray, n: int, steps, mapping) -> np.ndarray:
+    """The plain path: each gate as U on the row qubits and conj(U) on the column qubits, each error as
+    its local superoperator (a noisy one-qubit gate and its error as one 4x4 superoperator)."""
     flat, spare = rho.ravel(), None
-    mapping = list(qubits)
-    for step in noisy_steps(circ, noise_model):
+    for step in steps:
         qs = tuple(mapping[q] for q in step.qubits)
         if step.error is not None and len(qs) == 1 and isinstance(step.operation, StandardGate):
             # a noisy one-qubit gate: gate and channel as one 4x4 superoperator, one pass over rho

@@ -24,8 +24,9 @@ at two sizes each in a fresh interpreter, and checks that every model covers the
 * noisy trajectories (``noise.trajectories``): 3 copies and one per pending branch, at most one per
   shot (measured 42 copies for 64 shots at 15 qubits, with 2-3 error terms per gate); 24 bytes per
   shot (measured 24.0).
-* ``DensityMatrix.from_instruction`` / ``evolve``: 2.25 copies of the 4^n matrix plus 4 MiB (measured
-  2.14-2.37 with noise, 1.02 without).
+* ``DensityMatrix.from_instruction`` / ``evolve``: 2.25 copies of the 4^n matrix plus 4 MiB on the
+  superoperator path (measured 2.14-2.37 with noise, 1.02 without); 1.5 copies plus 4 MiB on the Pauli
+  path that noisy circuits of narrow gates take (``statevector.ptm``: the matrix and one real vector).
 """
 
 from __future__ import annotations
@@ -34,7 +35,8 @@ from .memory import COMPLEX_BYTES, SMALL_BYTES, check_allocation, check_amplitud
 
 __all__ = [
     "PROBABILITY_BYTES", "COUNT_ENTRY_BYTES", "MEMORY_SHOT_BYTES", "SAMPLER_SHOT_BYTES",
-    "SAMPLER_CLBIT_BYTES", "TRAJECTORY_SHOT_BYTES", "DENSITY_PEAK_COPIES", "DENSITY_OVERHEAD",
+    "SAMPLER_CLBIT_BYTES", "TRAJECTORY_SHOT_BYTES", "DENSITY_PEAK_COPIES", "DENSITY_PAULI_COPIES",
+    "DENSITY_OVERHEAD",
     "STATE_OVERHEAD", "probabilities_peak", "sample_counts_peak", "sample_memory_peak", "sampler_peak",
     "trajectories_peak", "check_probabilities", "check_sample_counts", "check_sample_memory",
     "check_sampler", "check_trajectories",
@@ -51,7 +53,10 @@ SAMPLER_SHOT_BYTES, SAMPLER_CLBIT_BYTES = 24, 3
 TRAJECTORY_SHOT_BYTES = 24
 """Bytes per shot of the noisy trajectories (outcome arrays)."""
 DENSITY_PEAK_COPIES = 2.25
-"""Working copies of the 4^n density matrix while a circuit (noisy or not) evolves it."""
+"""Working copies of the 4^n density matrix while a circuit evolves it on the superoperator path."""
+DENSITY_PAULI_COPIES = 1.5
+"""... on the Pauli path (``statevector.ptm``): the complex matrix and one real vector of its Pauli
+coefficients (2 with an anti-Hermitian part, checked before that second vector is allocated)."""
 DENSITY_OVERHEAD = 4 << 20
 """Fixed allowance of a density-matrix evolution (kernel plans, Kraus superoperators)."""
 STATE_OVERHEAD = 4 << 20

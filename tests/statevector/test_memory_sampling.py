@@ -25,6 +25,7 @@ from tests.memory_probe import CAN_MEASURE_RSS, measure_peaks
 SETUP = """
 import numpy as np
 from statevector import DensityMatrix, QuantumCircuit, Sampler, Statevector
+from statevector.density import evolve_density
 from statevector.noise import NoiseModel, amplitude_damping_error, depolarizing_error
 from statevector.noise.trajectories import trajectory_samples
 from qfp_circuits import FPProblem
@@ -71,12 +72,16 @@ PATHS = {
     "trajectory_shots": ("noisy(3)", "trajectory_samples(args, None, shots={s}, seed=1)",
                          lambda s: pk.trajectories_peak(3, s, 0), pk.STATE_OVERHEAD, 1.15),
     "density": ("noisy({s})", "DensityMatrix.from_instruction(args, noise_model=NOISE)",
-                lambda s: mem.amplitude_bytes(2 * s, pk.DENSITY_PEAK_COPIES) + pk.DENSITY_OVERHEAD,
+                lambda s: mem.amplitude_bytes(2 * s, pk.DENSITY_PAULI_COPIES) + pk.DENSITY_OVERHEAD,
                 pk.DENSITY_OVERHEAD, 1.15),
     "density_evolve": ("(DensityMatrix.from_label('0' * {s}), noisy({s}))",
                        "args[0].evolve(args[1], noise_model=NOISE)",
-                       lambda s: mem.amplitude_bytes(2 * s, pk.DENSITY_PEAK_COPIES) + pk.DENSITY_OVERHEAD,
+                       lambda s: mem.amplitude_bytes(2 * s, pk.DENSITY_PAULI_COPIES) + pk.DENSITY_OVERHEAD,
                        pk.DENSITY_OVERHEAD, 1.15),
+    "density_superop": ("(DensityMatrix.from_label('0' * {s}), noisy({s}))",
+                        "evolve_density(args[0], args[1], NOISE, method='superop')",
+                        lambda s: mem.amplitude_bytes(2 * s, pk.DENSITY_PEAK_COPIES) + pk.DENSITY_OVERHEAD,
+                        pk.DENSITY_OVERHEAD, 1.15),
     "monte_carlo": ("FPProblem('x**2', 0.3, (-3, 3), 7)", "MonteCarlo({s}).estimate(args, 1)",
                     lambda s: monte_carlo_peak(s), mem.SMALL_BYTES, 1.15),
     "quasi_monte_carlo": ("FPProblem('x1**2 + x2**2', 0.3, (-3, 3), 5, 2)",
@@ -86,11 +91,11 @@ PATHS = {
 #: Two sizes per path: qubits, shots (sample_memory, trajectory_shots) or samples (the estimators).
 SIZES = [{"probabilities": 17, "sample_counts": 14, "sample_memory": 1 << 16, "sampler": 14,
           "sampler_mid": 14, "trajectories": 12, "trajectory_shots": 1 << 18, "density": 8,
-          "density_evolve": 8,
+          "density_evolve": 8, "density_superop": 8,
           "monte_carlo": 1 << 18, "quasi_monte_carlo": 1 << 16},
          {"probabilities": 20, "sample_counts": 17, "sample_memory": 1 << 18, "sampler": 17,
           "sampler_mid": 17, "trajectories": 14, "trajectory_shots": 1 << 20, "density": 9,
-          "density_evolve": 9,
+          "density_evolve": 9, "density_superop": 9,
           "monte_carlo": 1 << 20, "quasi_monte_carlo": 1 << 18}]
 
 
