@@ -7,7 +7,7 @@ random ``u`` on every qubit and a cx ladder, under two noise models built by the
 * ``kraus``: the same depolarizing plus thermal relaxation (T1 = 100, T2 = 150, gate time 0.05 for u
   and 0.3 for cx: Kraus channels) on every gate.
 
-Timed (wall clock, minimum over ``--repeats``):
+Timed (wall clock, the minimum of at least ``--repeats`` runs, repeated until half a second is spent):
 
 * ``dm``: ``DensityMatrix.from_instruction(circuit, noise_model)`` against
   ``AerSimulator(method="density_matrix", noise_model=...)`` running the circuit with
@@ -64,9 +64,11 @@ def model(mod, kind: str):
     return m
 
 
-def best(fn, repeats: int) -> float:
+def best(fn, repeats: int, min_total: float = 0.5, max_runs: int = 200) -> float:
+    """The fastest of at least ``repeats`` runs, run until ``min_total`` seconds are spent (at most
+    ``max_runs``): millisecond timings on a shared machine need many tries for a fair minimum."""
     times = []
-    for _ in range(repeats):
+    while len(times) < repeats or (sum(times) < min_total and len(times) < max_runs):
         t = time.perf_counter()
         fn()
         times.append(time.perf_counter() - t)

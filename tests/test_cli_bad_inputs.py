@@ -94,6 +94,7 @@ ROWS = [
     Row("complexity", "--out", (*DIR_OUT, "{complexity_truncated}", "{complexity_binary}")),
     Row("complexity", "--noise", ("bogus", "depolarizing:2", "depolarizing:nan", "depolarizing:-1", *FILES)),
     Row("complexity", "--index-qubits", (*COUNT, "13")),
+    Row("complexity", "--qpe-density-max-qubits", ("-1", "15", *INT_TEXT)),
     # ---- annealed
     *[Row("annealed", opt, vals) for opt, vals in PROBLEM],
     Row("annealed", *LONG_LITERAL[:2], named=LONG_LITERAL[2]),
@@ -111,6 +112,8 @@ ROWS = [
     Row("noise", "--trials", (*COUNT, "10001")), Row("noise", "--seed", ("-1", *INT_TEXT)),
     Row("noise", "--methods", ("bogus",)), Row("noise", "--problem", ("bogus",)),
     Row("noise", "--jobs", (*COUNT, "257")), Row("noise", "--ray", ("bogus://x",)),
+    Row("noise", "--qpe-density-max-qubits", ("-1", "15", *INT_TEXT)),
+    Row("noise", "--qpe-compare-m", ("0", "-1", "15", *INT_TEXT)),
     # ---- train
     Row("train", "--agent", ("bogus",)), Row("train", "--episodes", (*COUNT, "1000001")),
     Row("train", "--seeds", ("-1", str(2**32), *INT_TEXT)),

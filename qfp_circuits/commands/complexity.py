@@ -20,6 +20,7 @@ import argparse
 import json
 from pathlib import Path
 
+from qfp_circuits.estimators.noisy import QPE_DENSITY_MAX_QUBITS
 from qfp_circuits.files import write_json
 from qfp_circuits.studies.complexity import QUICK_EPS, QUICK_TRIALS
 
@@ -50,6 +51,10 @@ def _build(parser: argparse.ArgumentParser) -> argparse.ArgumentParser:
                              "(default), 'analytic' draws from their closed-form statistics")
     parser.add_argument("--max-circuit-m", type=int, default=13,
                         help="canonical QAE above this m uses the closed-form distribution")
+    parser.add_argument("--qpe-density-max-qubits", type=int, default=QPE_DENSITY_MAX_QUBITS, metavar="N",
+                        help="with --noise: canonical QAE's circuit is simulated on a density matrix up to N "
+                             "qubits (index qubits + 1 + m), approximated above; 0: always approximated "
+                             "(default %(default)s)")
     parser.add_argument("--json", action="store_true", help="print the summary as JSON")
     parser.add_argument("--no-plot", action="store_true", help="do not write complexity.png")
     return parser
@@ -73,9 +78,12 @@ def config_from_args(args):
     problems = args.problems or (("paper",) if noise else tuple(PROBLEMS))
     if not 1 <= getattr(args, "index_qubits", 7) <= 12:
         raise ValueError(f"--index-qubits must be in 1..12, got {args.index_qubits}")
+    qmax = getattr(args, "qpe_density_max_qubits", QPE_DENSITY_MAX_QUBITS)
+    if not 0 <= qmax <= 14:
+        raise ValueError(f"--qpe-density-max-qubits must be in 0..14, got {qmax}")
     kwargs = dict(trials=trials, seed=args.seed, methods=tuple(methods), problems=tuple(problems),
                   engine=args.engine, max_circuit_m=args.max_circuit_m, noise=noise,
-                  num_index_qubits=getattr(args, "index_qubits", 7))
+                  num_index_qubits=getattr(args, "index_qubits", 7), qpe_density_max_qubits=qmax)
     if eps is not None:
         kwargs["eps"] = tuple(eps)
     return StudyConfig(**kwargs)
@@ -129,7 +137,8 @@ def run(args) -> int:
     summary = summarize(rows)
     summary["config"] = {"eps": list(config.eps), "trials": config.trials, "seed": config.seed,
                          "source": config.engine, "max_circuit_m": config.max_circuit_m,
-                         "num_index_qubits": config.num_index_qubits, "noise": config.noise}
+                         "num_index_qubits": config.num_index_qubits, "noise": config.noise,
+                         "qpe_density_max_qubits": config.qpe_density_max_qubits}
     write_json(out / "complexity_summary.json", summary)
     if config.noise is not None:
         _noise_outputs(summary, config, out)

@@ -23,6 +23,7 @@ from dataclasses import asdict
 from qfp_circuits.commands.options import add_num_seeds
 from qfp_circuits.commands.problem_args import add_problem_args, problem_from_args
 from qfp_circuits.commands.table import field, text_table
+from qfp_circuits.estimators.noisy import QPE_DENSITY_MAX_QUBITS
 from qfp_circuits.paths import output_dir
 
 __all__ = ["add_parser", "run"]
@@ -43,6 +44,14 @@ def add_parser(subparsers):
                    default=list(NOISY_DEFAULT_METHODS))
     p.add_argument("--problem", choices=list(PROBLEMS), default="paper",
                    help="the sweep's problem, with --index-qubits (default: paper)")
+    p.add_argument("--qpe-density-max-qubits", type=int, default=QPE_DENSITY_MAX_QUBITS, metavar="N",
+                   help="canonical QAE's noisy circuit is simulated on a density matrix up to N qubits "
+                        "(index qubits + 1 + m), approximated above; 0: always approximated "
+                        "(default %(default)s)")
+    p.add_argument("--qpe-compare-m", type=int, nargs="*", default=[2, 3, 4, 5], metavar="M",
+                   help="per gate error, canonical QAE's simulated noisy distribution against the "
+                        "approximation at these m (those that fit N qubits): qpe_compare.csv "
+                        "(default %(default)s)")
     p.add_argument("--jobs", type=int, default=1, help="gate errors run side by side in N processes")
     p.add_argument("--ray", default=None, metavar="ADDRESS", help="run each gate error as a Ray task")
     p.add_argument("--out", default="results/noise", help="output folder (default %(default)s)")
@@ -85,7 +94,8 @@ def run(args) -> int:
         raise ValueError(f"--two-qubit-errors must lie in (0, 1), got {bad}")
     for name, value, low, high in (("--shots", args.shots, 1, 10**7), ("--num-seeds", args.seeds, 1, 10**4),
                                    ("--max-m", args.max_m, 2, 14), ("--jobs", args.jobs, 1, 256),
-                                   ("--trials", args.trials, 1, 10**4)):
+                                   ("--trials", args.trials, 1, 10**4),
+                                   ("--qpe-density-max-qubits", args.qpe_density_max_qubits, 0, 14)):
         if not low <= value <= high:
             raise ValueError(f"{name} must be in {low}..{high}, got {value}")
     if args.out:
@@ -109,10 +119,14 @@ def run(args) -> int:
     if not 1 <= args.index_qubits <= 10:
         raise ValueError(f"--index-qubits must be in 1..10, got {args.index_qubits}")
     kwargs = {} if args.eps is None else {"eps": tuple(args.eps)}
+    bad = [m for m in args.qpe_compare_m if not 1 <= m <= 14]
+    if bad:
+        raise ValueError(f"--qpe-compare-m values must be in 1..14, got {bad}")
     config = SweepConfig(two_qubit_errors=tuple(args.two_qubit_errors), trials=args.trials, seed=args.seed,
                          methods=tuple(args.methods), problem=args.problem,
                          num_index_qubits=args.index_qubits,
-                         **kwargs)
+                         qpe_density_max_qubits=args.qpe_density_max_qubits,
+                         qpe_compare_m=tuple(args.qpe_compare_m), **kwargs)
     rows = run_sweep(config, args.out, jobs=args.jobs, ray_address=args.ray)
     plot_sweep(rows, Path(args.out) / "sweep.png",
                f"{args.problem} problem, n = {args.index_qubits} index qubits, depolarizing p2 (p1 = p2/10), "
@@ -128,5 +142,20 @@ def run(args) -> int:
                             ("slope", 6, field("falling_slope", ".2f")), ("floor", 9, field("floor", ".2e")),
                             ("ahead from", 10, field("qae_ahead_from", ".0f")),
                             ("MC overtakes", 12, field("mc_overtakes_at", ".3g"))]))
-    print(f"wrote {args.out}/sweep.csv, sweep.json, sweep.png and one study folder per gate error")
+    compare = Path(args.out) / "qpe_compare.csv"
+    if config.qpe_compare_m:
+        from qfp_circuits.studies.noise_sweep import read_sweep_csv
+
+        print("\ncanonical QAE, simulated noisy circuit (density matrix) against the global-depolarising "
+              "approximation:\ntv = total variation of the m-bit distributions; median |error| of the "
+              "one-shot estimate")
+        print(text_table(read_sweep_csv(compare), [
+            ("p2", 8, field("two_qubit_error", ".0e")), ("m", 3, field("m", ".0f")),
+            ("qubits", 6, field("qubits", ".0f")), ("cx", 6, field("cx", ".0f")),
+            ("F", 8, field("fidelity", ".3g")),
+            ("tv", 7, field("tv", ".3f")), ("err sim", 9, field("median_error_simulated", ".3g")),
+            ("err approx", 10, field("median_error_approx", ".3g")),
+            ("err noiseless", 13, field("median_error_noiseless", ".3g"))]))
+    extra = ", qpe_compare.csv" if config.qpe_compare_m else ""
+    print(f"wrote {args.out}/sweep.csv, sweep.json, sweep.png{extra} and one study folder per gate error")
     return 0

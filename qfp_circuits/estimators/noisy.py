@@ -13,13 +13,19 @@ The table of ``P_k`` (and the last ``rho``) is kept per (noise spec, problem) an
 killed study resumes without recomputing it. Once ``max |rho_{k+1} - rho_k| <= tol`` the state has
 reached the channel's fixed point and every later ``P_k`` is the last one (``converged_at``).
 
-Canonical QAE's circuit (QPE with m evaluation qubits, ``2^m - 1`` controlled Q) does not fit a
-density matrix here (the paper's problem at m = 3 is 11 qubits and 5604 CX; the studies size it m =
-5..13), so ``qpe_distribution`` is a labelled approximation: the noiseless distribution (Brassard et
-al.'s closed form, checked against the simulated circuit by ``qfpflow verify``) under one global
-depolarising channel of the whole circuit, ``F P(y) + (1 - F) / 2^m``, with ``F`` the product over
-the transpiled circuit's gates of each gate error's depolarising fidelity ``(Tr S - 1) / (d^2 - 1)``
-(S its superoperator; ``1 - p`` for ``depolarizing_error(p)``). Its rows carry ``source = QPE_SOURCE``.
+Canonical QAE's circuit (QPE with m evaluation qubits, ``2^m - 1`` controlled Q) is simulated the
+same way where it fits: up to ``qpe_max_qubits`` qubits (default :data:`QPE_DENSITY_MAX_QUBITS`; the
+paper's problem at n = 5 index qubits is 6 + m qubits) ``qpe_distribution`` is the m-bit outcome
+distribution of the density matrix of the transpiled circuit with every gate's error
+(:func:`noisy_qpe_distribution`, through the model's readout errors on the evaluation qubits), cached
+per (spec, problem, m) as ``noisy_qpe_<hash>.npz``; its rows carry ``source = QPE_SIMULATED_SOURCE``.
+Wider circuits (the paper's n = 7 at the studies' m = 5..13) get a labelled approximation: the
+noiseless distribution (Brassard et al.'s closed form, checked against the simulated circuit by
+``qfpflow verify``) under one global depolarising channel of the whole circuit,
+``F P(y) + (1 - F) / 2^m``, with ``F`` the product over the transpiled circuit's gates of each gate
+error's depolarising fidelity ``(Tr S - 1) / (d^2 - 1)`` (S its superoperator; ``1 - p`` for
+``depolarizing_error(p)``) (:func:`approximate_qpe_distribution`). Its rows carry
+``source = QPE_SOURCE``.
 """
 
 from __future__ import annotations
@@ -40,10 +46,18 @@ from statevector import DensityMatrix
 from statevector.decompose import count_ops_transpiled
 from statevector.noise import NoiseModel, to_basis
 
-__all__ = ["NoisyEngine", "QPE_SOURCE", "GoodProbabilityTable", "depolarizing_fidelity", "circuit_fidelity"]
+__all__ = ["NoisyEngine", "QPE_SOURCE", "QPE_SIMULATED_SOURCE", "QPE_DENSITY_MAX_QUBITS",
+           "GoodProbabilityTable", "depolarizing_fidelity", "circuit_fidelity", "noisy_qpe_distribution",
+           "approximate_qpe_distribution", "readout_distribution"]
 
 QPE_SOURCE = "noisy-qpe-global-depolarizing-approx"
-"""The ``source`` of canonical-QAE rows under noise: not simulated, see the module docstring."""
+"""The ``source`` of canonical-QAE rows under noise where the circuit is too wide to simulate."""
+QPE_SIMULATED_SOURCE = "noisy-qpe-density-matrix"
+"""The ``source`` of canonical-QAE rows whose noisy circuit was simulated on a density matrix."""
+QPE_DENSITY_MAX_QUBITS = 11
+"""The widest canonical-QAE circuit simulated on a density matrix by default: the paper's problem at
+n = 5 with m = 5 is 11 qubits, 4739 CX and 6711 u (a few minutes here); 12 qubits would take 4^12 doubles
+through twice as many gates."""
 
 
 def depolarizing_fidelity(error) -> float:
@@ -73,6 +87,44 @@ def circuit_fidelity(circuit, noise_model: NoiseModel) -> float:
             f = depolarizing_fidelity(err)
             log_f += count * (math.log(f) if f > 0 else -math.inf)
     return math.exp(log_f)
+
+
+def readout_distribution(probs: np.ndarray, qubits, noise_model: NoiseModel) -> np.ndarray:
+    """The recorded distribution of the measured ``qubits`` (``qubits[0]`` the lowest bit of the outcome
+    index) given their true distribution ``probs``: each readout error of the model, local ones on all
+    their qubits jointly, as a confusion matrix ``r[true][recorded]``."""
+    qubits = list(qubits)
+    k = len(qubits)
+    t = np.asarray(probs, dtype=float).reshape((2,) * k)  # axis k-1-j carries qubits[j]
+    for rqubits, err in noise_model.readout_errors(qubits):
+        axes = [k - 1 - qubits.index(q) for q in reversed(rqubits)]  # joint index: rqubits[0] lowest
+        moved = np.moveaxis(t, axes, list(range(k - len(axes), k)))
+        shape = moved.shape
+        moved = moved.reshape(-1, 1 << len(axes)) @ np.asarray(err.probabilities, dtype=float)
+        t = np.moveaxis(moved.reshape(shape), list(range(k - len(axes), k)), axes)
+    return np.ascontiguousarray(t).reshape(-1)
+
+
+def noisy_qpe_distribution(problem: FPProblem, m: int, noise_model: NoiseModel,
+                           circuits: AmplitudeCircuits | None = None) -> np.ndarray:
+    """P(y), y = 0..2^m - 1, recorded on the evaluation register of canonical QAE's circuit run with the
+    errors of ``noise_model``: the density matrix of the circuit transpiled to the model's basis (every
+    gate followed by its error), its evaluation qubits' distribution through their readout errors."""
+    circuits = circuits or AmplitudeCircuits(problem)
+    qc = to_basis(circuits.qpe_circuit(m), noise_model.basis_gates)
+    rho = DensityMatrix.from_instruction(qc, noise_model=noise_model)
+    nw = circuits.num_work_qubits
+    evaluation = list(range(nw, nw + m))
+    return readout_distribution(rho.probabilities(evaluation), evaluation, noise_model)
+
+
+def approximate_qpe_distribution(problem: FPProblem, m: int, noise_model: NoiseModel,
+                                 circuits: AmplitudeCircuits | None = None) -> tuple[np.ndarray, float]:
+    """(``F P(y) + (1 - F) / 2^m``, F): the global-depolarising approximation of the module docstring."""
+    circuits = circuits or AmplitudeCircuits(problem)
+    f = circuit_fidelity(circuits.qpe_circuit(m), noise_model)
+    probs = qae_outcome_distribution(problem.amplitude, m)  # the noiseless QPE distribution
+    return f * probs + (1 - f) / probs.size, f
 
 
 def _atomic_savez(path: Path, **arrays) -> None:
@@ -181,17 +233,19 @@ class GoodProbabilityTable:
 
 
 class NoisyEngine:
-    """Good-state probabilities of the noisy circuits (density matrices, module docstring)."""
+    """Good-state probabilities and QPE distributions of the noisy circuits (module docstring)."""
 
     name = "noisy"
-    qpe_source = QPE_SOURCE
 
     def __init__(self, noise_model: NoiseModel, identity: str, cache_dir=None, tol: float = 1e-13,
-                 max_power: int = 4096):
+                 max_power: int = 4096, qpe_max_qubits: int = QPE_DENSITY_MAX_QUBITS):
         if not isinstance(noise_model, NoiseModel):
             raise ValueError(f"noise_model must be a statevector.noise.NoiseModel, got {noise_model!r}")
+        if isinstance(qpe_max_qubits, bool) or not isinstance(qpe_max_qubits, int) or qpe_max_qubits < 0:
+            raise ValueError(f"qpe_max_qubits must be an int >= 0, got {qpe_max_qubits!r}")
         self.noise_model, self.identity = noise_model, identity
         self.cache_dir, self.tol, self.max_power = cache_dir, tol, max_power
+        self.qpe_max_qubits = qpe_max_qubits
         self._tables: dict = {}
         self._circuits: AmplitudeCircuits | None = None
         self._costs: dict = {}
@@ -203,7 +257,8 @@ class NoisyEngine:
                                                                self.cache_dir, self.tol, self.max_power))
         return self._tables[key][1]
 
-    def _amplitude_circuits(self, problem: FPProblem) -> AmplitudeCircuits:
+    def amplitude_circuits(self, problem: FPProblem) -> AmplitudeCircuits:
+        """The circuits of ``problem`` (built once for the last problem asked)."""
         if self._circuits is None or self._circuits.problem is not problem:
             self._circuits, self._costs = AmplitudeCircuits(problem), {}
         return self._circuits
@@ -211,19 +266,49 @@ class NoisyEngine:
     def good_probability(self, problem: FPProblem, k: int) -> tuple[float, int, int]:
         """(recorded P(objective qubit = 1) after noisy Q^k A|0>, A-queries, Q-applications per shot)."""
         p = self.table(problem)[k]
-        circuits = self._amplitude_circuits(problem)
+        circuits = self.amplitude_circuits(problem)
         if ("good", k) not in self._costs:
             qc = circuits.power_circuit(k)
             self._costs[("good", k)] = (oracle_queries(qc), grover_applications(qc))
         return (p, *self._costs[("good", k)])
 
+    def simulates_qpe(self, problem: FPProblem, m: int) -> bool:
+        """Whether canonical QAE with ``m`` evaluation qubits is simulated (else approximated)."""
+        return self.amplitude_circuits(problem).num_work_qubits + m <= self.qpe_max_qubits
+
+    def qpe_source(self, problem: FPProblem, m: int) -> str:
+        """The ``source`` its rows carry: :data:`QPE_SIMULATED_SOURCE` or :data:`QPE_SOURCE`."""
+        return QPE_SIMULATED_SOURCE if self.simulates_qpe(problem, m) else QPE_SOURCE
+
     def qpe_distribution(self, problem: FPProblem, m: int) -> tuple[np.ndarray, int, int]:
-        """The labelled approximation of the module docstring: ``F P(y) + (1 - F) / 2^m``."""
-        circuits = self._amplitude_circuits(problem)
+        """The noisy QPE distribution, simulated or approximated (module docstring), and its costs."""
+        circuits = self.amplitude_circuits(problem)
         if ("qpe", m) not in self._costs:
             qc = circuits.qpe_circuit(m)
-            self._costs[("qpe", m)] = (circuit_fidelity(qc, self.noise_model), oracle_queries(qc),
-                                       grover_applications(qc))
-        f, n_a, n_q = self._costs[("qpe", m)]
-        probs = qae_outcome_distribution(problem.amplitude, m)  # the noiseless QPE distribution
-        return f * probs + (1 - f) / probs.size, n_a, n_q
+            if self.simulates_qpe(problem, m):
+                probs = self._simulated_qpe(problem, m, circuits)
+            else:
+                probs = approximate_qpe_distribution(problem, m, self.noise_model, circuits)[0]
+            self._costs[("qpe", m)] = (probs, oracle_queries(qc), grover_applications(qc))
+        return self._costs[("qpe", m)]
+
+    def _simulated_qpe(self, problem: FPProblem, m: int, circuits: AmplitudeCircuits) -> np.ndarray:
+        """:func:`noisy_qpe_distribution`, cached on disk under ``cache_dir`` when given."""
+        path = None
+        if self.cache_dir is not None:
+            run = to_basis(circuits.qpe_circuit(m), self.noise_model.basis_gates)
+            desc = json.dumps({"noise": self.identity, "circuit": _fingerprint(run), "m": m,
+                               "potential": problem.potential_text, "D": problem.D,
+                               "domain": list(problem.domain), "num_index_qubits": problem.num_index_qubits,
+                               "dim": problem.dim}, sort_keys=True)
+            path = Path(self.cache_dir) / f"noisy_qpe_{hashlib.sha256(desc.encode()).hexdigest()[:16]}.npz"
+            if path.exists():
+                with np.load(path) as f:
+                    if str(f["description"]) == desc:
+                        return np.array(f["probabilities"])
+                raise ValueError(f"{path} holds a QPE distribution of another model or problem")
+        probs = noisy_qpe_distribution(problem, m, self.noise_model, circuits)
+        if path is not None:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            _atomic_savez(path, probabilities=probs, description=np.array(desc))
+        return probs

@@ -58,6 +58,7 @@ from qfp_circuits import paper
 from qfp_circuits.estimators import CanonicalQAE, IterativeQAE, MaximumLikelihoodQAE, NoiseAwareMLAE
 from qfp_circuits.estimators.classical import AdaptiveQuadrature, MonteCarlo, Quadrature, QuasiMonteCarlo
 from qfp_circuits.estimators.engines import ENGINES, AnalyticEngine, make_engine
+from qfp_circuits.estimators.noisy import QPE_DENSITY_MAX_QUBITS
 from qfp_circuits.physics.problem import FPProblem
 from qfp_circuits.studies.complexity_rows import (
     COLUMNS,
@@ -143,6 +144,9 @@ class StudyConfig:
     noise: str | None = None
     """A noise spec (:func:`statevector.noise.noise_model_from_spec`): the quantum methods then run
     on :class:`~qfp_circuits.estimators.noisy.NoisyEngine` (``engine`` must stay 'circuit')."""
+    qpe_density_max_qubits: int = QPE_DENSITY_MAX_QUBITS
+    """Under noise, canonical QAE's circuit is simulated on a density matrix up to this many qubits
+    (work qubits + m) and approximated above (0: always approximated)."""
 
     def __post_init__(self):
         self.eps = tuple(self.eps)
@@ -162,6 +166,9 @@ class StudyConfig:
         if isinstance(self.max_circuit_m, bool) or not isinstance(self.max_circuit_m, int) \
                 or not 1 <= self.max_circuit_m <= 24:
             raise ValueError(f"max_circuit_m must be an int in 1..24, got {self.max_circuit_m!r}")
+        qmax = self.qpe_density_max_qubits
+        if isinstance(qmax, bool) or not isinstance(qmax, int) or not 0 <= qmax <= 14:
+            raise ValueError(f"qpe_density_max_qubits must be an int in 0..14, got {qmax!r}")
         if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
             raise ValueError(f"seed must be an int >= 0, got {self.seed!r}")
         for name, allowed in (("methods", METHODS + NOISE_METHODS), ("problems", tuple(PROBLEMS))):
@@ -230,7 +237,7 @@ class _Plan:
             from statevector.noise import noise_model_from_spec, spec_identity
 
             self.engine = NoisyEngine(noise_model_from_spec(config.noise), spec_identity(config.noise),
-                                      cache_dir=cache_dir)
+                                      cache_dir=cache_dir, qpe_max_qubits=config.qpe_density_max_qubits)
         self._cache: dict = {}
 
     def get(self, method: str, eps: float):
@@ -242,12 +249,12 @@ class _Plan:
 
     def _build(self, method: str, eps: float):
         p, cfg, a = self.problem, self.config, self.problem.amplitude
-        if method in ("canonical", "canonical_mle", "canonical_median"):
+        if method in CANONICAL_METHODS:
             shots, refine = {"canonical": (1, "grid"), "canonical_mle": (CANONICAL_MLE_SHOTS, "mle"),
                              "canonical_median": (median_repetitions(CONFIDENCE), "median")}[method]
-            m = canonical_eval_qubits(a, eps, 1 if method == "canonical_median" else shots)
+            m = _canonical_m(method, a, eps)
             engine = self.engine if m <= cfg.max_circuit_m or cfg.noise else AnalyticEngine()
-            source = getattr(engine, "qpe_source", engine.name)
+            source = engine.qpe_source(p, m) if hasattr(engine, "qpe_source") else engine.name
             return CanonicalQAE(m, shots=shots, refine=refine, engine=engine), m, source, False
         if method == "iqae":
             return IterativeQAE(eps, alpha=0.05, engine=self.engine), 0, self.engine.name, False
@@ -291,6 +298,40 @@ def _row(problem_name, method, eps, seed, problem, result, source, size) -> dict
     }
 
 
+CANONICAL_METHODS = ("canonical", "canonical_mle", "canonical_median")
+
+
+def _canonical_m(method: str, a: float, eps: float) -> int:
+    """The evaluation qubits a canonical-QAE method is sized to for ``eps``."""
+    return canonical_eval_qubits(a, eps, CANONICAL_MLE_SHOTS if method == "canonical_mle" else 1)
+
+
+def simulated_qpe_m(config: StudyConfig) -> dict[str, list[int]]:
+    """Per problem, the m whose noisy canonical-QAE circuit the study simulates on a density matrix
+    (work qubits + m <= ``qpe_density_max_qubits``; none without noise); problems with none left out."""
+    out = {}
+    if config.noise is None or not set(config.methods) & set(CANONICAL_METHODS):
+        return out
+    for pname in config.problems:
+        problem = make_problem(pname, config.num_index_qubits)
+        work = problem.num_index_qubits * problem.dim + 1  # the index register and the ancilla of A
+        ms = sorted({_canonical_m(method, problem.amplitude, eps) for method in config.methods
+                     if method in CANONICAL_METHODS for eps in config.eps})
+        ms = [m for m in ms if work + m <= config.qpe_density_max_qubits]
+        if ms:
+            out[pname] = ms
+    return out
+
+
+def _row_settings(config: StudyConfig) -> dict:
+    from statevector.noise import spec_identity
+
+    return {"source": config.engine, "max_circuit_m": config.max_circuit_m,
+            "num_index_qubits": config.num_index_qubits,
+            "noise": None if config.noise is None else spec_identity(config.noise),
+            "simulated_qpe_m": simulated_qpe_m(config)}
+
+
 def run_study(config: StudyConfig, out: str | Path, progress: bool = True) -> list[dict]:
     """Run (or resume) the study under ``out``; return the rows of this config (old and new): exactly
     its (problem, method, eps, seed) keys, so a resumed output with more trials or other seeds does
@@ -299,7 +340,7 @@ def run_study(config: StudyConfig, out: str | Path, progress: bool = True) -> li
     from tqdm import tqdm
 
     out = Path(out)
-    check_settings(out, config)
+    check_settings(out, _row_settings(config))
     rows = read_rows(out / "complexity_trials.csv")
     done = {row_key(r) for r in rows}
     writer = RowWriter(out, rows)

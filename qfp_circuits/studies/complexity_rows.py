@@ -17,7 +17,8 @@ from pathlib import Path
 from qfp_circuits.files import atomic_write_text, write_json
 from qfp_circuits.paths import output_dir, read_csv_rows, read_json
 
-__all__ = ["COLUMNS", "ROW_SETTINGS", "RowWriter", "check_settings", "read_rows", "row_key"]
+__all__ = ["COLUMNS", "LEGACY_SETTINGS", "ROW_SETTINGS", "RowWriter", "check_settings", "read_rows",
+           "row_key"]
 
 COLUMNS = ("problem", "method", "eps_target", "seed", "estimate", "a_exact", "abs_error",
            "oracle_queries", "grover_applications", "shots", "potential_evaluations", "ci_low",
@@ -96,27 +97,23 @@ class RowWriter:
         self.n += 1
 
 
-ROW_SETTINGS = ("source", "max_circuit_m", "num_index_qubits", "noise")
+ROW_SETTINGS = ("source", "max_circuit_m", "num_index_qubits", "noise", "simulated_qpe_m")
 """Settings that change a row without changing its key (problem, method, eps, seed), by their names on
 disk: ``source`` is ``StudyConfig.engine`` (the files keep the earlier name, so older outputs resume);
-``noise`` is :func:`statevector.noise.spec_identity` of the spec (None: noiseless)."""
+``noise`` is :func:`statevector.noise.spec_identity` of the spec (None: noiseless);
+``simulated_qpe_m`` the evaluation-qubit counts whose noisy canonical-QAE circuit is simulated on a
+density matrix (the others approximated), per problem."""
+LEGACY_SETTINGS = {"simulated_qpe_m": {}}
+"""What an output written before a setting existed ran with."""
 
 
-def _row_settings(config) -> dict:
-    from statevector.noise import spec_identity
-
-    return {"source": config.engine, "max_circuit_m": config.max_circuit_m,
-            "num_index_qubits": config.num_index_qubits,
-            "noise": None if config.noise is None else spec_identity(config.noise)}
-
-
-def check_settings(out: Path, config) -> None:
-    """Refuse to resume rows written under other ROW_SETTINGS; record them for a new output.
+def check_settings(out: Path, wanted: dict) -> None:
+    """Refuse to resume rows written under other ROW_SETTINGS (``wanted``, by name); record them for a
+    new output.
 
     They are kept in ``complexity_study.json``; an output written before that file existed is
     checked against its ``complexity_summary.json``'s ``config``.
     """
-    wanted = _row_settings(config)
     path, summary = out / "complexity_study.json", out / "complexity_summary.json"
     old = None
     for source in (path, summary):
@@ -128,7 +125,8 @@ def check_settings(out: Path, config) -> None:
         raise ValueError(f"{out} holds trials but no complexity_study.json saying how they were run; "
                          f"use another --out")
     if old is not None:
-        diff = [f"{k} ({old.get(k)!r} there, {v!r} now)" for k, v in wanted.items() if old.get(k) != v]
+        was = {k: old.get(k, LEGACY_SETTINGS.get(k)) for k in wanted}
+        diff = [f"{k} ({was[k]!r} there, {v!r} now)" for k, v in wanted.items() if was[k] != v]
         if diff:
             raise ValueError(f"cannot resume {out}: its trials were run with other settings: "
                              f"{', '.join(diff)}; use another --out")

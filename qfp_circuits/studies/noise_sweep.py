@@ -35,6 +35,7 @@ from pathlib import Path
 
 import numpy as np
 
+from qfp_circuits.estimators.noisy import QPE_DENSITY_MAX_QUBITS
 from qfp_circuits.files import atomic_write_text, write_json
 from qfp_circuits.parallel import map_tasks
 from qfp_circuits.studies.complexity import NOISY_DEFAULT_METHODS, StudyConfig, fit_slope, make_problem
@@ -109,6 +110,11 @@ class SweepConfig:
     methods: tuple[str, ...] = NOISY_DEFAULT_METHODS
     problem: str = "paper"
     num_index_qubits: int = 5
+    qpe_density_max_qubits: int = QPE_DENSITY_MAX_QUBITS
+    """Canonical QAE's noisy circuit is simulated on a density matrix up to this many qubits."""
+    qpe_compare_m: tuple[int, ...] = ()
+    """At each gate error, canonical QAE's simulated noisy distribution against the global-depolarising
+    approximation for these m (those whose circuit fits ``qpe_density_max_qubits``): ``qpe_compare.csv``."""
 
     def __post_init__(self):
         self.two_qubit_errors = tuple(self.two_qubit_errors)
@@ -117,6 +123,11 @@ class SweepConfig:
         for p in self.two_qubit_errors:
             if isinstance(p, bool) or not isinstance(p, (int, float)) or not 0 < p <= 16 / 15:
                 raise ValueError(f"every two-qubit error must be in (0, 16/15], got {p!r}")
+        self.qpe_compare_m = tuple(self.qpe_compare_m)
+        bad = [m for m in self.qpe_compare_m
+               if isinstance(m, bool) or not isinstance(m, int) or not 1 <= m <= 14]
+        if bad:
+            raise ValueError(f"qpe_compare_m must list evaluation-qubit counts in 1..14, got {bad}")
         if "monte_carlo" not in self.methods:
             raise ValueError(f"the sweep compares with Monte Carlo: methods must include 'monte_carlo', "
                              f"got {self.methods!r}")
@@ -126,7 +137,8 @@ class SweepConfig:
         return StudyConfig(eps=tuple(self.eps), trials=self.trials, seed=self.seed,
                            methods=tuple(self.methods),
                            problems=(self.problem,), num_index_qubits=self.num_index_qubits,
-                           noise=f"depolarizing:{float(p2)!r}")
+                           noise=f"depolarizing:{float(p2)!r}",
+                           qpe_density_max_qubits=self.qpe_density_max_qubits)
 
 
 def point_dir(out, p2: float) -> Path:
@@ -142,9 +154,20 @@ def _sweep_point(task) -> dict:
     rows = run_study(config.study(p2), folder, progress=False)
     summary = summarize(rows)
     write_json(folder / "complexity_summary.json", summary)
-    lam, dev = pk_deviation(make_problem(config.problem, config.num_index_qubits), p2, folder / "noisy_pk")
-    return {"two_qubit_error": float(p2), "lambda_per_Q": lam, "pk_max_deviation": dev,
-            "methods": noise_summary(summary, config.problem)}
+    problem = make_problem(config.problem, config.num_index_qubits)
+    lam, dev = pk_deviation(problem, p2, folder / "noisy_pk")
+    point = {"two_qubit_error": float(p2), "lambda_per_Q": lam, "pk_max_deviation": dev,
+             "methods": noise_summary(summary, config.problem)}
+    if config.qpe_compare_m:
+        from qfp_circuits.estimators.noisy import NoisyEngine
+        from qfp_circuits.studies.noisy_qpe import compare_qpe
+        from statevector.noise import noise_model_from_spec, spec_identity
+
+        spec = config.study(p2).noise
+        engine = NoisyEngine(noise_model_from_spec(spec), spec_identity(spec), cache_dir=folder / "noisy_pk",
+                             qpe_max_qubits=config.qpe_density_max_qubits)
+        point["qpe_compare"] = compare_qpe(problem, engine, config.qpe_compare_m, float(p2))
+    return point
 
 
 def run_sweep(config: SweepConfig, out, jobs: int = 1, ray_address: str | None = None) -> list[dict]:
@@ -158,10 +181,18 @@ def run_sweep(config: SweepConfig, out, jobs: int = 1, ray_address: str | None =
             for pt in points for method, r in pt["methods"].items()]
     write_json(out / "sweep.json", {"config": {**asdict(config), "noise": "depolarizing:P2 (P1 = P2/10)"},
                                     "points": points})
-    lines = [",".join(SWEEP_COLUMNS)] + [",".join("" if r[c] is None else str(r[c]) for c in SWEEP_COLUMNS)
-                                         for r in rows]
-    atomic_write_text(out / "sweep.csv", "\n".join(lines) + "\n")
+    _write_csv(out / "sweep.csv", SWEEP_COLUMNS, rows)
+    if config.qpe_compare_m:
+        from qfp_circuits.studies.noisy_qpe import QPE_COMPARE_COLUMNS
+
+        _write_csv(out / "qpe_compare.csv", QPE_COMPARE_COLUMNS,
+                   [r for pt in points for r in pt.get("qpe_compare", [])])
     return rows
+
+
+def _write_csv(path: Path, columns, rows) -> None:
+    lines = [",".join(columns)] + [",".join("" if r[c] is None else str(r[c]) for c in columns) for r in rows]
+    atomic_write_text(path, "\n".join(lines) + "\n")
 
 
 def read_sweep_csv(path) -> list[dict]:

@@ -2,6 +2,7 @@
 
 import math
 
+import numpy as np
 import pytest
 
 from qfp_circuits.studies.complexity import StudyConfig, run_study
@@ -44,7 +45,7 @@ def test_noise_summary_rules_on_constructed_curves():
 
 def test_noisy_study_resumes_and_refuses_another_spec(tmp_path):
     cfg = StudyConfig(methods=("iqae", "mlae", "mlae_noise_aware", "canonical", "monte_carlo"),
-                      problems=("paper",), noise="depolarizing:0.001", **TINY)
+                      problems=("paper",), noise="depolarizing:0.001", qpe_density_max_qubits=0, **TINY)
     rows = run_study(cfg, tmp_path, progress=False)
     sources = {r["source"] for r in rows if r["method"] == "canonical"}
     assert sources == {"noisy-qpe-global-depolarizing-approx"}
@@ -59,12 +60,31 @@ def test_noisy_study_resumes_and_refuses_another_spec(tmp_path):
         run_study(StudyConfig(methods=("iqae",), problems=("paper",), **TINY), tmp_path, progress=False)
 
 
+def test_noisy_study_simulates_the_qpe_circuits_that_fit(tmp_path):
+    """n = 2: canonical QAE at eps 0.3 and 0.15 is m = 4 and 5 (7 and 8 qubits); with 7 qubits allowed
+    the first is simulated on a density matrix and the second approximated, each row labelled; the
+    set of simulated m is a setting a resume must match."""
+    cfg = StudyConfig(methods=("canonical", "monte_carlo"), problems=("paper",),
+                      noise="depolarizing:0.001", qpe_density_max_qubits=7, eps=(0.3, 0.15), trials=2,
+                      num_index_qubits=2)
+    rows = run_study(cfg, tmp_path, progress=False)
+    by_size = {r["size"]: r["source"] for r in rows if r["method"] == "canonical"}
+    assert by_size == {4: "noisy-qpe-density-matrix", 5: "noisy-qpe-global-depolarizing-approx"}
+    assert len(list((tmp_path / "noisy_pk").glob("noisy_qpe_*.npz"))) == 1
+    assert run_study(cfg, tmp_path, progress=False) == rows
+    wider = StudyConfig(**{**cfg.__dict__, "qpe_density_max_qubits": 8})
+    with pytest.raises(ValueError, match=r"simulated_qpe_m \(\{'paper': \[4\]\} there, "
+                                         r"\{'paper': \[4, 5\]\} now"):
+        run_study(wider, tmp_path, progress=False)
+
+
 def test_complexity_cli_noise(tmp_path, capsys):
     from qfp_circuits.cli import main
 
     out = tmp_path / "c"
     assert main(["complexity", "--noise", "depolarizing:1e-3", "--index-qubits", "2", "--eps", "0.1", "0.03",
-                 "0.01", "--trials", "2", "--out", str(out), "--no-plot"]) == 0
+                 "0.01", "--trials", "2", "--out", str(out), "--no-plot",
+                 "--qpe-density-max-qubits", "0"]) == 0  # m = 6..8 (9-11 qubits) approximated: fast
     lines = (out / "noise_summary.csv").read_text().splitlines()
     assert lines[0].startswith("problem,method,best_error") and len(lines) == 6
     capsys.readouterr()
@@ -111,8 +131,32 @@ def test_qfpflow_noise_sweep_cli(tmp_path, capsys):
     from qfp_circuits.cli import main
 
     assert main(["noise", "--index-qubits", "2", "--two-qubit-errors", "1e-3", "--eps", "0.1", "0.03",
-                 "--trials", "2", "--methods", "mlae", "monte_carlo", "--out", str(tmp_path)]) == 0
+                 "--trials", "2", "--methods", "mlae", "monte_carlo", "--out", str(tmp_path),
+                 "--qpe-compare-m", "2", "3", "9", "--qpe-density-max-qubits", "8"]) == 0
     out = capsys.readouterr().out
-    assert "mlae" in out and "wrote" in out
+    assert "mlae" in out and "wrote" in out and "total variation" in out
+    compare = (tmp_path / "qpe_compare.csv").read_text().splitlines()
+    assert len(compare) == 3 and compare[0].startswith("two_qubit_error,m,qubits")  # m = 9 does not fit
     assert (tmp_path / "sweep.png").stat().st_size > 1000
     assert len(read_sweep_csv(tmp_path / "sweep.csv")) == 2
+
+
+def test_qpe_comparison_rows():
+    from qfp_circuits.estimators.noisy import NoisyEngine
+    from qfp_circuits.studies.complexity import make_problem
+    from qfp_circuits.studies.noisy_qpe import compare_qpe, error_median
+    from statevector.noise import NoiseModel, noise_model_from_spec
+
+    assert error_median(np.array([0.3, 0.1, 0.2]), np.array([0.2, 0.3, 0.5])) == 0.2
+    assert error_median(np.array([0.3, 0.1, 0.2]), np.array([0.6, 0.3, 0.1])) == 0.3
+    problem = make_problem("paper", 2)
+    ideal = compare_qpe(problem, NoisyEngine(NoiseModel(basis_gates=["cx", "u"]), "ideal"), [2, 3])
+    for r in ideal:  # no errors: simulation, approximation and noiseless distribution coincide
+        assert r["fidelity"] == 1 and r["tv"] < 1e-12
+        assert r["median_error_simulated"] == r["median_error_approx"] == r["median_error_noiseless"]
+    engine = NoisyEngine(noise_model_from_spec("depolarizing:0.01"), "d", qpe_max_qubits=5)
+    noisy = compare_qpe(problem, engine, [2, 3], 0.01)
+    assert [r["m"] for r in noisy] == [2]  # m = 3 is 6 qubits
+    r = noisy[0]
+    assert r["qubits"] == 5 and r["cx"] > 0 and 0 < r["fidelity"] < 1 and 0 < r["tv"] < 1
+    assert 0 < r["p_best_simulated"] < 1 and r["two_qubit_error"] == 0.01

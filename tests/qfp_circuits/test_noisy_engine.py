@@ -10,11 +10,15 @@ from qfp_circuits.circuits.execution import AmplitudeCircuits
 from qfp_circuits.estimators import MaximumLikelihoodQAE, NoiseAwareMLAE
 from qfp_circuits.estimators.engines import AnalyticEngine
 from qfp_circuits.estimators.noisy import (
+    QPE_SIMULATED_SOURCE,
     QPE_SOURCE,
     GoodProbabilityTable,
     NoisyEngine,
+    approximate_qpe_distribution,
     circuit_fidelity,
     depolarizing_fidelity,
+    noisy_qpe_distribution,
+    readout_distribution,
 )
 from qfp_circuits.physics.problem import FPProblem
 from qfp_circuits.theory import depolarized_good_probability, qae_outcome_distribution
@@ -138,11 +142,12 @@ def test_bad_powers_are_refused():
 def test_engine_costs_and_canonical_approximation():
     problem = _problem(2)
     model = noise_model_from_spec("depolarizing:1e-3")
-    engine = NoisyEngine(model, "depolarizing:1e-3")
+    engine = NoisyEngine(model, "depolarizing:1e-3", qpe_max_qubits=5)  # QPE with m = 3: 6 qubits
     p, n_a, n_q = engine.good_probability(problem, 3)
     assert (n_a, n_q) == (7, 3) and 0 < p < 1
     probs, n_a, n_q = engine.qpe_distribution(problem, 3)
-    assert (n_a, n_q) == (1 + 2 * 7, 7) and engine.qpe_source == QPE_SOURCE
+    assert (n_a, n_q) == (1 + 2 * 7, 7) and engine.qpe_source(problem, 3) == QPE_SOURCE
+    assert engine.qpe_source(problem, 2) == QPE_SIMULATED_SOURCE
     circuits = AmplitudeCircuits(problem)
     run = to_basis(circuits.qpe_circuit(3), ["cx", "u"]).count_ops()
     f = (1 - 1e-3) ** run["cx"] * (1 - 1e-4) ** run["u"]
@@ -163,3 +168,65 @@ def test_noise_aware_mlae():
     engine = NoisyEngine(noise_model_from_spec("depolarizing:0.01"), "s")
     res = NoiseAwareMLAE(5, engine=engine).estimate(problem, 3)
     assert res.method == "mlae_noise_aware" and res.confidence_interval is None and res.details["lambda"] > 0
+
+
+def test_simulated_qpe_matches_aer_and_the_plain_path():
+    """Canonical QAE's noisy circuit on a density matrix: Aer's density_matrix method on the same
+    transpiled circuit (test-only reference), and our superoperator path, give the same distribution."""
+    qiskit = pytest.importorskip("qiskit")
+    aer = pytest.importorskip("qiskit_aer")
+    aer_noise = pytest.importorskip("qiskit_aer.noise")
+    from statevector import qasm2
+    from statevector.density import evolve_density
+
+    problem, m = _problem(2), 3
+    model = noise_model_from_spec("depolarizing:0.01")
+    got = noisy_qpe_distribution(problem, m, model)
+    circuits = AmplitudeCircuits(problem)
+    nw = circuits.num_work_qubits
+    run = to_basis(circuits.qpe_circuit(m), ["cx", "u"])
+    plain = evolve_density(DensityMatrix.from_label("0" * run.num_qubits), run, model, method="superop")
+    np.testing.assert_allclose(got, plain.probabilities(list(range(nw, nw + m))), atol=1e-12)
+    ref_model = aer_noise.NoiseModel(basis_gates=["cx", "u3"])
+    ref_model.add_all_qubit_quantum_error(aer_noise.depolarizing_error(0.01, 2), ["cx"])
+    ref_model.add_all_qubit_quantum_error(aer_noise.depolarizing_error(0.001, 1), ["u3"])
+    qc = qiskit.qasm2.loads(qasm2.dumps(run))
+    qc.save_density_matrix()
+    rho = np.asarray(aer.AerSimulator(method="density_matrix", noise_model=ref_model).run(qc).result()
+                     .data()["density_matrix"])
+    probs = np.real(np.diag(rho))
+    ref = np.bincount((np.arange(probs.size) >> nw) & (2 ** m - 1), weights=probs, minlength=2 ** m)
+    np.testing.assert_allclose(got, ref, atol=1e-10)
+    # noiseless gates: Brassard et al.'s distribution; and the approximation differs from the simulation
+    ideal = noisy_qpe_distribution(problem, m, NoiseModel(basis_gates=["cx", "u"]))
+    np.testing.assert_allclose(ideal, qae_outcome_distribution(problem.amplitude, m), atol=1e-12)
+    approx, f = approximate_qpe_distribution(problem, m, model)
+    assert 0 < f < 1 and 0.5 * np.abs(approx - got).sum() > 1e-3
+
+
+def test_readout_distribution_against_a_per_outcome_sum():
+    model = NoiseModel()
+    model.add_all_qubit_readout_error(ReadoutError([[0.9, 0.1], [0.2, 0.8]]))
+    model.add_readout_error(ReadoutError(np.full((4, 4), 0.25) * 0.4 + np.eye(4) * 0.6), [7, 5])
+    qubits = [5, 6, 7]
+    probs = np.random.default_rng(3).dirichlet(np.ones(8))
+    want = np.zeros(8)
+    single = np.array([[0.9, 0.1], [0.2, 0.8]])
+    joint = np.full((4, 4), 0.25) * 0.4 + np.eye(4) * 0.6
+    for true in range(8):
+        for rec in range(8):
+            b = [(true >> j) & 1 for j in range(3)]
+            r = [(rec >> j) & 1 for j in range(3)]
+            # qubit 6 (bit 1) alone; qubits (7, 5) jointly, 7 the low bit of the joint index
+            want[rec] += probs[true] * single[b[1], r[1]] * joint[b[2] + 2 * b[0], r[2] + 2 * r[0]]
+    np.testing.assert_allclose(readout_distribution(probs, qubits, model), want, atol=1e-15)
+
+
+def test_simulated_qpe_is_cached_on_disk(tmp_path):
+    problem = _problem(1)
+    model = noise_model_from_spec("depolarizing:1e-2")
+    first = NoisyEngine(model, "depolarizing:1e-2", cache_dir=tmp_path).qpe_distribution(problem, 2)[0]
+    files = list(tmp_path.glob("noisy_qpe_*.npz"))
+    assert len(files) == 1
+    again = NoisyEngine(model, "depolarizing:1e-2", cache_dir=tmp_path).qpe_distribution(problem, 2)[0]
+    np.testing.assert_array_equal(first, again)
