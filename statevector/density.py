@@ -398,28 +398,23 @@ def _evolve(source: np.ndarray | None, circ, qubits, noise_model, method: str = 
 
 
 def _evolve_pauli(rho: np.ndarray | None, n: int, steps, mapping) -> np.ndarray:
-    """:mod:`statevector.ptm`: rho to Pauli coefficients (the Hermitian part real; an anti-Hermitian part,
-    if any, evolved beside it), the fused transfer matrices, and back into rho's buffer (so the peak
-    is that buffer and one or two real vectors of 4^n)."""
+    """:mod:`statevector.ptm`: rho to its Pauli vector (the Hermitian part; an anti-Hermitian part, if
+    any, evolved beside it), the fused transfer matrices, and back into rho's buffer (so the peak is
+    that buffer and one or two real vectors of 4^n)."""
     groups = ptm.fuse_steps(steps, mapping)
-    if rho is None:  # the Pauli coefficients of |0...0><0...0|: 1 on every string of I and Z, the diagonal
-        parts = [np.eye(1 << n).ravel()]
-        out = None
+    if rho is None:
+        parts, out = [ptm.zero_state(n), None], None
     else:
         out = ptm.to_pauli(rho.ravel(), n)
-        del rho
-        parts = [out.real.copy()]
-        if np.max(np.abs(out.imag), initial=0.0) > HERMITIAN_ATOL:
+        parts = [ptm.pauli_vector(out.real, n), None]
+        if max(float(out.imag.max()), -float(out.imag.min())) > HERMITIAN_ATOL:  # no temporary
             require_density_memory(n, DENSITY_PAULI_COPIES + 0.5)
-            parts.append(out.imag.copy())
+            parts[1] = ptm.pauli_vector(out.imag, n)
     for part in parts:
-        for mat, qs in groups:
-            ptm.apply_transfer(part, n, mat, qs)
-    if out is None:
-        out = np.empty(1 << (2 * n), dtype=complex)
-    out.real, out.imag = parts[0], parts[1] if len(parts) > 1 else 0.0
-    del parts
-    return ptm.from_pauli(out, n).reshape(1 << n, 1 << n)
+        if part is not None:
+            for mat, qs in groups:
+                ptm.apply_transfer(part, n, mat, qs)
+    return ptm.from_pauli(parts, n, out).reshape(1 << n, 1 << n)
 
 
 def _evolve_superop(rho: np.ndarray, n: int, steps, mapping) -> np.ndarray:

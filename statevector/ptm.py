@@ -9,12 +9,15 @@ Aer's superoperator fusion, a gate and its error, and consecutive operations who
 :data:`MAX_FUSED_QUBITS` qubits, become one 16 x 16 (two qubits) or 4 x 4 matrix applied in one blocked
 pass (:func:`statevector.apply.apply_matrix`, BLAS per cache-sized block, no full-size temporary).
 
-Layout: ``r`` lives in the positions of rho's own entries. The row-major 4^n vector of rho has 2n
-"virtual qubits" (column bit q at virtual qubit q, row bit q at ``n + q``, see
-:mod:`statevector.density`); the Pauli digit of qubit q (0..3 for I, X, Y, Z) is
-``c_q + 2 r_q`` of those two bits. So ``rho <-> r`` is n in-place 4 x 4 passes, no transpose, and a
-transfer matrix on qubits ``(q0, q1)`` (index ``P_q0 + 4 P_q1``) acts on virtual qubits
-``(q0, n + q0, q1, n + q1)``.
+Layout: ``r`` is a vector of 4^n doubles indexed by ``sum_q P_q 4^q`` (the Pauli digit of qubit q,
+0..3 for I, X, Y, Z, at base-4 position q), so the four coefficients of one qubit are adjacent and a
+transfer matrix on qubits ``(q0 < q1)`` (index ``P_q0 + 4 P_q1``) reads runs of at least four
+contiguous doubles: its kernel (:func:`apply_transfer`) gathers cache-sized blocks with the group's
+digits first (a long contiguous run below the lowest one) or last (the lowest one is digit 0 or 1),
+multiplies them by the matrix (one BLAS call) and scatters them back. The conversion from rho's
+row-major 4^n entries (column bit q at virtual qubit q, row bit q at ``n + q``, see
+:mod:`statevector.density`) is n in-place 4 x 4 passes on the complex matrix over each qubit's
+digit ``c_q + 2 r_q``, and one reordering copy into the real vector (back: the same in reverse).
 
 The fusion is exact: open groups act on pairwise disjoint qubits (so they commute); an operation
 merges with the open groups it touches when their qubits together stay within the limit, and
@@ -27,6 +30,7 @@ against each other to 1e-12 and both against Aer's ``density_matrix`` method.
 from __future__ import annotations
 
 import functools
+import itertools
 
 import numpy as np
 
@@ -34,13 +38,15 @@ from .apply import apply_matrix
 from .gates import Barrier, Gate, StandardGate
 
 __all__ = ["MAX_FUSED_QUBITS", "MAX_OP_QUBITS", "pauli_basis", "transfer_matrix", "unitary_transfer_matrix",
-           "to_pauli", "from_pauli", "fuse_steps", "apply_transfer", "supports"]
+           "to_pauli", "pauli_vector", "from_pauli", "zero_state", "fuse_steps", "apply_transfer", "supports"]
 
 #: Fused groups grow to at most this many qubits (a 16 x 16 matrix: 16 multiply-adds per entry, the
 #: same as two passes of 4 x 4, so wider groups would cost more than they save).
 MAX_FUSED_QUBITS = 2
 #: The widest gate or error the Pauli path takes (a 64 x 64 matrix); wider ones go the plain path.
 MAX_OP_QUBITS = 3
+#: Doubles :func:`apply_transfer` gathers at a time (a block and its product stay in L2 cache).
+BLOCK = 1 << 14
 
 _PAULIS = (np.eye(2, dtype=complex), np.array([[0, 1], [1, 0]], dtype=complex),
            np.array([[0, -1j], [1j, 0]], dtype=complex), np.diag([1.0, -1.0]).astype(complex))
@@ -93,28 +99,59 @@ def _conversions() -> tuple[np.ndarray, np.ndarray]:
     return t.conj().T.copy(), t / 2
 
 
-def _virtual(n: int, qubits) -> tuple[int, ...]:
+def _interleave_axes(n: int) -> list[int]:
+    """For rho's row-major entries seen as a tensor of 2n bits (axis i: bit 2n-1-i; bit j < n the column
+    bit of qubit j, bit n + j its row bit), the axis of the interleaved tensor (bit 2q: column bit of
+    qubit q, 2q + 1: its row bit, so that ``c_q + 2 r_q`` is base-4 digit q) holding the same bit."""
     out = []
-    for q in qubits:
-        out += [q, n + q]
-    return tuple(out)
+    for i in range(2 * n):
+        bit = 2 * n - 1 - i
+        new = 2 * (bit - n) + 1 if bit >= n else 2 * bit
+        out.append(2 * n - 1 - new)
+    return out
 
 
 def to_pauli(flat: np.ndarray, n: int) -> np.ndarray:
-    """In place: the complex row-major 4^n vector of rho becomes its Pauli coefficients (complex dtype;
-    real for a Hermitian rho)."""
+    """In place: the complex row-major 4^n vector of rho becomes its Pauli coefficients ``Tr(P rho)``,
+    still in rho's bit order (real for a Hermitian rho); :func:`pauli_vector` reorders one part."""
     to_p, _ = _conversions()
     for q in range(n):
         apply_matrix(flat, 2 * n, to_p, (q, n + q))
     return flat
 
 
-def from_pauli(flat: np.ndarray, n: int) -> np.ndarray:
-    """In place: a complex vector of Pauli coefficients becomes rho's row-major 4^n entries."""
+def pauli_vector(part: np.ndarray, n: int) -> np.ndarray:
+    """A new real vector in the layout of the module docstring from one part (``.real`` or ``.imag``)
+    of :func:`to_pauli`'s output."""
+    vec = np.empty(1 << (2 * n))
+    np.copyto(vec.reshape((2,) * (2 * n)).transpose(_interleave_axes(n)), part.reshape((2,) * (2 * n)))
+    return vec
+
+
+def from_pauli(parts, n: int, out: np.ndarray | None = None) -> np.ndarray:
+    """rho's complex row-major 4^n entries from its Pauli vectors ``parts`` (real part, and imaginary
+    part or None), written into ``out`` (a complex 4^n vector; allocated if None) and returned."""
     _, from_p = _conversions()
+    if out is None:
+        out = np.empty(1 << (2 * n), dtype=complex)
+    perm = _interleave_axes(n)
+    shape = (2,) * (2 * n)
+    np.copyto(out.real.reshape(shape), parts[0].reshape(shape).transpose(perm))
+    if parts[1] is None:
+        out.imag = 0.0
+    else:
+        np.copyto(out.imag.reshape(shape), parts[1].reshape(shape).transpose(perm))
     for q in range(n):
-        apply_matrix(flat, 2 * n, from_p, (q, n + q))
-    return flat
+        apply_matrix(out, 2 * n, from_p, (q, n + q))
+    return out
+
+
+def zero_state(n: int) -> np.ndarray:
+    """The Pauli vector of |0...0><0...0|: 1 on every string of I and Z."""
+    vec = np.ones(1)
+    for _ in range(n):
+        vec = np.kron(vec, np.array([1.0, 0.0, 0.0, 1.0]))
+    return vec
 
 
 def supports(steps) -> bool:
@@ -215,6 +252,70 @@ def fuse_steps(steps, mapping, max_qubits: int = MAX_FUSED_QUBITS) -> list[tuple
     return out
 
 
+@functools.lru_cache(maxsize=4096)
+def _transfer_plan(n: int, qubits: tuple, block: int):
+    """How :func:`apply_transfer` walks the vector: its shape cut at the group's digits (a gap axis of
+    4^gap between them), the transpose that puts the digits first (matrix order: highest qubit first)
+    or last, whether they come first, and the index tuples of the blocks over the other axes."""
+    shape, axis, prev = [], {}, n
+    for q in sorted(qubits, reverse=True):
+        if prev - 1 - q:
+            shape.append(4 ** (prev - 1 - q))
+        axis[q] = len(shape)
+        shape.append(4)
+        prev = q
+    shape.append(4 ** prev)  # the run below the lowest digit (1 when it is digit 0)
+    targets = [axis[q] for q in reversed(qubits)]
+    rest = [d for d in range(len(shape)) if d not in targets]
+    # numpy's copies run an inner loop over the innermost axis (adjacent axes merged when their
+    # strides line up): digits first makes it the innermost other axis longer than 1; digits last,
+    # the group's lowest digits that are consecutive (all of them contiguous from digit 0). The
+    # longer inner loop wins.
+    first_len = next((shape[d] for d in reversed(rest) if shape[d] > 1), 1)
+    run = 1
+    while run < len(qubits) and qubits[run] == qubits[0] + run:
+        run += 1
+    last_len = 4 ** n if qubits[0] == 0 and run == len(qubits) else 4 ** run  # lowest digits: contiguous
+    first = first_len >= last_len
+    perm = tuple(targets + rest) if first else tuple(rest + targets)
+    dims = [shape[d] for d in rest]
+    inner, cut = 4 ** len(qubits), len(dims)
+    while cut and inner * dims[cut - 1] <= block:
+        cut -= 1
+        inner *= dims[cut]
+    blocks = []
+    if cut == 0:
+        blocks.append(())
+    else:
+        step = max(1, block // inner)
+        for lead in itertools.product(*(range(d) for d in dims[:cut - 1])):
+            for i in range(0, dims[cut - 1], step):
+                blocks.append(lead + (slice(i, i + step),))
+    full = (slice(None),) * len(targets)
+    blocks = tuple(full + b if first else b for b in blocks)
+    return tuple(shape), perm, first, blocks
+
+
 def apply_transfer(vec: np.ndarray, n: int, mat: np.ndarray, qubits) -> None:
-    """In place: a transfer matrix on ``qubits`` applied to the real 4^n Pauli vector ``vec``."""
-    apply_matrix(vec, 2 * n, mat, _virtual(n, qubits))
+    """In place: a transfer matrix on the ascending ``qubits`` applied to the real 4^n Pauli vector
+    ``vec`` (layout of the module docstring), block by block through two scratch buffers."""
+    qubits = tuple(qubits)
+    if list(qubits) != sorted(set(qubits)) or not 0 <= qubits[0] <= qubits[-1] < n:
+        raise ValueError(f"qubits {list(qubits)} must be ascending distinct qubits of 0..{n - 1}")
+    dim = 4 ** len(qubits)
+    if mat.shape != (dim, dim):
+        raise ValueError(f"a transfer matrix on {len(qubits)} qubits must be {dim} x {dim}, got {mat.shape}")
+    shape, perm, first, blocks = _transfer_plan(n, qubits, BLOCK)
+    view = vec.reshape(shape).transpose(perm)
+    mat_t = None if first else np.ascontiguousarray(mat.T)
+    b1 = b2 = None
+    for blk in blocks:
+        xb = view[blk]
+        if b1 is None or b1.shape != xb.shape:
+            b1, b2 = np.empty(xb.shape, vec.dtype), np.empty(xb.shape, vec.dtype)
+        np.copyto(b1, xb)
+        if first:
+            np.matmul(mat, b1.reshape(dim, -1), out=b2.reshape(dim, -1))
+        else:
+            np.matmul(b1.reshape(-1, dim), mat_t, out=b2.reshape(-1, dim))
+        np.copyto(xb, b2)

@@ -35,7 +35,7 @@ def test_every_fusion_limit_gives_the_same_state(seed):
     steps = noisy_steps(qc, model)
     states = []
     for limit in (1, 2, 3):
-        vec = np.eye(1 << n).ravel()  # Pauli coefficients of |0><0|
+        vec = ptm.zero_state(n)  # Pauli coefficients of |0><0|
         groups = ptm.fuse_steps(steps, list(range(n)), limit)
         assert all(len(qs) <= max(limit, 2) for _, qs in groups)  # a 2-qubit gate is never split
         for mat, qs in groups:
