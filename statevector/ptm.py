@@ -7,14 +7,14 @@ Hermiticity-preserving map (every unitary and every CPTP map), so evolution is r
 4^n doubles: half the memory traffic of the complex superoperator and a quarter of its flops. As in
 Aer's superoperator fusion, a gate and its error, and consecutive operations whose qubits stay within
 :data:`MAX_FUSED_QUBITS` qubits, become one 16 x 16 (two qubits) or 4 x 4 matrix applied in one blocked
-pass (:func:`statevector.apply.apply_matrix`, BLAS per cache-sized block, no full-size temporary).
+pass (:func:`apply_transfer`: BLAS per cache-sized block, no full-size temporary).
 
 Layout: ``r`` is a vector of 4^n doubles indexed by ``sum_q P_q 4^q`` (the Pauli digit of qubit q,
 0..3 for I, X, Y, Z, at base-4 position q), so the four coefficients of one qubit are adjacent and a
 transfer matrix on qubits ``(q0 < q1)`` (index ``P_q0 + 4 P_q1``) reads runs of at least four
 contiguous doubles: its kernel (:func:`apply_transfer`) gathers cache-sized blocks with the group's
-digits first (a long contiguous run below the lowest one) or last (the lowest one is digit 0 or 1),
-multiplies them by the matrix (one BLAS call) and scatters them back. The conversion from rho's
+digits first or last, whichever gives numpy's copy the longer inner loop, multiplies them by the
+matrix (one BLAS call) and scatters them back. The conversion from rho's
 row-major 4^n entries (column bit q at virtual qubit q, row bit q at ``n + q``, see
 :mod:`statevector.density`) is n in-place 4 x 4 passes on the complex matrix over each qubit's
 digit ``c_q + 2 r_q``, and one reordering copy into the real vector (back: the same in reverse).

@@ -8,10 +8,12 @@ summary: ``{"methods": {"PROBLEM/METHOD": {"slope", "slope_ci", "problem", "meth
 
 ``--noise SPEC`` (``depolarizing:P2``, one-qubit error P2/10, or a JSON noise-model file, see
 statevector.noise.spec) runs the circuit methods on the noisy circuits (density matrices; canonical QAE
-as a labelled global-depolarising approximation) and also writes ``noise_summary.csv``/``.json``: per
-method the best precision, the fitted slope where the error still falls, the error floor and where
-Monte Carlo overtakes it (qfp_circuits.studies.noise_sweep). By default it runs canonical, iqae, mlae,
-mlae_noise_aware and monte_carlo on the paper's problem; a resume under another spec is refused.
+on a density matrix up to ``--qpe-density-max-qubits`` qubits, as a labelled global-depolarising
+approximation above, each row's ``source`` saying which) and also writes ``noise_summary.csv`` and
+``.json``: per method the best precision, the fitted slope where the error still falls, the error
+floor and where Monte Carlo overtakes it (qfp_circuits.studies.noise_sweep). By default it runs
+canonical, iqae, mlae, mlae_noise_aware and monte_carlo on the paper's problem; a resume under another
+spec is refused.
 """
 
 from __future__ import annotations

@@ -2,13 +2,15 @@
 
 For each two-qubit gate error P2 (spec ``depolarizing:P2``, one-qubit error P2/10, basis {cx, u}) it
 runs the noisy query study (``qfpflow complexity --noise``: IQAE, MLAE and the noise-aware MLAE on
-density matrices of the transpiled noisy circuits, canonical QAE as a labelled global-depolarising
-approximation, Monte Carlo as before) in ``OUT/p2_<P2>/`` and writes ``OUT/sweep.csv``,
-``sweep.json`` and ``sweep.png``: per estimator the best precision reached, the slope while the error
-falls, the floor, and the queries at which Monte Carlo overtakes it; per P2 how far the gate-level
-P(good) departs from the global-depolarising closed form. Resumes after a kill (rerun the same
-command); ``--jobs N`` runs gate errors in N processes, ``--ray ADDRESS`` as Ray tasks, with the same
-results as a serial run. See docs/noise.md.
+density matrices of the transpiled noisy circuits, canonical QAE on a density matrix where its circuit
+fits ``--qpe-density-max-qubits`` and as a labelled global-depolarising approximation above, Monte
+Carlo as before) in ``OUT/p2_<P2>/`` and writes ``OUT/sweep.csv``, ``sweep.json`` and ``sweep.png``:
+per estimator the best precision reached, the slope while the error falls, the floor, and the queries
+at which Monte Carlo overtakes it; per P2 how far the gate-level P(good) departs from the
+global-depolarising closed form; and ``qpe_compare.csv``: canonical QAE's simulated noisy distribution
+against the approximation at ``--qpe-compare-m`` (total variation, the one-shot estimate's error).
+Resumes after a kill (rerun the same command); ``--jobs N`` runs gate errors in N processes, ``--ray
+ADDRESS`` as Ray tasks, with the same results as a serial run. See docs/noise.md.
 
 ``--closed-form`` runs the first slice instead: MLAE counts drawn from the global-depolarising formula
 with lambda from Q's gate counts (survival.csv, curves.csv, curves.png).

@@ -3,7 +3,8 @@
 **One noise model** (``qfpflow complexity --noise SPEC``): the query-count study of
 :mod:`qfp_circuits.studies.complexity` with its quantum methods on
 :class:`~qfp_circuits.estimators.noisy.NoisyEngine` (density matrices of the transpiled noisy
-circuits; canonical QAE as the labelled global-depolarising approximation). :func:`noise_summary`
+circuits; canonical QAE on a density matrix where its circuit fits, else as the labelled
+global-depolarising approximation). :func:`noise_summary`
 reads its summary per method, by these rules (``points`` in order of increasing queries, each with
 the median |error| over the trials):
 
@@ -213,7 +214,7 @@ def plot_sweep(rows: list[dict], path, title: str) -> Path:
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4.2))
     for method in dict.fromkeys(r["method"] for r in rows):
         rs = sorted((r for r in rows if r["method"] == method), key=lambda r: r["two_qubit_error"])
-        label = method + {"canonical": " (global-depolarising approx.)",
+        label = method + {"canonical": " (density matrix where it fits, else global-depolarising approx.)",
                           "monte_carlo": " (noiseless: at its largest N)"}.get(method, "")
         for ax, key in ((a1, "best_error"), (a2, "mc_overtakes_at")):
             pts = [(r["two_qubit_error"], r.get(key)) for r in rs if (r.get(key) or 0) > 0]

@@ -100,3 +100,29 @@ def test_pauli_method_refuses_what_it_cannot_take():
     psi = Statevector(qc).data
     np.testing.assert_allclose(evolve_density(DensityMatrix.from_label("0000"), qc).data,
                                np.outer(psi, psi.conj()), atol=1e-14)
+
+
+@pytest.mark.parametrize("qubits", [(0,), (3,), (0, 1), (1, 2), (0, 3), (2, 4), (3, 4), (0, 2, 4), (1, 2, 3)])
+def test_transfer_kernel_equals_a_tensordot_reference(qubits):
+    """apply_transfer (blocked, digits gathered first or last) against the reshaped-tensor product."""
+    n = 5
+    rng = np.random.default_rng(len(qubits) * 10 + qubits[0])
+    vec = rng.standard_normal(4 ** n)
+    mat = rng.standard_normal((4 ** len(qubits),) * 2)
+    k = len(qubits)
+    t = vec.reshape((4,) * n)  # axis n-1-q carries qubit q
+    axes = [n - 1 - q for q in reversed(qubits)]  # the matrix's input digits: qubits[k-1] first
+    ref = np.moveaxis(np.tensordot(mat.reshape((4,) * (2 * k)), t, axes=(list(range(k, 2 * k)), axes)),
+                      list(range(k)), axes).ravel()
+    ptm.apply_transfer(vec, n, mat, qubits)
+    np.testing.assert_allclose(vec, ref, atol=1e-12)
+
+
+def test_transfer_kernel_refuses_bad_qubits_and_shapes():
+    vec = np.zeros(4 ** 3)
+    with pytest.raises(ValueError, match="ascending distinct qubits"):
+        ptm.apply_transfer(vec, 3, np.eye(16), (2, 1))
+    with pytest.raises(ValueError, match="ascending distinct qubits"):
+        ptm.apply_transfer(vec, 3, np.eye(4), (3,))
+    with pytest.raises(ValueError, match="must be 16 x 16"):
+        ptm.apply_transfer(vec, 3, np.eye(4), (0, 1))
