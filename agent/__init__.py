@@ -1,12 +1,24 @@
 """QuantFPFlow's RL part: the MultimodalRewardEnv (eq. (reward)), the evaluation metrics, the QuantFPFlow
-agent (Algorithm 2) with its config, the SB3/random baselines and one training loop for all of them.
+agent (Algorithm 2) with its config, the SB3/random baselines with theirs, and one training loop for all
+of them: ``train(TrainConfig(agent, its config, EnvConfig), RunConfig(episodes, seeds, out))``.
 
 Importing the package registers ``qfpflow/MultimodalReward-v0`` (horizon 200) with gymnasium.
 """
 
+from agent.baselines.config import DDPGConfig, RandomConfig, SACConfig, SACFPConfig
 from agent.baselines.random import RandomAgent
 from agent.baselines.sb3 import SB3Agent
-from agent.common.env import ENV_ID, HORIZON, MultimodalRewardEnv, action_matrix, register_env, reward
+from agent.common.bonus import BonusConfig
+from agent.common.env import (
+    ENV_ID,
+    HORIZON,
+    EnvConfig,
+    MultimodalRewardEnv,
+    action_matrix,
+    make_env,
+    register_env,
+    reward,
+)
 from agent.common.metrics import (
     EpisodeMetrics,
     aggregate_seeds,
@@ -19,21 +31,30 @@ from agent.common.metrics import (
     uniform_box_entropy,
 )
 from agent.common.protocol import TrainingStopped
+from agent.config import RunConfig, TrainConfig
 from agent.quantfpflow import QuantFPFlow
 from agent.quantfpflow.config import QuantFPFlowConfig
-from agent.training import make_env, train
+from agent.training import train
 
 register_env()
 
 __all__ = [
     "ENV_ID",
     "HORIZON",
+    "BonusConfig",
+    "DDPGConfig",
+    "EnvConfig",
     "EpisodeMetrics",
     "MultimodalRewardEnv",
     "QuantFPFlow",
     "QuantFPFlowConfig",
     "RandomAgent",
+    "RandomConfig",
+    "RunConfig",
+    "SACConfig",
+    "SACFPConfig",
     "SB3Agent",
+    "TrainConfig",
     "TrainingStopped",
     "action_matrix",
     "aggregate_seeds",

@@ -1,13 +1,16 @@
 """``qfpflow train``: the CLI of agent.training.train (registered as an entry point in pyproject.toml).
 
-    qfpflow train --agent {quantfpflow,sac,ddpg,random} [--backend NAME] [--variant paper|corrected]
+    qfpflow train --agent {quantfpflow,sac,ddpg,random,sac-fp} [--backend NAME] [--variant paper|corrected]
                   [--index-qubits n] [backend knobs: --eval-qubits m --shots K (circuit, analytic),
                   --grover-iterations G --annealing-steps S (annealed)] [--start origin|deceptive]
-                  [--fp-potential double_well|negative_reward|critic] --episodes N --seeds S... --out DIR
-                  [--resume] [--no-progress] [--jobs N | --ray ADDRESS]
+                  [--fp-potential double_well|negative_reward|critic] [--policy-bias] [--alpha A]
+                  --episodes N --seeds S... --out DIR [--resume] [--no-progress] [--jobs N | --ray ADDRESS]
 
-Options left out keep QuantFPFlowConfig's defaults (the paper's values); the backend knobs' options
-are made from the backend configs' fields (qfp_circuits.backends), one option per knob. Exit status:
+Options left out keep the configs' defaults (the paper's values). The options are made from the
+configs' settings: the bonus's (agent.common.bonus.BonusConfig: --backend, --index-qubits,
+--fp-potential, --alpha; quantfpflow and sac-fp), QuantFPFlow's (--variant, --policy-bias), the env's
+(--start) and one per backend knob (qfp_circuits.backends); an option the agent does not take (e.g.
+--alpha for sac) is refused. Exit status:
 0 when every seed finished, 1 when a seed was stopped (train prints its message to stderr; its finished
 episodes are kept).
 ``--jobs N`` trains N seeds at once in local processes; ``--ray ADDRESS`` ("local", "auto",
@@ -20,40 +23,56 @@ from __future__ import annotations
 import argparse
 import dataclasses
 
-from agent.common.env import START_NAMES
-from agent.quantfpflow.config import BACKEND_NAMES, FP_POTENTIALS, VARIANTS, QuantFPFlowConfig
-from agent.training import AGENTS, train
+from agent.common.bonus import BonusConfig
+from agent.common.env import EnvConfig
+from agent.config import AGENT_CONFIGS, AGENTS, RunConfig, TrainConfig
+from agent.quantfpflow.config import QuantFPFlowConfig
+from agent.training import train
 from qfp_circuits.backends import BackendConfigs
 
 __all__ = ["add_train_parser", "config_from_args", "run_train"]
 
-_CONFIG_OPTIONS = ("backend", "variant", "index_qubits", "start", "fp_potential", "policy_bias", "alpha",
-                   *(k.name for k in BackendConfigs.knob_fields()))
-"""Attributes of the parsed options that set QuantFPFlowConfig's flat keys of the same name."""
+_ENV_OPTIONS = tuple(f.name for f in EnvConfig.settings() if f.metadata["cli"])
+"""EnvConfig's settings that ``qfpflow train`` has an option for."""
+_ALGORITHM_OPTIONS = (*(f.name for f in (*QuantFPFlowConfig.settings(), *BonusConfig.settings())
+                        if f.metadata["cli"]), *(k.name for k in BackendConfigs.knob_fields()))
+"""The agents' settings (QuantFPFlow's, its bonus's, every backend knob) with an option."""
+
+
+def _add_setting(p: argparse.ArgumentParser, f, default, where: str = "") -> None:
+    """One ``--name`` option for setting ``f`` (its kind, choices and help); absent: None (the default)."""
+    flag, kind = "--" + f.name.replace("_", "-"), f.metadata["kind"]
+    text = f"{f.metadata['help']}{where} (default {default})"
+    if kind is bool:
+        p.add_argument(flag, action="store_true", default=None, help=text)
+    elif kind is str:
+        p.add_argument(flag, choices=f.metadata["choices"], help=text)
+    else:
+        p.add_argument(flag, type=kind, help=text)
 
 
 def add_train_parser(subparsers) -> argparse.ArgumentParser:
     """Add the ``train`` subcommand to ``subparsers`` (from ``ArgumentParser.add_subparsers``)."""
-    defaults = QuantFPFlowConfig()
+    qff = QuantFPFlowConfig()
     p = subparsers.add_parser("train", help="train QuantFPFlow or a baseline on MultimodalRewardEnv",
                               description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--agent", required=True, choices=AGENTS)
-    p.add_argument("--backend", choices=BACKEND_NAMES, help=f"density backend (default {defaults.backend})")
-    p.add_argument("--variant", choices=VARIANTS, help=f"QuantFPFlow update (default {defaults.variant})")
-    p.add_argument("--index-qubits", type=int, help=f"QAE index qubits n (default {defaults.index_qubits})")
+    for f in qff.bonus.settings():
+        if f.metadata["cli"]:
+            _add_setting(p, f, getattr(qff.bonus, f.name), " (quantfpflow, sac-fp)")
     for name, cls in BackendConfigs.classes().items():
         for k in dataclasses.fields(cls):
             p.add_argument("--" + k.name.replace("_", "-"), type=int,
                            help=f"{k.metadata['help']} ({', '.join(cls.backends)} backend; default "
-                                f"{getattr(getattr(defaults.backends, name), k.name)})")
-    p.add_argument("--start", choices=START_NAMES, help=f"env start state (default {defaults.start})")
-    p.add_argument("--fp-potential", choices=FP_POTENTIALS, help=f"V_FP (default {defaults.fp_potential})")
-    p.add_argument("--policy-bias", action="store_true", default=None,
-                   help="learn a bias b in the QuantFPFlow mean s^T mu/||s|| + b (ours; default off, as "
-                        "in the paper, whose mean is odd in s)")
-    p.add_argument("--alpha", type=float, help=f"exploration coefficient alpha (default {defaults.alpha})")
-    p.add_argument("--episodes", type=int, default=defaults.episodes,
-                   help=f"episodes per seed (default {defaults.episodes})")
+                                f"{getattr(getattr(qff.bonus.backends, name), k.name)})")
+    for f in QuantFPFlowConfig.settings():
+        if f.metadata["cli"]:
+            _add_setting(p, f, getattr(qff, f.name), " (quantfpflow)")
+    for f in EnvConfig.settings():
+        if f.metadata["cli"]:
+            _add_setting(p, f, getattr(EnvConfig(), f.name))
+    p.add_argument("--episodes", type=int, default=RunConfig.episodes,
+                   help=f"episodes per seed (default {RunConfig.episodes})")
     p.add_argument("--seeds", type=int, nargs="+", required=True, help="training seeds (ints >= 0)")
     p.add_argument("--out", required=True, help="output directory")
     p.add_argument("--resume", action="store_true", help="continue the run in --out")
@@ -67,21 +86,30 @@ def add_train_parser(subparsers) -> argparse.ArgumentParser:
     return p
 
 
-def config_from_args(args: argparse.Namespace) -> QuantFPFlowConfig:
-    """The config the options describe (ValueError from QuantFPFlowConfig for bad values)."""
-    given = {name: getattr(args, name) for name in _CONFIG_OPTIONS if getattr(args, name, None) is not None}
-    return QuantFPFlowConfig().replace(**given)
+def config_from_args(args: argparse.Namespace) -> TrainConfig:
+    """The config the options describe. ValueError for a bad value (from the config that owns it) and
+    for an option the agent does not take (e.g. ``--alpha`` for sac: it has no bonus)."""
+    env = EnvConfig().replace(**{n: getattr(args, n) for n in _ENV_OPTIONS if getattr(args, n) is not None})
+    given = {n: getattr(args, n) for n in _ALGORITHM_OPTIONS if getattr(args, n, None) is not None}
+    QuantFPFlowConfig().replace(**given)  # every value checked by the config that owns it
+    cls = AGENT_CONFIGS[args.agent]
+    foreign = [n for n in given if n not in cls.flat_names()]
+    if foreign:
+        takers = [a for a, c in AGENT_CONFIGS.items() if set(foreign) <= set(c.flat_names())]
+        flags = ", ".join("--" + n.replace("_", "-") for n in foreign)
+        raise ValueError(f"{flags}: --agent {args.agent} does not take "
+                         f"{'it' if len(foreign) == 1 else 'them'} (only --agent {' / '.join(takers)})")
+    return TrainConfig(args.agent, cls().replace(**given), env)
 
 
 def run_train(args: argparse.Namespace) -> int:
     """Run ``train`` from parsed options; returns the exit status."""
-    summary = train(args.agent, config_from_args(args), args.seeds, args.episodes, args.out,
-                    resume=args.resume, progress=not args.no_progress, jobs=args.jobs,
-                    ray_address=args.ray)
+    run = RunConfig(episodes=args.episodes, seeds=tuple(args.seeds), out=args.out, resume=args.resume,
+                    progress=not args.no_progress, jobs=args.jobs, ray_address=args.ray)
+    summary = train(config_from_args(args), run)
     for seed, entry in summary["per_seed"].items():
         t1 = entry.get("table1_metrics", {})
         print(f"seed {seed}: {entry['status']}, {entry['episodes']} episodes, "
               f"final mean env return {t1.get('mean_return', float('nan')):.1f}, "
               f"global rate {t1.get('global_rate', float('nan')):.3f}")
     return 1 if summary["stopped"] else 0
-

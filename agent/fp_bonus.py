@@ -2,14 +2,15 @@
 
     r_aug = r + alpha log(1 / rho*(x_1))                                                  eq. (bonus)
 
-``FPBonus`` holds rho* on the 1-D grid of :func:`agent.quantfpflow.fp_problem` (2^n points on
+``FPBonus`` holds rho* on the 1-D grid of :func:`agent.common.bonus.fp_problem` (2^n points on
 ``fp_domain`` along x_1) as the density backend estimates it, and looks the bonus up at the nearest
 grid point to x_1 (the edge point outside the domain, counted as out of domain), as QuantFPFlow does.
 rho* is re-estimated every ``refresh_every`` environment steps (global step count, first at step 0),
-each call ``backend.density(problem, seed)`` with a seed derived from (agent seed, refresh index), as
-in QuantFPFlow. For a fixed potential the circuit and analytic backends only re-draw their shots, so
-between refreshes the bonus moves by the state-independent constant alpha log Z-hat (Corollary 1,
-cor:rhostar): rho*(x) = exp(-beta V(x)) / Z, and only V's shape reaches the policy.
+each call ``backend.density(problem, seed)`` with a seed derived from (agent seed, refresh index) by
+the refresh QuantFPFlow uses (:func:`agent.common.bonus.refresh_bonus`). For a fixed potential the
+circuit and analytic backends only re-draw their shots, so between refreshes the bonus moves by the
+state-independent constant alpha log Z-hat (Corollary 1, cor:rhostar): rho*(x) = exp(-beta V(x)) / Z,
+and only V's shape reaches the policy.
 
 ``FPBonusReward`` is a ``gymnasium.Wrapper``: ``step`` adds the bonus of x_1 of the state the action is
 taken in (Algorithm 2's rho*(s); of the next state for ``bonus_at="next"``) to the reward and reports
@@ -24,9 +25,7 @@ import dataclasses
 import gymnasium as gym
 import numpy as np
 
-from agent.common.protocol import TrainingStopped
-from agent.quantfpflow import fp_problem
-from agent.quantfpflow.config import QuantFPFlowConfig
+from agent.common.bonus import BonusConfig, fp_problem, refresh_bonus
 from qfp_circuits.backends import DensityBackend
 
 __all__ = ["FPBonus", "FPBonusReward", "bonus_by_backend"]
@@ -35,14 +34,16 @@ __all__ = ["FPBonus", "FPBonusReward", "bonus_by_backend"]
 class FPBonus:
     """alpha log(1/rho*(x_1)) from a density backend, refreshed every ``config.refresh_every`` steps."""
 
-    def __init__(self, config: QuantFPFlowConfig, seed: int, backend: DensityBackend | None = None):
+    def __init__(self, config: BonusConfig, seed: int, backend: DensityBackend | None = None):
+        if not isinstance(config, BonusConfig):
+            raise ValueError(f"config must be a BonusConfig, but is {type(config).__name__}")
         if config.fp_potential == "critic":
             raise ValueError("fp_potential 'critic' needs QuantFPFlow's critic; the bonus wrapper takes "
                              "'double_well' or 'negative_reward'")
         self.config, self.seed = config, int(seed)
         self.backend = backend if backend is not None else config.make_backend()
         self.problem = fp_problem(config)
-        self.axis = np.linspace(*config.fp_domain, 2**config.index_qubits)
+        self.axis = config.grid()
         self.steps = 0
         self.n_refresh = 0
         self.oracle_queries = 0
@@ -69,17 +70,8 @@ class FPBonus:
 
     def refresh(self) -> None:
         """One backend call; the bonus grid -alpha log rho*-hat."""
-        seed = int(np.random.SeedSequence([self.seed, 7, self.n_refresh]).generate_state(1, np.uint64)[0])
-        est = self.backend.density(self.problem, seed)
-        rho = np.asarray(est.rho, dtype=np.float64)
-        bad = np.flatnonzero(~(np.isfinite(rho) & (rho > 0)))
-        if bad.size:
-            i = int(bad[0])
-            raise TrainingStopped(
-                f"FP bonus stopped (seed {self.seed}, global step {self.steps}): backend {est.backend!r} "
-                f"returned rho*={rho[i]} at x_1={self.axis[i]}; the bonus log(1/rho*) would be infinite",
-                self.seed, -1, self.steps)
-        self.grid = -self.config.alpha * np.log(rho)
+        self.grid, est = refresh_bonus(self.backend, self.problem, self.config.alpha, self.axis, "FP bonus",
+                                       self.seed, self.n_refresh, -1, self.steps)
         self.n_refresh += 1
         self.oracle_queries += int(est.cost.oracle_queries)
 
@@ -128,7 +120,7 @@ class FPBonusReward(gym.Wrapper):
         return obs, float(r) + b, terminated, truncated, {**info, "fp_bonus": b}
 
 
-def bonus_by_backend(config: QuantFPFlowConfig, backends=("exact", "circuit", "analytic", "annealed"),
+def bonus_by_backend(config: BonusConfig, backends=("exact", "circuit", "analytic", "annealed"),
                      refreshes: int = 20, seed: int = 0) -> dict:
     """The bonus grid each density backend gives over ``refreshes`` refreshes (as training would draw
     them), against the exact one: ``{"x": grid, "exact": bonus, "backends": {name: {"mean": bonus
@@ -139,7 +131,7 @@ def bonus_by_backend(config: QuantFPFlowConfig, backends=("exact", "circuit", "a
     if isinstance(refreshes, bool) or not isinstance(refreshes, int) or refreshes < 1:
         raise ValueError(f"refreshes must be an int >= 1, got {refreshes!r}")
     exact = -config.alpha * np.log(fp_problem(config).rho_exact)
-    out = {"x": np.linspace(*config.fp_domain, 2**config.index_qubits).tolist(), "exact": exact.tolist(),
+    out = {"x": config.grid().tolist(), "exact": exact.tolist(),
            "alpha": config.alpha, "beta": config.beta, "backends": {}}
     for name in backends:
         bonus = FPBonus(dataclasses.replace(config, backend=name), seed)

@@ -54,7 +54,7 @@ def _one_torch_thread(agent_name: str) -> None:
 
 def _process_seed(task: SeedTask, out: str) -> dict[str, Any]:
     """Worker body: train one seed into its staging folder (a fresh one) and out/checkpoints."""
-    _one_torch_thread(task.agent_name)
+    _one_torch_thread(task.config.agent)
     folder = staging_dir(out, task.seed)
     for name in ("episodes.csv", "visitation.csv"):
         (folder / name).unlink(missing_ok=True)
@@ -115,7 +115,7 @@ def _done_at_start(task: SeedTask) -> int:
 
 def _ray_seed(task: SeedTask) -> dict[str, Any]:
     """Ray task body: train one seed in a temporary folder; return its result, rows and checkpoint."""
-    _one_torch_thread(task.agent_name)
+    _one_torch_thread(task.config.agent)
     with tempfile.TemporaryDirectory(prefix=f"qfpflow_seed_{task.seed}_") as tmp:
         ck_path = Path(tmp) / "checkpoint.json"
         result = train_seed(task, tmp, ck_path)

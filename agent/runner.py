@@ -10,72 +10,60 @@ import dataclasses
 from pathlib import Path
 from typing import Any
 
-import gymnasium as gym
-
 from agent.baselines.random import RandomAgent
 from agent.common.checkpoint import write_checkpoint
-from agent.common.env import ENV_ID, register_env
+from agent.common.env import make_env
 from agent.common.protocol import TrainingStopped
 from agent.common.rundir import EpisodeWriter
-from agent.quantfpflow import QuantFPFlow, QuantFPFlowConfig
+from agent.config import TrainConfig
+from agent.quantfpflow import QuantFPFlow
 
-__all__ = ["AGENTS", "SB3_AGENTS", "SeedTask", "make_agent", "make_env", "train_seed"]
+__all__ = ["SB3_AGENTS", "SeedTask", "make_agent", "train_seed"]
 
-AGENTS = ("quantfpflow", "sac", "ddpg", "random", "sac-fp")
 SB3_AGENTS = ("sac", "ddpg", "sac-fp")
-"""Agents built on stable-baselines3 (``agent_kwargs`` go to SB3; their checkpoints keep arrays in an npz)."""
+"""Agents built on stable-baselines3 (their checkpoints keep arrays in an npz)."""
 
 
-def make_env(config: QuantFPFlowConfig) -> gym.Env:
-    """``gymnasium.make`` of MultimodalRewardEnv with the config's d, m, start and horizon (TimeLimit)."""
-    register_env()
-    return gym.make(ENV_ID, d=config.state_dim, m=config.action_dim, start=config.start,
-                    max_episode_steps=config.horizon)
-
-
-def make_agent(agent_name: str, env, config: QuantFPFlowConfig, seed: int, backend=None, **agent_kwargs):
-    """An agent by name (``AGENTS``); ``backend`` is QuantFPFlow's density backend (default: built from
-    the config); ``agent_kwargs`` go to the SB3 constructor (sac/ddpg only)."""
-    if agent_name not in AGENTS:
-        raise ValueError(f"unknown agent {agent_name!r}; choose one of {AGENTS}")
-    if agent_kwargs and agent_name not in SB3_AGENTS:
-        raise ValueError(f"agent_kwargs are for {'/'.join(SB3_AGENTS)} only, but got {sorted(agent_kwargs)} "
-                         f"for {agent_name!r}")
-    if agent_name == "quantfpflow":
-        return QuantFPFlow(env, config, seed=seed, backend=backend)
-    if agent_name == "random":
-        return RandomAgent(env, config, seed=seed)
+def make_agent(config: TrainConfig, env, seed: int, backend=None):
+    """The agent ``config`` describes, on ``env`` (built by ``make_env(config.env)``); ``backend`` is the
+    FP bonus's density backend of quantfpflow / sac-fp (default: built from the bonus config)."""
+    if not isinstance(config, TrainConfig):
+        raise ValueError(f"config must be a TrainConfig, but is {type(config).__name__}")
+    if config.agent == "quantfpflow":
+        return QuantFPFlow(env, config.algorithm, seed=seed, backend=backend, env_config=config.env)
+    if config.agent == "random":
+        return RandomAgent(env, config.algorithm, seed=seed, env_config=config.env)
     from agent.baselines.sb3 import SB3Agent  # needs the baselines extra (torch, stable-baselines3)
 
-    return SB3Agent(agent_name, env, config, seed=seed, backend=backend, **agent_kwargs)
+    return SB3Agent(config.agent, env, config.algorithm, seed=seed, backend=backend, env_config=config.env)
 
 
 @dataclasses.dataclass(frozen=True)
 class SeedTask:
     """One seed's share of a run: what ``train_seed`` needs (picklable, for worker processes)."""
 
-    agent_name: str
-    config: QuantFPFlowConfig
+    config: TrainConfig
+    episodes: int
+    """Episodes this seed trains to (the run's)."""
     seed: int
     checkpoint: dict | None
     """The seed's checkpoint to continue from, its ``agent_state`` with the npz arrays joined in
     (``agent.common.checkpoint.read_agent_state``); None: from scratch."""
-    agent_kwargs: dict
 
 
 def train_seed(task: SeedTask, rows_dir, ck_path=None, backend=None, bar=None) -> dict[str, Any]:
-    """Train one seed to ``task.config.episodes``, appending each episode's rows to ``rows_dir``'s
+    """Train one seed to ``task.episodes``, appending each episode's rows to ``rows_dir``'s
     episodes.csv and visitation.csv (created with their headers if missing; flush + fsync) and then
     writing its checkpoint atomically to ``ck_path`` (default ``rows_dir/checkpoints/seed_<s>.json``).
 
     Returns ``{"status": "finished" | "stopped", "episodes_done": n, "message": ...}``; a
     ``TrainingStopped`` is caught and reported, any other exception propagates.
     """
-    agent_name, config, seed, ck = task.agent_name, task.config, task.seed, task.checkpoint
+    config, episodes, seed, ck = task.config, task.episodes, task.seed, task.checkpoint
     rows_dir = Path(rows_dir)
     ck_path = Path(ck_path) if ck_path is not None else rows_dir / "checkpoints" / f"seed_{seed}.json"
-    env = make_env(config)
-    agent = make_agent(agent_name, env, config, seed, backend=backend, **task.agent_kwargs)
+    env = make_env(config.env)
+    agent = make_agent(config, env, seed, backend=backend)
     done = 0
     if ck is not None:
         agent.load_state_dict(ck["agent_state"])
@@ -89,7 +77,7 @@ def train_seed(task: SeedTask, rows_dir, ck_path=None, backend=None, bar=None) -
             writer.write(metrics, extra)
             last["episodes_done"] = metrics.episode + 1
             last["state"] = agent.state_dict() if resumable else None
-            fin = last["episodes_done"] >= config.episodes
+            fin = last["episodes_done"] >= episodes
             write_checkpoint(ck_path, {"status": "finished" if fin else "running",
                                        "episodes_done": last["episodes_done"]}, last["state"], ended=fin)
             if bar is not None:
@@ -98,7 +86,7 @@ def train_seed(task: SeedTask, rows_dir, ck_path=None, backend=None, bar=None) -
             return True
 
         try:
-            agent.learn(config.episodes - done, callback=on_episode)
+            agent.learn(episodes - done, callback=on_episode)
         except TrainingStopped as exc:
             msg = str(exc)
             record = {"status": "stopped", "message": msg, "episodes_done": last["episodes_done"]}

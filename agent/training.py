@@ -1,10 +1,11 @@
-"""One training loop and one writer for every agent: ``train(agent_name, config, seeds, episodes, out_dir)``.
+"""One training loop and one writer for every agent: ``train(config, run)`` with a ``TrainConfig`` (the
+agent, its config, the env's) and a ``RunConfig`` (episodes, seeds, ``out``, resume, jobs / Ray).
 
-Files in ``out_dir``:
+Files in ``run.out``:
 
-* ``config.json``: the run (agent, seeds, the full QuantFPFlowConfig with the effective episode count,
-  the agent's hyperparameters, env settings, the visitation bins ``"visitation": {"low": -3.0,
-  "high": 3.0, "bins": 60}``) plus library versions (not compared on resume).
+* ``config.json``: the run as ``TrainConfig.record`` writes it (agent, seeds, the flat config with the
+  episode count, the agent's hyperparameters, env settings, the visitation bins ``"visitation":
+  {"low": -3.0, "high": 3.0, "bins": 60}``) plus library versions (not compared on resume).
 * ``episodes.csv``: one row per finished episode (``CSV_COLUMNS``), appended with flush + fsync as the
   episode ends; floats are written with ``repr`` (exact round trip).
 * ``visitation.csv``: one row per finished episode (``VISITATION_COLUMNS``: ``seed,episode,below,b0,...,
@@ -62,10 +63,8 @@ message is printed, the other seeds go on, and ``summary["stopped"]`` lists it.
 
 from __future__ import annotations
 
-import dataclasses
 import json
 import platform
-import re
 import shutil
 import sys
 import warnings
@@ -73,11 +72,10 @@ from importlib import metadata
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 from tqdm.auto import tqdm
 
 from agent.common.checkpoint import read_agent_state, remove_arrays
-from agent.common.env import ENV_ID
+from agent.common.env import make_env
 from agent.common.metrics import run_summary
 from agent.common.rundir import (
     CSV_COLUMNS,
@@ -91,24 +89,15 @@ from agent.common.rundir import (
     read_visitation,
     visitation_counts,
 )
-from agent.quantfpflow import QuantFPFlowConfig
-from agent.runner import AGENTS, SeedTask, make_agent, make_env, train_seed
+from agent.config import AGENTS, RunConfig, TrainConfig, resume_mismatch
+from agent.runner import SeedTask, make_agent, train_seed
 from qfp_circuits import paper
 from qfp_circuits.files import atomic_write_text
 from qfp_circuits.paths import check_output_dir, output_dir
 
-__all__ = ["AGENTS", "CSV_COLUMNS", "MAX_JOBS", "MAX_SEED", "check_ray_address", "VISITATION",
-           "VISITATION_COLUMNS", "make_agent", "make_env", "read_episodes", "read_visitation",
-           "resume_mismatch", "run_record", "train", "train_seed", "visitation_counts"]
+__all__ = ["AGENTS", "CSV_COLUMNS", "VISITATION", "VISITATION_COLUMNS", "read_episodes", "read_visitation",
+           "train", "train_seed", "visitation_counts"]
 
-RESUMABLE = ("quantfpflow", "random", "sac", "ddpg", "sac-fp")
-"""Agents whose unfinished seeds continue from their checkpoint on resume (every agent now)."""
-MAX_SEED = 2**32 - 1
-"""Training seeds are ints in 0..2^32 - 1 (what ``numpy.random.seed``, which SB3 calls, accepts)."""
-MAX_JOBS = 256
-"""At most 256 local worker processes."""
-RAY_ADDRESS = re.compile(r"^(local|auto|ray://[^\s/:]+(:\d+)?|[^\s/:]+:\d+)$")
-"""The Ray addresses ``train`` takes: a new local instance, the running one, a client or a GCS address."""
 FINAL_EPISODES = paper.FINAL_EPISODES
 """Table 1 averages over the final 80 episodes (fewer if a seed has fewer)."""
 
@@ -123,127 +112,51 @@ def _versions() -> dict[str, str]:
     return out
 
 
-def _agent_hyperparameters(agent_name: str, config: QuantFPFlowConfig, agent_kwargs: dict) -> dict[str, Any]:
-    if agent_name == "quantfpflow":
-        return {"backend": config.backend, "backend_knobs": config.backend_knobs(), "variant": config.variant}
-    from agent.baselines import sb3 as baselines  # its constants only; SB3 itself is imported lazily
+def train(config: TrainConfig, run: RunConfig) -> dict[str, Any]:
+    """Train ``config.agent`` for ``run.episodes`` per seed of ``run.seeds``, writing ``run.out``.
 
-    if agent_name == "sac":
-        return {**baselines.SAC_KWARGS, **agent_kwargs, "sb3_defaults": "all other SAC arguments"}
-    if agent_name == "sac-fp":
-        return {**baselines.SAC_KWARGS, **agent_kwargs, "sb3_defaults": "all other SAC arguments",
-                "fp_bonus": {"alpha": config.alpha, "backend": config.backend,
-                             "backend_knobs": config.backend_knobs(), "bonus_at": config.bonus_at}}
-    if agent_name == "ddpg":
-        return {"ou_sigma": baselines.OU_SIGMA, "ou_theta": baselines.OU_THETA, "ou_dt": baselines.OU_DT,
-                **agent_kwargs, "sb3_defaults": "all other DDPG arguments"}
-    return {"action_distribution": "uniform on [-1, 1]^m"}
-
-
-def _diff_keys(a: Any, b: Any, prefix: str = "") -> list[str]:
-    if isinstance(a, dict) and isinstance(b, dict):
-        out = []
-        for k in sorted(set(a) | set(b)):
-            key = f"{prefix}.{k}" if prefix else str(k)
-            out += [key] if (k not in a or k not in b) else _diff_keys(a[k], b[k], key)
-        return out
-    return [] if a == b else [prefix]
-
-
-def run_record(agent_name: str, config: QuantFPFlowConfig, seeds: list[int],
-               agent_kwargs: dict | None = None) -> dict[str, Any]:
-    """What config.json records of a run (its "versions" entry aside): the keys a resume compares."""
-    return {"agent": agent_name, "seeds": list(seeds), "config": config.to_dict(),
-            "agent_hyperparameters": _agent_hyperparameters(agent_name, config, dict(agent_kwargs or {})),
-            "env": {"id": ENV_ID, "d": config.state_dim, "m": config.action_dim, "start": config.start,
-                    "max_episode_steps": config.horizon},
-            "visitation": dict(VISITATION)}
-
-
-def resume_mismatch(old: dict[str, Any], run: dict[str, Any]) -> list[str]:
-    """The keys in which a config.json ``old`` differs from ``run_record(...)`` ``run`` ([]: resumable).
-
-    "versions" is not compared; config fields added after ``old`` was written take their defaults (new
-    fields keep the old behaviour at their default); more seeds than before is the same run extended
-    when the old seed list is a prefix of the new one."""
-    old = {k: v for k, v in old.items() if k != "versions"}
-    if isinstance(old.get("config"), dict) and set(old["config"]) < set(run["config"]):
-        old["config"] = QuantFPFlowConfig.from_dict(old["config"]).to_dict()
-    diff = _diff_keys(old, json.loads(json.dumps(run)))
-    if diff == ["seeds"] and old["seeds"] == run["seeds"][:len(old["seeds"])]:
-        diff = []
-    return diff
-
-
-def check_ray_address(ray_address: str | None) -> None:
-    """Refuse (ValueError) an address ``train`` cannot pass to Ray; None (no Ray) is fine."""
-    if ray_address is not None and (not isinstance(ray_address, str) or not RAY_ADDRESS.match(ray_address)):
-        raise ValueError(f"ray_address must be 'local', 'auto', 'ray://HOST[:PORT]' or 'HOST:PORT', "
-                         f"but is {ray_address!r}")
-
-
-def train(agent_name: str, config: QuantFPFlowConfig, seeds, episodes: int | None, out_dir,
-          resume: bool = False, progress: bool = True, agent_kwargs: dict | None = None, jobs: int = 1,
-          ray_address: str | None = None) -> dict[str, Any]:
-    """Train ``agent_name`` for ``episodes`` (default ``config.episodes``) per seed, writing ``out_dir``.
-
-    ``jobs > 1`` trains up to ``jobs`` seeds at once in local processes; ``ray_address`` ("local" for a
-    new local Ray instance, "auto", "ray://host:port" or a cluster address, as ``ray.init`` takes it)
-    runs each seed as a Ray task (needs ``pip install quantfpflow[distributed]``). The files equal a
-    serial run's either way (``wall_time`` aside). Refuses an ``out_dir`` holding a run unless ``resume``
-    and the runs match (ValueError naming the differing keys). Returns the summary (also written to
-    summary.json).
+    ``run.jobs > 1`` trains up to that many seeds at once in local processes; ``run.ray_address``
+    ("local" for a new local Ray instance, "auto", "ray://host:port" or a cluster address, as
+    ``ray.init`` takes it) runs each seed as a Ray task (needs ``pip install quantfpflow[distributed]``).
+    The files equal a serial run's either way (``wall_time`` aside). Refuses an ``out`` holding a run
+    unless ``run.resume`` and the runs match (ValueError naming the differing keys). Returns the summary
+    (also written to summary.json).
     """
-    if agent_name not in AGENTS:
-        raise ValueError(f"unknown agent {agent_name!r}; choose one of {AGENTS}")
-    if not isinstance(config, QuantFPFlowConfig):
-        raise ValueError(f"config must be a QuantFPFlowConfig, but is {type(config).__name__}")
-    seeds = [int(s) for s in seeds]
-    if not seeds or len(set(seeds)) != len(seeds) or min(seeds) < 0:
-        raise ValueError(f"seeds must be distinct ints >= 0, at least one, but are {seeds!r}")
-    if max(seeds) > MAX_SEED:
-        raise ValueError(f"seeds must be at most 2^32 - 1 = {MAX_SEED:,} (the seeds SB3, numpy's legacy "
-                         f"seeding and torch accept), but are {seeds!r}")
-    if isinstance(jobs, bool) or not isinstance(jobs, (int, np.integer)) or jobs < 1:
-        raise ValueError(f"jobs must be an int >= 1, but is {jobs!r}")
-    if jobs > MAX_JOBS:
-        raise ValueError(f"jobs must be an int <= {MAX_JOBS}, but is {jobs!r}")
-    check_ray_address(ray_address)
-    if ray_address is not None and jobs != 1:
-        raise ValueError(f"pass jobs > 1 (local processes) or ray_address (Ray schedules the seeds on its "
-                         f"cluster's CPUs), not both; got jobs={jobs} and ray_address={ray_address!r}")
-    if ray_address is not None:
+    if not isinstance(config, TrainConfig):
+        raise ValueError(f"config must be a TrainConfig, but is {type(config).__name__}")
+    if not isinstance(run, RunConfig):
+        raise ValueError(f"run must be a RunConfig, but is {type(run).__name__}")
+    if run.out is None:
+        raise ValueError("run.out must name the output directory, but is None")
+    if run.ray_address is not None:
         from agent.parallel import import_ray
 
         import_ray()  # before anything is written: ImportError naming the extra if Ray is missing
-    if episodes is not None:
-        config = dataclasses.replace(config, episodes=episodes)
-    agent_kwargs = dict(agent_kwargs or {})
-    out = Path(out_dir)
+    out = Path(run.out)
     if out.exists() and not out.is_dir():
         raise ValueError(f"output directory {out} is a file; choose a directory")
     check_output_dir(out, "output directory")  # creates nothing: afile/sub, a read-only parent
-    run = run_record(agent_name, config, seeds, agent_kwargs)
+    record = config.record(run)
     cfg_path, csv_path, vis_path = out / "config.json", out / "episodes.csv", out / "visitation.csv"
     if not cfg_path.exists() and any(p.exists() for p in (csv_path, vis_path, out / "checkpoints")):
         raise ValueError(f"{out} holds episodes or checkpoints but no config.json saying what run they "
                          f"belong to; choose another output directory")
     created = [p for p in (out, out / "checkpoints") if not p.exists()]
     if cfg_path.exists():
-        if not resume:
+        if not run.resume:
             raise ValueError(f"{out} already holds a run (config.json); pass resume=True (--resume) to "
                              f"continue it, or choose another output directory")
-        diff = resume_mismatch(read_json(cfg_path), run)
+        diff = resume_mismatch(read_json(cfg_path), record)
         if diff:
             raise ValueError(f"cannot resume {out}: its config.json differs from this run in {diff}")
     else:  # a new run: fail here, before anything is written, if the first seed cannot even be built
-        _check_buildable(agent_name, config, seeds[0], agent_kwargs)
+        _check_buildable(config, run.seeds[0])
     fresh = not cfg_path.exists()
     try:
         output_dir(out)  # a folder that cannot be created or written is named, not a bare OSError
         (out / "checkpoints").mkdir(exist_ok=True)
-        atomic_write_text(cfg_path, json.dumps({**run, "versions": _versions()}, indent=2))
-        return _train_into(out, agent_name, config, seeds, resume, progress, agent_kwargs, jobs, ray_address)
+        atomic_write_text(cfg_path, json.dumps({**record, "versions": _versions()}, indent=2))
+        return _train_into(out, config, run)
     except BaseException:
         staged = [f for f in (out / STAGING).glob("seed_*/episodes.csv")] if (out / STAGING).exists() else []
         if fresh and not read_csv(csv_path) and not any(read_csv(f) for f in staged):
@@ -258,19 +171,19 @@ def train(agent_name: str, config: QuantFPFlowConfig, seeds, episodes: int | Non
         raise
 
 
-def _check_buildable(agent_name: str, config: QuantFPFlowConfig, seed: int, agent_kwargs: dict) -> None:
+def _check_buildable(config: TrainConfig, seed: int) -> None:
     """Build the env and the agent of one seed once and throw them away: bad knobs, a missing extra or
     a density backend over the memory limit fail before a run directory is written."""
-    env = make_env(config)
+    env = make_env(config.env)
     try:
-        make_agent(agent_name, env, config, seed, **agent_kwargs)
+        make_agent(config, env, seed)
     finally:
         env.close()
 
 
-def _train_into(out: Path, agent_name: str, config: QuantFPFlowConfig, seeds: list[int], resume: bool,
-                progress: bool, agent_kwargs: dict, jobs: int, ray_address: str | None) -> dict[str, Any]:
+def _train_into(out: Path, config: TrainConfig, run: RunConfig) -> dict[str, Any]:
     csv_path, vis_path = out / "episodes.csv", out / "visitation.csv"
+    seeds, resume, episodes = list(run.seeds), run.resume, run.episodes
 
     # ---- reconcile what is on disk (including a killed parallel run's staging rows) with the checkpoints
     status: dict[int, dict] = {}
@@ -283,7 +196,7 @@ def _train_into(out: Path, agent_name: str, config: QuantFPFlowConfig, seeds: li
             done[seed] = 0
         elif ck["status"] in ("finished", "stopped"):
             done[seed] = int(ck["episodes_done"])
-        elif agent_name in RESUMABLE and ck.get("agent_state") is not None:
+        elif ck.get("agent_state") is not None:
             try:
                 ck = {**ck, "agent_state": read_agent_state(ck_path, ck)}
                 done[seed] = int(ck["episodes_done"])
@@ -317,11 +230,11 @@ def _train_into(out: Path, agent_name: str, config: QuantFPFlowConfig, seeds: li
                          f"or lost, so start the run afresh in another directory")
 
     pending = [s for s in seeds if states[s] is None or states[s]["status"] not in ("finished", "stopped")]
-    tasks = [SeedTask(agent_name, config, s, states[s], agent_kwargs) for s in pending]
-    bar = tqdm(total=len(seeds) * config.episodes, initial=len(keys[0]), disable=not progress,
-               desc=agent_name, unit="ep")
+    tasks = [SeedTask(config, episodes, s, states[s]) for s in pending]
+    bar = tqdm(total=len(seeds) * episodes, initial=len(keys[0]), disable=not run.progress,
+               desc=config.agent, unit="ep")
     try:
-        if ray_address is not None or jobs > 1:
+        if run.ray_address is not None or run.jobs > 1:
             from agent import parallel
 
             def on_seed_end(seed: int, result: dict) -> None:
@@ -330,15 +243,14 @@ def _train_into(out: Path, agent_name: str, config: QuantFPFlowConfig, seeds: li
                 merge_rows(out, seeds, done, staged_seeds=[seed])
                 _record(status, seed, result, bar)
 
-            if ray_address is not None:
-                parallel.run_on_ray(tasks, out, ray_address, bar, on_seed_end)
+            if run.ray_address is not None:
+                parallel.run_on_ray(tasks, out, run.ray_address, bar, on_seed_end)
             else:
-                parallel.run_in_processes(tasks, out, jobs, bar, on_seed_end)
+                parallel.run_in_processes(tasks, out, run.jobs, bar, on_seed_end)
         else:
             # one backend for all seeds: the circuit backend simulates each distinct circuit once and
             # re-samples its shots per call with the caller's seed, so sharing it changes no result
-            backend = (config.make_backend()
-                       if agent_name in ("quantfpflow", "sac-fp") and tasks else None)
+            backend = config.bonus.make_backend() if config.bonus is not None and tasks else None
             for task in tasks:
                 status[task.seed] = {"status": "running"}
                 _record(status, task.seed, train_seed(task, out, backend=backend, bar=bar), bar)

@@ -1,7 +1,8 @@
 """Benchmark: environment steps per second of every agent, and the time of one full paper run.
 
-Everything goes through the library's own objects, the code path users run: ``make_env(config)`` and
-``make_agent(name, env, config, seed)`` from ``agent.runner``, then ``agent.learn(episodes)``.
+Everything goes through the library's own objects, the code path users run: a ``TrainConfig``,
+``make_env(config.env)`` and ``make_agent(config, env, seed)`` from ``agent.runner``, then
+``agent.learn(episodes)``.
 
 * Steps per second, in the same run, for QuantFPFlow with each density backend (circuit, analytic,
   annealed, exact; config defaults otherwise: corrected variant, m = 8 evaluation qubits, n = 7 index
@@ -44,8 +45,11 @@ from importlib import metadata
 import numpy as np
 from threadpoolctl import threadpool_info, threadpool_limits
 
-from agent.quantfpflow.config import BACKEND_NAMES, QuantFPFlowConfig
-from agent.runner import make_agent, make_env
+from agent.common.bonus import BACKEND_NAMES, BonusConfig
+from agent.common.env import make_env
+from agent.config import RunConfig, TrainConfig
+from agent.quantfpflow.config import QuantFPFlowConfig
+from agent.runner import make_agent
 
 PAPER_EPISODES = 400
 QUICK_FULL_EPISODES = 50
@@ -77,9 +81,10 @@ def _load() -> list[float]:
 
 def time_qfp_like(agent_name: str, backend: str | None, seed: int, episodes: int) -> dict:
     """Fresh agent, one warm-up episode, then ``episodes`` timed episodes (QuantFPFlow or Random)."""
-    config = QuantFPFlowConfig(backend=backend) if backend else QuantFPFlowConfig()
-    env = make_env(config)
-    agent = make_agent(agent_name, env, config, seed)
+    qff = QuantFPFlowConfig(bonus=BonusConfig(backend=backend)) if backend else None
+    config = TrainConfig(agent_name, qff)
+    env = make_env(config.env)
+    agent = make_agent(config, env, seed)
     t0 = time.perf_counter()
     agent.learn(1)
     first = time.perf_counter() - t0
@@ -87,21 +92,21 @@ def time_qfp_like(agent_name: str, backend: str | None, seed: int, episodes: int
     agent.learn(episodes)
     wall = time.perf_counter() - t0
     env.close()
-    steps = episodes * config.horizon
+    steps = episodes * config.env.horizon
     return {"us_per_step": wall / steps * 1e6, "steps": steps, "first_episode_s": first}
 
 
 def time_sb3(agent_name: str, seed: int, episodes: int) -> dict:
     """Fresh SB3 agent, ``episodes`` episodes from scratch; per-episode times from the callback."""
-    config = QuantFPFlowConfig()
-    env = make_env(config)
-    agent = make_agent(agent_name, env, config, seed)
+    config = TrainConfig(agent_name)
+    env = make_env(config.env)
+    agent = make_agent(config, env, seed)
     walls: list[float] = []
     t0 = time.perf_counter()
     agent.learn(episodes, callback=lambda metrics, extra: walls.append(metrics.wall_time))
     total = time.perf_counter() - t0
     env.close()
-    H = config.horizon
+    H = config.env.horizon
     assert len(walls) == episodes, walls
     return {"us_per_step": sum(walls[1:]) / ((episodes - 1) * H) * 1e6,  # training phase
             "overall_us_per_step": total / (episodes * H) * 1e6, "steps": episodes * H,
@@ -110,11 +115,11 @@ def time_sb3(agent_name: str, seed: int, episodes: int) -> dict:
 
 def full_run(backend: str, episodes: int) -> dict:
     """``QuantFPFlow(...).learn(episodes)`` from construction, config defaults and ``backend``."""
-    config = QuantFPFlowConfig(backend=backend)
-    assert config.variant == "corrected" and config.episodes == PAPER_EPISODES
+    config = TrainConfig("quantfpflow", QuantFPFlowConfig(bonus=BonusConfig(backend=backend)))
+    assert config.algorithm.variant == "corrected" and RunConfig().episodes == PAPER_EPISODES
     w0, c0 = time.perf_counter(), time.process_time()
-    env = make_env(config)
-    agent = make_agent("quantfpflow", env, config, seed=0)
+    env = make_env(config.env)
+    agent = make_agent(config, env, seed=0)
     first: list[tuple[float, float]] = []  # (wall, cpu) at the end of episode 0, from construction
 
     def mark(metrics, extra) -> None:
@@ -127,7 +132,7 @@ def full_run(backend: str, episodes: int) -> dict:
     # construction + episode 0 (which holds the circuit backend's one simulation) once, the rest scaled
     scale = (PAPER_EPISODES - 1) / (episodes - 1) if episodes > 1 else PAPER_EPISODES
     (w1, c1) = first[0]
-    return {"backend": backend, "episodes_run": episodes, "steps": episodes * config.horizon,
+    return {"backend": backend, "episodes_run": episodes, "steps": episodes * config.env.horizon,
             "refreshes": agent.n_refresh, "wall_s": wall, "cpu_s": cpu, "first_episode_wall_s": w1,
             "extrapolated": episodes != PAPER_EPISODES,
             "paper_run_wall_s": w1 + (wall - w1) * scale, "paper_run_cpu_s": c1 + (cpu - c1) * scale,

@@ -36,13 +36,12 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from agent.baselines.sb3 import SB3Agent  # noqa: E402
 from agent.common.checkpoint import write_checkpoint  # noqa: E402
-from agent.quantfpflow import QuantFPFlowConfig  # noqa: E402
-from agent.runner import make_env  # noqa: E402
+from agent.common.env import EnvConfig, make_env  # noqa: E402
 
 
 def _filled_agent(name: str, transitions: int, seed: int = 0) -> SB3Agent:
-    cfg = QuantFPFlowConfig()
-    agent = SB3Agent(name, make_env(cfg), cfg, seed=seed)
+    cfg = EnvConfig()
+    agent = SB3Agent(name, make_env(cfg), seed=seed)
     agent.learn(1)  # warm-up steps, then gradient steps: every optimiser has its moments
     buf = agent.model.replay_buffer
     rng = np.random.default_rng(seed)

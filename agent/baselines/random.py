@@ -12,32 +12,39 @@ from typing import Any
 
 import numpy as np
 
+from agent.baselines.config import RandomConfig
+from agent.common.env import EnvConfig
 from agent.common.metrics import EpisodeMetrics, uniform_box_entropy
 from agent.common.protocol import EpisodeCallback
 from agent.common.seeding import SeedStreams
-from agent.quantfpflow.config import QuantFPFlowConfig
 
 __all__ = ["RandomAgent"]
 
 
 class RandomAgent:
-    """Uniform random actions on [-1, 1]^m from its own generator; steps the bare env up to H steps."""
+    """Uniform random actions on [-1, 1]^m from its own generator; steps the bare env up to H steps
+    (``env_config``'s horizon; its d, m, start and TimeLimit must be the env's)."""
 
-    def __init__(self, env, config: QuantFPFlowConfig | None = None, seed: int = 0):
-        self.config = config if config is not None else QuantFPFlowConfig()
+    def __init__(self, env, config: RandomConfig | None = None, seed: int = 0,
+                 env_config: EnvConfig | None = None):
+        self.config = config if config is not None else RandomConfig()
+        if not isinstance(self.config, RandomConfig):
+            raise ValueError(f"config must be a RandomConfig, but is {type(self.config).__name__}")
+        self.env_config = env_config if env_config is not None else EnvConfig()
+        self.env_config.check(env)
         self.seed, self.env, self._base = int(seed), env, env.unwrapped
         self._streams = SeedStreams(self.seed, self._base)
         self.episodes_done = 0
-        self.hyperparameters: dict[str, Any] = {}
 
     def predict(self, obs, deterministic: bool = False):
         """A uniform action from a generator apart from training's (``deterministic`` is ignored: the policy
         has no mode)."""
         n = np.shape(obs)[:-1]
-        return self._streams.predict.uniform(-1.0, 1.0, (*n, self.config.action_dim)).astype(np.float32), None
+        a = self._streams.predict.uniform(-1.0, 1.0, (*n, self.env_config.action_dim))
+        return a.astype(np.float32), None
 
     def learn(self, total_episodes: int, callback: EpisodeCallback | None = None) -> RandomAgent:
-        m, H = self.config.action_dim, self.config.horizon
+        m, H = self.env_config.action_dim, self.env_config.horizon
         ent = uniform_box_entropy(-np.ones(m), np.ones(m))
         for _ in range(int(total_episodes)):
             t0 = time.perf_counter()

@@ -40,64 +40,63 @@ from typing import Any
 
 import numpy as np
 
+from agent.baselines.config import DDPGConfig, SACConfig, SACFPConfig, SB3Config
+from agent.common.env import EnvConfig
 from agent.common.metrics import EpisodeMetrics, ou_stationary_entropy, squashed_gaussian_entropy
 from agent.common.protocol import EpisodeCallback, TrainingStopped
-from agent.quantfpflow.config import QuantFPFlowConfig
 
-__all__ = ["DDPG_KWARGS", "ENTROPY_EVERY", "SAC_KWARGS", "SB3Agent", "OU_SIGMA"]
+__all__ = ["CONFIGS", "ENTROPY_EVERY", "SB3Agent"]
 
-SAC_KWARGS: dict[str, Any] = {"ent_coef": 0.2, "learning_rate": 5e-3}
-"""The paper's SAC settings; the rest are SB3's defaults."""
-OU_SIGMA = 0.2
-"""sigma_OU of DDPG's Ornstein-Uhlenbeck exploration noise (paper)."""
-OU_THETA, OU_DT = 0.15, 1e-2
-"""SB3's OrnsteinUhlenbeckActionNoise defaults."""
-DDPG_KWARGS: dict[str, Any] = {}
-"""DDPG keeps SB3's defaults besides the OU noise."""
+CONFIGS: dict[str, type] = {"sac": SACConfig, "ddpg": DDPGConfig, "sac-fp": SACFPConfig}
+"""Each SB3 agent's config class (``agent.baselines.config``)."""
 ENTROPY_EVERY = 10
 """SAC's entropy is evaluated at every 10th step's state."""
 ENTROPY_SAMPLES = 1024
 
 
 class SB3Agent:
-    """SAC or DDPG from stable-baselines3 behind the episode API. ``overrides`` go to the SB3 constructor
-    (e.g. ``learning_starts`` for tiny test budgets) and are recorded in ``hyperparameters``.
+    """SAC or DDPG from stable-baselines3 behind the episode API, with ``config`` (a ``SACConfig``,
+    ``DDPGConfig`` or ``SACFPConfig`` for ``name`` "sac", "ddpg", "sac-fp"; None: its defaults) and
+    ``env_config`` (the env's d, m, start and horizon; default ``EnvConfig()``).
 
     ``"sac-fp"`` is SAC trained on ``agent.fp_bonus.FPBonusReward``: the reward plus the paper's FP
-    bonus alpha log(1/rho*(x_1)) from the config's density backend (``backend`` overrides it);
-    env returns, rates and visitation are the environment's, the bonus goes to the ``bonus`` column."""
+    bonus alpha log(1/rho*(x_1)) from ``config.bonus``'s density backend (``backend`` overrides it);
+    env returns, rates and visitation are the environment's, the bonus goes to the ``bonus`` column.
+    ``torch_threads``: ``torch.set_num_threads`` (process-wide; None leaves it)."""
 
-    def __init__(self, name: str, env, config: QuantFPFlowConfig | None = None, seed: int = 0,
-                 torch_threads: int | None = 1, backend=None, **overrides):
+    def __init__(self, name: str, env, config: SB3Config | None = None, seed: int = 0,
+                 torch_threads: int | None = 1, backend=None, env_config: EnvConfig | None = None):
+        if name not in CONFIGS:
+            raise ValueError(f"SB3 agent name must be 'sac', 'sac-fp' or 'ddpg', but is {name!r}")
+        self.config = config if config is not None else CONFIGS[name]()
+        if type(self.config) is not CONFIGS[name]:
+            raise ValueError(f"SB3 agent {name!r} takes a {CONFIGS[name].__name__}, but config is a "
+                             f"{type(self.config).__name__}")
+        self.env_config = env_config if env_config is not None else EnvConfig()
+        self.env_config.check(env)
         import torch
         from stable_baselines3 import DDPG, SAC
         from stable_baselines3.common.noise import OrnsteinUhlenbeckActionNoise
 
         if torch_threads is not None:
             torch.set_num_threads(int(torch_threads))
-        self.config = config if config is not None else QuantFPFlowConfig()
         self.name, self.seed, self.env = name, int(seed), env
-        m = self.config.action_dim
+        m = self.env_config.action_dim
         self.fp_bonus = None
         if name == "sac-fp":
             from agent.fp_bonus import FPBonus, FPBonusReward
 
-            self.fp_bonus = FPBonus(self.config, self.seed, backend=backend)
+            self.fp_bonus = FPBonus(self.config.bonus, self.seed, backend=backend)
             env = self._bonus_env = FPBonusReward(env, self.fp_bonus)
+        # deep copies: SB3 writes into policy_kwargs (use_sde), which would change the caller's run record
+        kwargs = copy.deepcopy(self.config.sb3_arguments())
         if name in ("sac", "sac-fp"):
-            self.hyperparameters = {**SAC_KWARGS, **overrides}
-            # deep copies: SB3 writes into policy_kwargs (use_sde), which would change the caller's run record
-            kwargs = copy.deepcopy(self.hyperparameters)
             self.model = SAC("MlpPolicy", env, seed=self.seed, device="cpu", **kwargs)
-        elif name == "ddpg":
-            self.hyperparameters = {**DDPG_KWARGS, "ou_sigma": OU_SIGMA, "ou_theta": OU_THETA, "ou_dt": OU_DT,
-                                    **overrides}
-            noise = OrnsteinUhlenbeckActionNoise(mean=np.zeros(m), sigma=OU_SIGMA * np.ones(m),
-                                                 theta=OU_THETA, dt=OU_DT)
-            kwargs = copy.deepcopy({k: v for k, v in self.hyperparameters.items() if not k.startswith("ou_")})
-            self.model = DDPG("MlpPolicy", env, action_noise=noise, seed=self.seed, device="cpu", **kwargs)
         else:
-            raise ValueError(f"SB3 agent name must be 'sac', 'sac-fp' or 'ddpg', but is {name!r}")
+            c = self.config
+            noise = OrnsteinUhlenbeckActionNoise(mean=np.zeros(m), sigma=c.ou_sigma * np.ones(m),
+                                                 theta=c.ou_theta, dt=c.ou_dt)
+            self.model = DDPG("MlpPolicy", env, action_noise=noise, seed=self.seed, device="cpu", **kwargs)
         self.episodes_done = 0
         self.obs: np.ndarray | None = None
         """The observation SB3 acts on next (None before the first ``learn``)."""
@@ -116,7 +115,7 @@ class SB3Agent:
         from stable_baselines3.common.callbacks import BaseCallback
         from stable_baselines3.common.logger import Logger
 
-        outer, horizon = self, self.config.horizon
+        outer, horizon = self, self.env_config.horizon
         if self.model.verbose == 0:  # SB3 would make an empty tmp log folder per learn call
             self.model.set_logger(Logger(folder=None, output_formats=[]))
 
@@ -179,7 +178,7 @@ class SB3Agent:
                 "entropy_rng": self._entropy_rng.bit_generator.state}
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
-        """Inverse of ``state_dict`` on an agent built with the same name, seed, config and overrides.
+        """Inverse of ``state_dict`` on an agent built with the same name, seed and configs.
         SB3's env stack is reset first (wrappers in their state at an episode's start, the VecEnv's
         one-time seed used up), then the env, bonus, model and RNG states are written over it."""
         from agent.baselines import sb3_state
@@ -221,8 +220,9 @@ class SB3Agent:
         if self.name != "ddpg":
             ent, var = float(np.mean(b["ent"])), float(np.mean(b["var"]))
         else:
-            ent = ou_stationary_entropy(np.full(self.config.action_dim, OU_SIGMA), OU_THETA, OU_DT)
-            var = OU_SIGMA**2 / (2 * OU_THETA - OU_THETA**2 * OU_DT)
+            c = self.config
+            ent = ou_stationary_entropy(np.full(self.env_config.action_dim, c.ou_sigma), c.ou_theta, c.ou_dt)
+            var = c.ou_sigma**2 / (2 * c.ou_theta - c.ou_theta**2 * c.ou_dt)
         metrics = EpisodeMetrics.from_steps(self.seed, self.episodes_done, np.asarray(b["r"]),
                                             np.asarray(b["bonus"]), np.asarray(b["g"]), np.asarray(b["l"]),
                                             np.full(n, ent), time.perf_counter() - t0)

@@ -27,12 +27,14 @@ Readings of what the paper leaves open (each is a constructor option; defaults a
 
 from __future__ import annotations
 
+import dataclasses
 from typing import Any, ClassVar
 
 import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
+from agent.common.settings import Settings, setting
 from qfp_circuits import paper
 
 ENV_ID = "qfpflow/MultimodalReward-v0"
@@ -205,3 +207,48 @@ def register_env() -> None:
     """Register ``qfpflow/MultimodalReward-v0`` with ``max_episode_steps=200``; safe to call twice."""
     if ENV_ID not in gym.registry:
         gym.register(id=ENV_ID, entry_point="agent.common.env:MultimodalRewardEnv", max_episode_steps=HORIZON)
+
+
+@dataclasses.dataclass(frozen=True)
+class EnvConfig(Settings):
+    """What a training run builds of MultimodalRewardEnv (``make_env``): its d, m, start and horizon H.
+    The env's other readings (``reward_at``, ``action_map``, ...) keep their defaults in every run."""
+
+    state_dim: int = setting(4, "d: state dimension of MultimodalRewardEnv", low=1)
+    action_dim: int = setting(2, "m: action dimension of MultimodalRewardEnv", low=1)
+    start: str = setting("origin", 'env start state: "origin" (on the barrier) or "deceptive" (in the local '
+                                   "optimum's basin)", choices=START_NAMES, cli=True)
+    horizon: int = setting(HORIZON, "H: episode horizon; gymnasium's TimeLimit truncates at H steps (the "
+                                    "agents that step the bare env truncate there too)", low=1)
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        if self.action_dim > self.state_dim:
+            raise ValueError(f"action_dim must be <= state_dim (action_map 'first'), but action_dim="
+                             f"{self.action_dim} and state_dim={self.state_dim}")
+
+    def check(self, env) -> None:
+        """ValueError unless ``env`` (bare or wrapped) has this config's d, m, start and TimeLimit."""
+        base = env.unwrapped
+        if (getattr(base, "d", None), getattr(base, "m", None)) != (self.state_dim, self.action_dim):
+            raise ValueError(f"env has (d, m) = ({getattr(base, 'd', None)}, {getattr(base, 'm', None)}) but "
+                             f"the env config has ({self.state_dim}, {self.action_dim})")
+        if getattr(base, "start", self.start) != self.start:
+            raise ValueError(f"env start is {base.start!r} but the env config's start is {self.start!r}; "
+                             f"build the env with make_env(env_config)")
+        limit = getattr(getattr(env, "spec", None), "max_episode_steps", None)
+        if limit is not None and limit != self.horizon:
+            raise ValueError(f"env's TimeLimit is {limit} steps but the env config's horizon is "
+                             f"{self.horizon}")
+
+    def record(self) -> dict[str, Any]:
+        """A run's ``config.json["env"]``."""
+        return {"id": ENV_ID, "d": self.state_dim, "m": self.action_dim, "start": self.start,
+                "max_episode_steps": self.horizon}
+
+
+def make_env(config: EnvConfig) -> gym.Env:
+    """``gymnasium.make`` of MultimodalRewardEnv with the config's d, m, start and horizon (TimeLimit)."""
+    register_env()
+    return gym.make(ENV_ID, d=config.state_dim, m=config.action_dim, start=config.start,
+                    max_episode_steps=config.horizon)

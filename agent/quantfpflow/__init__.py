@@ -1,8 +1,7 @@
 """QuantFPFlow (Algorithm 2): the agent (:mod:`agent.quantfpflow.agent`) and its config
-(:mod:`agent.quantfpflow.config`)."""
+(:mod:`agent.quantfpflow.config`); its bonus is :mod:`agent.common.bonus`."""
 
-from agent.quantfpflow.agent import QuantFPFlow, actor_gradient, fp_consistency_step, fp_potential, fp_problem
-from agent.quantfpflow.config import BACKEND_NAMES, BONUS_AT, FP_POTENTIALS, VARIANTS, QuantFPFlowConfig
+from agent.quantfpflow.agent import QuantFPFlow, actor_gradient, fp_consistency_step
+from agent.quantfpflow.config import VARIANTS, QuantFPFlowConfig
 
-__all__ = ["BACKEND_NAMES", "BONUS_AT", "FP_POTENTIALS", "QuantFPFlow", "QuantFPFlowConfig", "VARIANTS",
-           "actor_gradient", "fp_consistency_step", "fp_potential", "fp_problem"]
+__all__ = ["QuantFPFlow", "QuantFPFlowConfig", "VARIANTS", "actor_gradient", "fp_consistency_step"]

@@ -64,23 +64,22 @@ import json
 import math
 import time
 import zipfile
-from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from agent.common import env as env_mod
+from agent.common.bonus import fp_potential, fp_problem, refresh_bonus
+from agent.common.env import EnvConfig
 from agent.common.metrics import EpisodeMetrics
 from agent.common.protocol import EpisodeCallback, TrainingStopped
 from agent.common.seeding import SeedStreams
 from agent.quantfpflow.config import QuantFPFlowConfig
-from qfp_circuits import paper
 from qfp_circuits.backends import DensityBackend
 from qfp_circuits.paths import input_file, read_json
-from qfp_circuits.physics.problem import PAPER_POTENTIAL, FPProblem
+from qfp_circuits.physics.problem import FPProblem
 
-__all__ = ["QuantFPFlow", "actor_gradient", "fp_consistency_step", "fp_potential", "fp_problem"]
+__all__ = ["QuantFPFlow", "actor_gradient", "fp_consistency_step"]
 
 
 _HALF_LOG_2PI_E = 0.5 * math.log(2 * math.pi * math.e)
@@ -118,52 +117,6 @@ def actor_gradient(delta: float, s_hat, a, mean, sigma, f_fp: float, variant: st
     return coef * np.outer(s_hat, score)
 
 
-def _reward_x1(x):
-    """r(x_1, 0, ..., 0) of eq. (reward) and its derivative in x_1."""
-    x = np.asarray(x, dtype=np.float64)
-    g_loc = env_mod.LOCAL_HEIGHT * np.exp(-((x - env_mod.LOCAL_CENTER) ** 2) / env_mod.MODE_WIDTH)
-    g_glob = env_mod.GLOBAL_HEIGHT * np.exp(-((x - env_mod.GLOBAL_CENTER) ** 2) / env_mod.MODE_WIDTH)
-    g_bar = env_mod.BARRIER_HEIGHT * np.exp(-(x**2) / env_mod.BARRIER_WIDTH)
-    r = g_loc + g_glob - g_bar
-    dr = (-2 * (x - env_mod.LOCAL_CENTER) / env_mod.MODE_WIDTH * g_loc
-          - 2 * (x - env_mod.GLOBAL_CENTER) / env_mod.MODE_WIDTH * g_glob
-          + 2 * x / env_mod.BARRIER_WIDTH * g_bar)
-    return r, dr
-
-
-def fp_potential(name: str, phi1: float = 0.0) -> tuple[Callable, Callable]:
-    """(V_FP, f_FP = -V_FP') along x_1 for ``name`` (see module docstring); ``phi1`` for "critic".
-
-    V is shifted by a constant (irrelevant to the density); f_FP takes and returns floats or arrays.
-    """
-    if name == "double_well":
-        V = paper.potential
-        f = lambda x: -paper.potential_derivative(x)
-    elif name == "negative_reward":
-        V = lambda x: -_reward_x1(x)[0]
-        f = lambda x: _reward_x1(x)[1]
-    elif name == "critic":
-        V = lambda x: -phi1 * np.asarray(x, dtype=np.float64)
-        f = lambda x: phi1 + 0.0 * x
-    else:
-        raise ValueError(f"fp_potential must be one of ('double_well', 'negative_reward', 'critic'), "
-                         f"but is {name!r}")
-    return V, f
-
-
-def fp_problem(config: QuantFPFlowConfig, phi1: float = 0.0) -> FPProblem:
-    """The FP problem QAE(V_FP, beta) whose rho* the bonus alpha log(1/rho*(x_1)) uses (eq. (bonus)):
-    V_FP of ``config.fp_potential`` (``phi1`` for "critic") on the 1-D grid of 2^n points on
-    ``config.fp_domain``, shifted to min 0 on the grid unless it is the paper's double well."""
-    if config.fp_potential == "double_well":
-        potential = PAPER_POTENTIAL
-    else:
-        V, _ = fp_potential(config.fp_potential, phi1)
-        vmin = float(np.min(V(np.linspace(*config.fp_domain, 2**config.index_qubits))))
-        potential = lambda x: V(x) - vmin
-    return FPProblem.from_beta(potential, config.beta, config.fp_domain, config.index_qubits)
-
-
 # ---------------------------------------------------------------------------------------------- agent
 
 
@@ -174,39 +127,34 @@ def _json_array(a: np.ndarray) -> list:
 class QuantFPFlow:
     """Algorithm 2 with an SB3-like API: ``QuantFPFlow(env, config, seed).learn(n).predict(obs)``.
 
-    ``env`` is a MultimodalRewardEnv (bare or wrapped; the agent steps ``env.unwrapped``); its d, m and
-    start must match the config. ``backend`` defaults to ``config.make_backend()``.
+    ``env`` is a MultimodalRewardEnv (bare or wrapped; the agent steps ``env.unwrapped`` and truncates at
+    the horizon itself); its d, m, start and TimeLimit must be ``env_config``'s (default ``EnvConfig()``).
+    ``backend`` defaults to ``config.bonus.make_backend()``.
     """
 
     def __init__(self, env, config: QuantFPFlowConfig | None = None, seed: int = 0,
-                 backend: DensityBackend | None = None):
+                 backend: DensityBackend | None = None, env_config: EnvConfig | None = None):
         self.config = cfg = config if config is not None else QuantFPFlowConfig()
         if not isinstance(cfg, QuantFPFlowConfig):
             raise ValueError(f"config must be a QuantFPFlowConfig, but is {type(cfg).__name__}")
+        self.env_config = env_config if env_config is not None else EnvConfig()
+        if not isinstance(self.env_config, EnvConfig):
+            raise ValueError(f"env_config must be an EnvConfig, but is {type(self.env_config).__name__}")
         if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
             raise ValueError(f"seed must be an int >= 0, but is {seed!r}")
         self.seed = int(seed)
         self.env = env
-        base = env.unwrapped
-        if (getattr(base, "d", None), getattr(base, "m", None)) != (cfg.state_dim, cfg.action_dim):
-            raise ValueError(f"env has (d, m) = ({getattr(base, 'd', None)}, {getattr(base, 'm', None)}) but "
-                             f"the config has ({cfg.state_dim}, {cfg.action_dim})")
-        if getattr(base, "start", cfg.start) != cfg.start:
-            raise ValueError(f"env start is {base.start!r} but config.start is {cfg.start!r}; build the env "
-                             f"with start=config.start")
-        limit = getattr(getattr(env, "spec", None), "max_episode_steps", None)
-        if limit is not None and limit != cfg.horizon:
-            raise ValueError(f"env's TimeLimit is {limit} steps but config.horizon is {cfg.horizon}")
-        self._base = base
-        self.backend = backend if backend is not None else cfg.make_backend()
-        d, m = cfg.state_dim, cfg.action_dim
+        self.env_config.check(env)
+        self._base = env.unwrapped
+        self.backend = backend if backend is not None else cfg.bonus.make_backend()
+        d, m = self.env_config.state_dim, self.env_config.action_dim
         self.mu = np.zeros((d, m))
         self.momentum = np.zeros((d, m))
         self.bias = np.zeros(m)
         self.bias_momentum = np.zeros(m)
         self.log_sigma = np.full(m, cfg.init_log_sigma)
         self.phi = np.zeros(d)
-        self._streams = SeedStreams(self.seed, base)
+        self._streams = SeedStreams(self.seed, self._base)
         self.episodes_done = 0
         self.total_steps = 0
         self.n_refresh = 0
@@ -215,31 +163,21 @@ class QuantFPFlow:
         self._bonus_grid: np.ndarray | None = None
         self._drift_phi1 = 0.0
         self._fixed_problem = None
-        self._axis = np.linspace(*cfg.fp_domain, 2**cfg.index_qubits)
-        if cfg.fp_potential != "critic":
+        self._axis = cfg.bonus.grid()
+        if cfg.bonus.fp_potential != "critic":
             self._fixed_problem = self._problem(0.0)
 
     # ------------------------------------------------------------------ density and bonus
     def _problem(self, phi1: float) -> FPProblem:
-        return fp_problem(self.config, phi1)
+        return fp_problem(self.config.bonus, phi1)
 
     def refresh_density(self) -> None:
         """Re-estimate rho* (one backend call) and cache the bonus alpha log(1/rho*) on the grid."""
-        cfg = self.config
         phi1 = float(self.phi[0])
         problem = self._fixed_problem if self._fixed_problem is not None else self._problem(phi1)
-        seed = int(np.random.SeedSequence([self.seed, 7, self.n_refresh]).generate_state(1, np.uint64)[0])
-        est = self.backend.density(problem, seed)
-        rho = np.asarray(est.rho, dtype=np.float64)
-        bad = np.flatnonzero(~(np.isfinite(rho) & (rho > 0)))
-        if bad.size:
-            i = int(bad[0])
-            raise TrainingStopped(
-                f"QuantFPFlow stopped (seed {self.seed}, episode {self.episodes_done}, global step "
-                f"{self.total_steps}): backend {est.backend!r} returned rho*={rho[i]} at x_1={self._axis[i]} "
-                f"({bad.size} bad grid points); the bonus log(1/rho*) would be infinite",
-                self.seed, self.episodes_done, self.total_steps)
-        self._bonus_grid = -cfg.alpha * np.log(rho)
+        self._bonus_grid, est = refresh_bonus(self.backend, problem, self.config.bonus.alpha, self._axis,
+                                              "QuantFPFlow", self.seed, self.n_refresh, self.episodes_done,
+                                              self.total_steps)
         self._drift_phi1 = phi1
         self.n_refresh += 1
         self.oracle_queries += int(est.cost.oracle_queries)
@@ -268,8 +206,8 @@ class QuantFPFlow:
         s = np.asarray(obs, dtype=np.float64)
         single = s.ndim == 1
         s = np.atleast_2d(s)
-        if s.shape[-1] != self.config.state_dim:
-            raise ValueError(f"obs must have shape (d,) or (n, d) with d={self.config.state_dim}, "
+        if s.shape[-1] != self.env_config.state_dim:
+            raise ValueError(f"obs must have shape (d,) or (n, d) with d={self.env_config.state_dim}, "
                              f"but has shape {np.shape(obs)}")
         norm = np.linalg.norm(s, axis=1, keepdims=True)
         s_hat = np.divide(s, norm, out=np.zeros_like(s), where=norm > 0)
@@ -300,18 +238,19 @@ class QuantFPFlow:
             f"Finished episodes are kept.", self.seed, self.episodes_done, t)
 
     def _run_episode(self) -> tuple[EpisodeMetrics, dict]:
-        cfg = self.config
+        cfg, bonus_cfg = self.config, self.config.bonus
         t0 = time.perf_counter()
         base, rng = self._base, self._streams.action
-        H, m, refresh = cfg.horizon, cfg.action_dim, cfg.refresh_every
+        H, m, refresh = self.env_config.horizon, self.env_config.action_dim, bonus_cfg.refresh_every
         gamma, lr_a, lr_c, bm, D = cfg.gamma, cfg.actor_lr, cfg.critic_lr, cfg.momentum, cfg.D
         paper = cfg.variant == "paper"
         ent_bonus = cfg.ent_coef if (cfg.sigma_entropy_bonus and not paper) else 0.0
-        a_lo, a_hi = cfg.fp_domain
+        a_lo, a_hi = bonus_cfg.fp_domain
         n1 = self._axis.size
         inv_h = (n1 - 1) / (a_hi - a_lo)
-        at_next = cfg.bonus_at == "next"
-        _, drift = fp_potential(cfg.fp_potential, self._drift_phi1)
+        at_next = bonus_cfg.bonus_at == "next"
+        critic = bonus_cfg.fp_potential == "critic"
+        _, drift = fp_potential(bonus_cfg.fp_potential, self._drift_phi1)
         mu, mom, log_sigma, phi = self.mu, self.momentum, self.log_sigma, self.phi
         bias, bias_mom, use_bias = self.bias, self.bias_momentum, cfg.policy_bias
         ent_const = m * _HALF_LOG_2PI_E
@@ -333,7 +272,7 @@ class QuantFPFlow:
             if self.total_steps % refresh == 0 or self._bonus_grid is None:
                 self.refresh_density()
                 queries += self._last_queries
-                if cfg.fp_potential == "critic":
+                if critic:
                     _, drift = fp_potential("critic", self._drift_phi1)
             bonus_grid = self._bonus_grid
             with np.errstate(over="ignore", under="ignore"):
@@ -393,7 +332,7 @@ class QuantFPFlow:
         bit-generator states of the agent's and the env's generators (JSON-able, no pickle)."""
         return {
             "format": "quantfpflow-v1",
-            "config": self.config.to_dict(),
+            "config": {**self.config.to_flat(), **self.env_config.to_flat()},
             "seed": self.seed,
             "mu": _json_array(self.mu),
             "momentum": _json_array(self.momentum),
@@ -412,14 +351,13 @@ class QuantFPFlow:
         }
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
-        """Inverse of ``state_dict`` (the config and seed must match this agent's)."""
+        """Inverse of ``state_dict`` (the configs and seed must match this agent's)."""
         if state.get("format") != "quantfpflow-v1":
             raise ValueError(f"not a QuantFPFlow state (format {state.get('format')!r})")
-        # a state saved before a config field existed compares with that field at its default
-        saved = QuantFPFlowConfig.from_dict(state["config"]).to_dict()
-        if saved != self.config.to_dict() or state["seed"] != self.seed:
+        # a state saved before a setting existed compares with that setting at its default
+        if _configs(state["config"]) != (self.config, self.env_config) or state["seed"] != self.seed:
             raise ValueError("state was saved with a different config or seed; use QuantFPFlow.load")
-        d, m = self.config.state_dim, self.config.action_dim
+        d, m = self.env_config.state_dim, self.env_config.action_dim
         self.mu = np.array(state["mu"], dtype=np.float64).reshape(d, m)
         self.momentum = np.array(state["momentum"], dtype=np.float64).reshape(d, m)
         self.log_sigma = np.array(state["log_sigma"], dtype=np.float64).reshape(m)
@@ -456,6 +394,18 @@ class QuantFPFlow:
                                  f"{exc}); the file may be truncated or corrupt") from None
         else:
             state = read_json(path)
-        agent = cls(env, QuantFPFlowConfig.from_dict(state["config"]), seed=state["seed"], backend=backend)
+        config, env_config = _configs(state["config"])
+        agent = cls(env, config, seed=state["seed"], backend=backend, env_config=env_config)
         agent.load_state_dict(state)
         return agent
+
+
+def _configs(flat: dict[str, Any]) -> tuple[QuantFPFlowConfig, EnvConfig]:
+    """The configs of a saved state's flat ``config`` (states saved before the split also hold the
+    run's ``episodes``, which is not the agent's)."""
+    own, env = set(QuantFPFlowConfig.flat_names()), set(EnvConfig.flat_names())
+    unknown = sorted(set(flat) - own - env - {"episodes"})
+    if unknown:
+        raise ValueError(f"unknown QuantFPFlowConfig keys {unknown}; allowed: {sorted(own | env)}")
+    return (QuantFPFlowConfig.from_flat({k: v for k, v in flat.items() if k in own}),
+            EnvConfig.from_flat({k: v for k, v in flat.items() if k in env}))

@@ -12,6 +12,7 @@ from typing import Any
 
 import numpy as np
 
+from agent.common.bonus import BonusConfig
 from agent.common.metrics import aggregate_seeds
 from agent.quantfpflow.config import QuantFPFlowConfig
 from agent.reproduce.data import KL_EPS, VIS_BINS, VIS_EDGES, RunData, kl_smoothed, rho_star_bins, smooth
@@ -42,7 +43,7 @@ KL_WINDOW = 10
 """KL over training: visitation pooled over 10-episode windows and over seeds."""
 COVERAGE_TAUS = np.geomspace(1e-3, 2.0, 40)
 """Density thresholds tau of the coverage curve P(rho > tau)."""
-KL_BETAS = (QuantFPFlowConfig.beta, 1.0 / QuantFPFlowConfig.D)
+KL_BETAS = (BonusConfig.beta, 1.0 / QuantFPFlowConfig.D)
 """The two readings of rho* for KL(visitation || rho*): the bonus's beta = 1.5 (Algorithm 2's
 QAE(V_FP, beta), the one the claims are judged on) and beta = 1/D, the FP stationary density."""
 BOOTSTRAP_REPS = 2000

@@ -32,13 +32,15 @@ from typing import Any
 import numpy as np
 from tqdm.auto import tqdm
 
+from agent.common.bonus import BonusConfig
+from agent.common.env import EnvConfig
+from agent.config import AGENT_CONFIGS, MAX_JOBS, RunConfig, TrainConfig, check_ray_address
 from agent.reproduce.io import read_json, write_json
 from agent.reproduce.outputs import write_outputs
 from agent.reproduce.provenance import git_commit, machine_info
 from agent.reproduce.registry import RUNS, expand
 from agent.reproduce.report import write_report
 from agent.reproduce.scales import SCALES, Scale
-from agent.training import MAX_JOBS, check_ray_address
 from qfp_circuits.paths import output_dir
 
 __all__ = ["SCALES", "Scale", "TrainRun", "run_pipeline", "train_runs"]
@@ -46,23 +48,22 @@ __all__ = ["SCALES", "Scale", "TrainRun", "run_pipeline", "train_runs"]
 
 @dataclass(frozen=True)
 class TrainRun:
-    """One call of agent.training.train."""
+    """One call of agent.training.train: what to train (``config``) and how much (``episodes``, ``seeds``)."""
 
     key: str
-    agent: str
     label: str
-    start: str
+    config: TrainConfig
     seeds: tuple[int, ...]
     episodes: int
-    overrides: tuple[tuple[str, Any], ...] = ()
-    agent_kwargs: tuple[tuple[str, Any], ...] = ()
     cost: float = 1.0
     """Rough seconds per episode on the 2-core box (orders the process pool)."""
 
-    def config(self):
-        from agent.quantfpflow.config import QuantFPFlowConfig
-
-        return QuantFPFlowConfig().replace(start=self.start, **dict(self.overrides))  # flat names, knobs too
+    def run_config(self, out, progress: bool = True, jobs: int = 1,
+                   ray_address: str | None = None) -> RunConfig:
+        """The RunConfig of training into ``out`` (resuming what is there)."""
+        return RunConfig(episodes=self.episodes, seeds=self.seeds, out=out,
+                         resume=(Path(out) / "config.json").exists(), progress=progress, jobs=jobs,
+                         ray_address=ray_address)
 
 
 def train_runs(scale: Scale) -> list[TrainRun]:
@@ -75,20 +76,15 @@ def train_runs(scale: Scale) -> list[TrainRun]:
             if spec.starts is not None and start not in spec.starts:
                 continue
             for key, label, _, backend, cost in expand(spec, scale.backends):
-                over = ((("backend", backend),) if backend else ()) + spec.overrides
-                runs.append(
-                    TrainRun(
-                        f"{key}-{start}",
-                        spec.agent,
-                        label,
-                        start,
-                        tuple(range(getattr(scale, spec.seeds))),
-                        getattr(scale, spec.episodes),
-                        over,
-                        tuple(scale.sb3.kwargs().items()) if spec.sb3 else (),
-                        cost,
-                    )
-                )
+                algorithm = spec.algorithm if spec.algorithm is not None else AGENT_CONFIGS[spec.agent]()
+                if backend:
+                    algorithm = dataclasses.replace(algorithm, bonus=dataclasses.replace(algorithm.bonus,
+                                                                                         backend=backend))
+                if spec.sb3:
+                    algorithm = dataclasses.replace(algorithm, **scale.sb3.kwargs())
+                config = TrainConfig(spec.agent, algorithm, EnvConfig(start=start))
+                seeds, episodes = tuple(range(getattr(scale, spec.seeds))), getattr(scale, spec.episodes)
+                runs.append(TrainRun(f"{key}-{start}", label, config, seeds, episodes, cost))
     return runs
 
 
@@ -196,11 +192,10 @@ def stage_bonus(out: Path, scale: Scale, progress: bool = True) -> None:
     """The bonus alpha log(1/rho*) each density backend of the scale gives on the agent's grid
     (``agent.fp_bonus.bonus_by_backend``, the paper's config), over BONUS_REFRESHES refreshes."""
     from agent.fp_bonus import bonus_by_backend
-    from agent.quantfpflow.config import QuantFPFlowConfig
 
     backends = tuple(dict.fromkeys(("exact", "circuit", *scale.backends)))
     write_json(out / "data" / "bonus_by_backend.json",
-               bonus_by_backend(QuantFPFlowConfig(), backends, refreshes=BONUS_REFRESHES))
+               bonus_by_backend(BonusConfig(), backends, refreshes=BONUS_REFRESHES))
 
 
 def stage_phase(out: Path, scale: Scale, progress: bool = True) -> None:
@@ -217,25 +212,11 @@ def stage_phase(out: Path, scale: Scale, progress: bool = True) -> None:
     )
 
 
-def complexity_config(scale: Scale):
-    from qfp_circuits.studies.complexity import StudyConfig
-
-    if scale.complexity == "tiny":
-        return StudyConfig(
-            eps=(0.1, 0.03, 0.01), trials=2, methods=("canonical", "monte_carlo"), problems=("paper",)
-        )
-    if scale.complexity == "quick":
-        from qfp_circuits.studies.complexity import QUICK_EPS, QUICK_TRIALS
-
-        return StudyConfig(eps=QUICK_EPS, trials=QUICK_TRIALS)
-    return StudyConfig()
-
-
 def stage_complexity(out: Path, scale: Scale, progress: bool = True) -> None:
     """qfp_circuits.complexity (``qfpflow complexity --quick --out DIR/complexity`` at quick scale)."""
     from qfp_circuits.studies.complexity import run_study, summarize
 
-    config = complexity_config(scale)
+    config = scale.complexity
     cdir = out / "complexity"
     rows = run_study(config, cdir, progress=progress)
     summary = summarize(rows)
@@ -243,29 +224,11 @@ def stage_complexity(out: Path, scale: Scale, progress: bool = True) -> None:
     write_json(cdir / "complexity_summary.json", summary)
 
 
-def noise_config(scale: Scale):
-    """The noisy sweep of the NISQ claim: the paper's problem at its n = 7 (quick: p2 = 1e-3 only, eps
-    down to 1e-2; full: 1e-3 and 1e-2, eps down to 3e-4; at 1e-4 the noisy state needs thousands of
-    Grover operators to settle, too long for a stage), a 3-qubit stand-in at tiny scale."""
-    from qfp_circuits.studies.complexity import QUICK_TRIALS
-    from qfp_circuits.studies.noise_sweep import SweepConfig
-
-    if scale.noise == "tiny":
-        return SweepConfig(two_qubit_errors=(1e-3,), eps=(0.1, 0.03), trials=2, num_index_qubits=2,
-                           methods=("mlae", "mlae_noise_aware", "monte_carlo"))
-    if scale.noise == "quick":
-        # down to eps = 1e-2 only: the noisy P_k table stays short (the stage took 62 s on the loaded box)
-        return SweepConfig(two_qubit_errors=(1e-3,), eps=(0.1, 0.0316, 0.01), trials=QUICK_TRIALS,
-                           num_index_qubits=7)
-    return SweepConfig(two_qubit_errors=(1e-3, 1e-2),
-                       eps=tuple(float(e) for e in np.logspace(-1, -3.5, 8)), trials=24, num_index_qubits=7)
-
-
 def stage_noise(out: Path, scale: Scale, progress: bool = True) -> None:
     """qfp_circuits.noise_sweep (``qfpflow noise``) into ``out/noise``."""
     from qfp_circuits.studies.noise_sweep import plot_sweep, run_sweep
 
-    config = noise_config(scale)
+    config = scale.noise
     rows = run_sweep(config, out / "noise")
     plot_sweep(rows, out / "noise" / "sweep.png",
                f"paper problem, n = {config.num_index_qubits}, depolarizing p2 (p1 = p2/10), "
@@ -324,18 +287,8 @@ def _train_one(
 
     path = Path(out) / "runs" / run.key
     t0 = time.perf_counter()
-    train(
-        run.agent,
-        run.config(),
-        list(run.seeds),
-        run.episodes,
-        path,
-        resume=(path / "config.json").exists(),
-        progress=progress,
-        agent_kwargs=dict(run.agent_kwargs) or None,
-        jobs=jobs if ray_address is not None else 1,
-        ray_address=ray_address,
-    )
+    # jobs go with Ray only: local parallelism is over runs (stage_train's process pool)
+    train(run.config, run.run_config(path, progress, jobs if ray_address is not None else 1, ray_address))
     return run.key, time.perf_counter() - t0
 
 

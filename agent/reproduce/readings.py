@@ -19,7 +19,7 @@ READINGS: tuple[tuple[str, tuple[str, ...]], ...] = (
         ),
     ),
     (
-        "agent/quantfpflow/config.py (fields the paper leaves open)",
+        "agent/quantfpflow/config.py, agent/common/bonus.py, agent/common/env.py (settings left open)",
         (
             ("`backend`: Density backend (qfp_circuits.backends): circuit, analytic, annealed or exact."),
             (

@@ -11,6 +11,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
+from agent.baselines.config import SACFPConfig
+from agent.common.bonus import BonusConfig
+from agent.quantfpflow.config import QuantFPFlowConfig
+
 __all__ = ["LABEL_COLORS", "RUNS", "TABLE1_RUNS", "RunSpec", "expand", "run_order", "spec_for_key"]
 
 
@@ -32,15 +36,15 @@ class RunSpec:
     """Field of ``Scale`` that gives the episodes per seed (``episodes`` or ``sb3_episodes``)."""
     cost: float | dict[str, float]
     """Rough seconds per episode on a 2-core machine (orders the process pool); per backend if a dict."""
-    overrides: tuple[tuple[str, Any], ...] = ()
-    """QuantFPFlowConfig keys set for this setting (besides ``start`` and ``backend``), flat names as in
-    ``to_dict``: fields or backend knobs (``("eval_qubits", 6)``)."""
+    algorithm: Any = None
+    """The agent's config (``agent.config.AGENT_CONFIGS[agent]``; None: its defaults); ``backend`` and
+    the scale's SB3 budget are set on it per run."""
     per_backend: bool = False
     """One run per density backend of the scale (``Scale.backends``), else one run."""
     backend: str | None = None
     """The density backend of a single run (None: the agent's default)."""
     sb3: bool = False
-    """Takes the scale's SB3 budget (``Scale.sb3``) as agent keyword arguments."""
+    """Takes the scale's SB3 budget (``Scale.sb3``: learning_starts, batch_size of its SB3 config)."""
     versus: str | None = None
     """Key of a run to compare it with in the claims (None: no comparison claims)."""
     visitation: bool = True
@@ -58,7 +62,7 @@ RUNS: tuple[RunSpec, ...] = (
         seeds="qfp_seeds",
         episodes="episodes",
         cost={"circuit": 0.2, "annealed": 0.07, "exact": 0.07, "analytic": 0.07},
-        overrides=(("variant", "corrected"),),
+        algorithm=QuantFPFlowConfig(variant="corrected"),
         per_backend=True,
     ),
     RunSpec(
@@ -69,7 +73,7 @@ RUNS: tuple[RunSpec, ...] = (
         seeds="qfp_seeds",
         episodes="episodes",
         cost=0.01,
-        overrides=(("variant", "paper"),),
+        algorithm=QuantFPFlowConfig(variant="paper"),
         backend="circuit",
         visitation=False,
     ),
@@ -111,7 +115,7 @@ RUNS: tuple[RunSpec, ...] = (
             seeds="sweep_seeds",
             episodes="sb3_episodes",
             cost=7.2,
-            overrides=(("alpha", alpha),),
+            algorithm=SACFPConfig(bonus=BonusConfig(alpha=alpha)),
             sb3=True,
             backend="circuit",
             visitation=False,

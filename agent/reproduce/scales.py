@@ -1,14 +1,33 @@
 """How much of everything ``qfpflow reproduce`` runs: ``Scale`` (training budgets, seeds, starts, backends)
-with the studies' own typed settings nested in it, and ``SCALES`` (tiny, quick, full)."""
+with the studies' own typed configs nested in it (the SB3 budget, the query-complexity study's
+``StudyConfig``, the noisy sweep's ``SweepConfig``, the scaling study's arguments), and ``SCALES``
+(tiny, quick, full)."""
 
 from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass, field
 
+import numpy as np
+
 from agent.reproduce.registry import RUNS
+from qfp_circuits.studies.complexity import QUICK_EPS, QUICK_TRIALS, StudyConfig
+from qfp_circuits.studies.noise_sweep import SweepConfig
 
 __all__ = ["MAX_SEEDS", "SCALES", "SB3Budget", "Scale", "ScalingStudy"]
+
+
+
+def quick_complexity() -> StudyConfig:
+    """``qfpflow complexity --quick``."""
+    return StudyConfig(eps=QUICK_EPS, trials=QUICK_TRIALS)
+
+
+def quick_noise() -> SweepConfig:
+    """The noisy sweep of the NISQ claim: the paper's problem at its n = 7, p2 = 1e-3 only, eps down to
+    1e-2 only (the noisy P_k table stays short: the stage took 62 s on the loaded box)."""
+    return SweepConfig(two_qubit_errors=(1e-3,), eps=(0.1, 0.0316, 0.01), trials=QUICK_TRIALS,
+                       num_index_qubits=7)
 
 AGENTS = tuple(dict.fromkeys(s.agent for s in RUNS))
 """Every agent name the registry trains (the choices of ``--agents``)."""
@@ -74,10 +93,10 @@ class Scale:
     backends: tuple[str, ...] = ("circuit", "annealed", "exact")
     """Density backends of the corrected QuantFPFlow (the paper variant runs on ``circuit``)."""
     sb3: SB3Budget = field(default_factory=SB3Budget)
-    complexity: str = "quick"
-    """"tiny", "quick" (qfpflow complexity --quick) or "full" (its defaults)."""
-    noise: str = "quick"
-    """The noisy query sweep (agent.reproduce.pipeline.noise_config): "tiny", "quick" or "full"."""
+    complexity: StudyConfig = field(default_factory=quick_complexity)
+    """The query-count study (``qfp_circuits.studies.complexity.run_study``)."""
+    noise: SweepConfig = field(default_factory=quick_noise)
+    """The noisy query sweep (``qfp_circuits.studies.noise_sweep.run_sweep``)."""
     scaling: ScalingStudy = field(default_factory=ScalingStudy)
     ablation_n: tuple[int, ...] = tuple(range(3, 9))
     ablation_seeds: tuple[int, ...] = (0, 1)
@@ -115,8 +134,11 @@ SCALES: dict[str, Scale] = {
         sb3_episodes=1,
         backends=("circuit", "exact"),
         sb3=SB3Budget(learning_starts=190, batch_size=16),
-        complexity="tiny",
-        noise="tiny",
+        complexity=StudyConfig(eps=(0.1, 0.03, 0.01), trials=2, methods=("canonical", "monte_carlo"),
+                               problems=("paper",)),
+        # a 3-qubit stand-in of the paper's problem
+        noise=SweepConfig(two_qubit_errors=(1e-3,), eps=(0.1, 0.03), trials=2, num_index_qubits=2,
+                          methods=("mlae", "mlae_noise_aware", "monte_carlo")),
         scaling=ScalingStudy(
             dims=(1, 2), repeats=1, n_per_dim=2, m=3, n_classical=3, projection_eval_qubits=4
         ),
@@ -141,8 +163,11 @@ SCALES: dict[str, Scale] = {
         sb3_seeds=10,  # rliable: 3-5 runs give unreliable intervals (Agarwal et al., 2021)
         sweep_seeds=3,
         sb3_episodes=400,
-        complexity="full",
-        noise="full",
+        complexity=StudyConfig(),
+        # p2 = 1e-3 and 1e-2, eps down to 3e-4 (at 1e-4 the noisy state needs thousands of Grover
+        # operators to settle, too long for a stage)
+        noise=SweepConfig(two_qubit_errors=(1e-3, 1e-2), trials=24, num_index_qubits=7,
+                          eps=tuple(float(e) for e in np.logspace(-1, -3.5, 8))),
         scaling=ScalingStudy(dims=(1, 2, 3, 4), repeats=5),
         ablation_n=tuple(range(3, 11)),
         ablation_seeds=(0, 1, 2, 3, 4),

@@ -17,13 +17,16 @@ from pathlib import Path
 
 import numpy as np
 
+from agent.common.bonus import BonusConfig
+from agent.common.env import EnvConfig
 from agent.common.metrics import aggregate_seeds, table1_metrics
 from agent.common.rundir import read_episodes
-from agent.quantfpflow.config import MAX_EPISODES, QuantFPFlowConfig
+from agent.config import MAX_EPISODES, MAX_JOBS, RunConfig, TrainConfig
+from agent.quantfpflow.config import QuantFPFlowConfig
 from agent.reproduce.io import write_json, write_text
 from agent.reproduce.paper import FINAL_EPISODES, TABLE1
 from agent.reproduce.scales import MAX_SEEDS
-from agent.training import MAX_JOBS, train
+from agent.training import train
 from qfp_circuits.paths import check_output_dir
 
 __all__ = ["AGENTS", "run_table1", "table1_rows", "table1_markdown"]
@@ -49,19 +52,13 @@ def run_table1(
         if value > high:
             raise ValueError(f"{name} must be at most {high:,}, but is {value!r}")
     out = check_output_dir(out)  # before any agent trains (creates nothing)
-    config = QuantFPFlowConfig(backend=backend, start=start)
+    env = EnvConfig(start=start)
+    qff = QuantFPFlowConfig(bonus=BonusConfig(backend=backend))  # the backend is QuantFPFlow's only
     for agent in AGENTS:
         path = out / agent
-        train(
-            agent,
-            config,
-            list(range(seeds)),
-            episodes,
-            path,
-            resume=(path / "config.json").exists(),
-            progress=progress,
-            jobs=jobs,
-        )
+        config = TrainConfig(agent, qff if agent == "quantfpflow" else None, env)
+        train(config, RunConfig(episodes=episodes, seeds=tuple(range(seeds)), out=path,
+                                resume=(path / "config.json").exists(), progress=progress, jobs=jobs))
     rows = table1_rows(out, episodes)
     write_json(out / "table1.json", rows)
     return write_text(out / "table1.md", table1_markdown(rows, seeds, episodes, start, backend))

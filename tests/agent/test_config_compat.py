@@ -8,10 +8,12 @@ from pathlib import Path
 
 import pytest
 
+from agent.common.bonus import BonusConfig
+from agent.common.settings import setting
+from agent.config import RunConfig, TrainConfig, resume_mismatch
 from agent.quantfpflow.config import QuantFPFlowConfig
-from agent.reproduce.pipeline import TrainRun, train_runs
+from agent.reproduce.pipeline import train_runs
 from agent.reproduce.scales import SCALES
-from agent.training import resume_mismatch, run_record
 from qfp_circuits.backends import (
     AnnealedBackend,
     AnnealedBackendConfig,
@@ -35,21 +37,32 @@ def test_committed_config_json_equals_the_registry_config_and_resumes(path):
     old = json.loads(path.read_text())
     runs = {r.key: r for r in train_runs(SCALES[path.parts[-4]])}
     run = runs[path.parts[-2]]
-    config = dataclasses.replace(run.config(), episodes=run.episodes)  # what train() records
-    assert QuantFPFlowConfig.from_dict(old["config"]) == config
-    assert resume_mismatch(old, run_record(run.agent, config, list(run.seeds), dict(run.agent_kwargs))) == []
+    loaded, loaded_run = TrainConfig.from_record(old)
+    assert loaded == run.config
+    assert loaded_run.episodes == run.episodes  # and its seeds, the registry's or a prefix (resume extends)
+    assert loaded_run.seeds == run.seeds[:len(loaded_run.seeds)]
+    assert resume_mismatch(old, run.config.record(RunConfig(run.episodes, run.seeds))) == []
+    # and a file written since the last key was added is what a new run of the same seeds writes, its flat
+    # config in the same key order (an older one lacks the later keys: a resume reads them at their defaults)
+    record = run.config.record(RunConfig(run.episodes, loaded_run.seeds))
+    if set(old["config"]) == set(record["config"]):
+        assert {k: v for k, v in old.items() if k != "versions"} == record
+        assert list(old["config"]) == list(record["config"])
 
 
-def test_to_dict_is_the_flat_form_with_the_old_keys_in_the_old_order():
+def test_the_record_is_the_flat_form_with_the_old_keys_in_the_old_order():
     committed = json.loads((RESULTS / "full" / "runs" / "sac-origin" / "config.json").read_text())["config"]
-    assert list(QuantFPFlowConfig().to_dict()) == list(committed)
+    assert list(TrainConfig("sac").flat(400)) == list(committed)
+    assert list(TrainConfig().flat(400)) == list(committed)
 
 
 def test_backend_knobs_live_in_the_backend_configs():
-    c = QuantFPFlowConfig().replace(eval_qubits=5, shots=3, annealing_steps=2, grover_iterations=0)
+    c = BonusConfig().replace(eval_qubits=5, shots=3, annealing_steps=2, grover_iterations=0)
     assert c.backends == BackendConfigs(QAEBackendConfig(5, 3), AnnealedBackendConfig(0, 2),
                                         ExactBackendConfig())
-    assert not any(f.name in ("eval_qubits", "shots") for f in dataclasses.fields(QuantFPFlowConfig))
+    flat = {"eval_qubits": 5, "shots": 3, "annealing_steps": 2, "grover_iterations": 0}
+    assert QuantFPFlowConfig().replace(**flat).bonus == c
+    assert not any(f.name in ("eval_qubits", "shots") for f in dataclasses.fields(BonusConfig))
     assert c.backend_config == QAEBackendConfig(5, 3) and c.backend_knobs() == {"eval_qubits": 5, "shots": 3}
     annealed = dataclasses.replace(c, backend="annealed")  # switching backend keeps every backend's knobs
     assert annealed.backend_knobs() == {"n_grover": 0, "n_anneal": 2}
@@ -83,8 +96,19 @@ def test_a_new_knob_is_one_field():
         Wider(refine_rounds=10)
 
 
-def test_a_registry_override_may_set_a_backend_knob():
-    overrides = (("backend", "annealed"), ("annealing_steps", 2))
-    config = TrainRun("k", "quantfpflow", "label", "deceptive", (0,), 3, overrides).config()
-    assert (config.start, config.backend) == ("deceptive", "annealed")
-    assert config.backends.annealed.annealing_steps == 2
+def test_a_registry_config_may_set_a_backend_knob():
+    config = TrainConfig("quantfpflow", QuantFPFlowConfig().replace(backend="annealed", annealing_steps=2))
+    assert config.bonus.backend == "annealed" and config.bonus.backends.annealed.annealing_steps == 2
+    assert config.flat(3)["annealing_steps"] == 2
+    assert config.algorithm.hyperparameters()["backend_knobs"] == {"n_grover": 5, "n_anneal": 2}
+
+
+def test_a_new_setting_is_one_field():
+    @dataclasses.dataclass(frozen=True)
+    class Wider(QuantFPFlowConfig):
+        clip: float = setting(1.0, "gradient clip", low=0, low_open=True)
+
+    assert Wider().replace(clip=2.0, alpha=0.25).clip == 2.0 and Wider().to_flat()["clip"] == 1.0
+    assert Wider.from_flat(Wider(clip=3.0).to_flat()) == Wider(clip=3.0)
+    with pytest.raises(ValueError, match=r"clip must be > 0, but is 0.0"):
+        Wider(clip=0.0)

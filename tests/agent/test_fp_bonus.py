@@ -6,13 +6,18 @@ import gymnasium as gym
 import numpy as np
 import pytest
 
+from agent.baselines.config import SACFPConfig
 from agent.baselines.sb3 import SB3Agent
-from agent.common.env import ENV_ID
+from agent.common.bonus import BonusConfig, fp_problem
+from agent.common.env import ENV_ID, MultimodalRewardEnv
+from agent.common.protocol import TrainingStopped
+from agent.config import RunConfig
 from agent.fp_bonus import FPBonus, FPBonusReward
-from agent.quantfpflow import fp_problem
-from agent.quantfpflow.config import QuantFPFlowConfig
+from agent.quantfpflow import QuantFPFlow, QuantFPFlowConfig
 from agent.training import read_episodes, train
-from qfp_circuits.backends import make_backend
+from qfp_circuits.backends import DensityEstimate, make_backend
+from qfp_circuits.estimators.results import Cost
+from tests.agent.configs import train_config
 
 FAST = {"learning_starts": 150, "batch_size": 32}
 
@@ -25,7 +30,7 @@ def _exact_bonus(cfg, x1):
 
 @pytest.mark.parametrize("bonus_at", ["current", "next"])
 def test_reward_is_env_reward_plus_exact_bonus_at_x1(bonus_at):
-    cfg = QuantFPFlowConfig(backend="exact", alpha=0.7, bonus_at=bonus_at)
+    cfg = BonusConfig(backend="exact", alpha=0.7, bonus_at=bonus_at)
     env = FPBonusReward(gym.make(ENV_ID, start="deceptive"), FPBonus(cfg, seed=0))
     obs, _ = env.reset(seed=5)
     rng = np.random.default_rng(1)
@@ -39,7 +44,7 @@ def test_reward_is_env_reward_plus_exact_bonus_at_x1(bonus_at):
 
 
 def test_outside_the_domain_takes_the_edge_and_is_counted():
-    cfg = QuantFPFlowConfig(backend="exact")
+    cfg = BonusConfig(backend="exact")
     bonus = FPBonus(cfg, seed=0)
     assert bonus.step(-7.0) == bonus.grid[0] and bonus.step(9.0) == bonus.grid[-1]
     assert bonus.step(0.1) == pytest.approx(_exact_bonus(cfg, 0.1), rel=1e-12)
@@ -47,7 +52,7 @@ def test_outside_the_domain_takes_the_edge_and_is_counted():
 
 
 def test_refresh_every_steps_with_fresh_seeds_and_counted_queries():
-    cfg = QuantFPFlowConfig(backend="circuit", refresh_every=10)
+    cfg = BonusConfig(backend="circuit", refresh_every=10)
     bonus = FPBonus(cfg, seed=3)
     grids = []
     for t in range(25):
@@ -69,7 +74,7 @@ def test_refresh_every_steps_with_fresh_seeds_and_counted_queries():
 def test_backends_give_the_exact_bonus_up_to_a_constant_or_say_how_far(name):
     """Corollary 1: the QAE backends estimate Z only, so their bonus is the exact one plus alpha log
     (Z-hat / Z); Algorithm 1 (annealed) changes the shape, so it is not a constant shift."""
-    cfg = QuantFPFlowConfig(backend=name)
+    cfg = BonusConfig(backend=name)
     grid = FPBonus(cfg, seed=0)
     grid.refresh()
     shift = grid.grid - (-cfg.alpha * np.log(fp_problem(cfg).rho_exact))
@@ -81,13 +86,13 @@ def test_backends_give_the_exact_bonus_up_to_a_constant_or_say_how_far(name):
 
 def test_critic_potential_is_refused():
     with pytest.raises(ValueError, match="critic"):
-        FPBonus(QuantFPFlowConfig(fp_potential="critic"), seed=0)
+        FPBonus(BonusConfig(fp_potential="critic"), seed=0)
 
 
 def test_sac_fp_episode_records_the_bonus_and_queries():
-    cfg = QuantFPFlowConfig(backend="circuit")
+    cfg = BonusConfig(backend="circuit")
     rows = []
-    agent = SB3Agent("sac-fp", gym.make(ENV_ID), cfg, seed=1, **FAST)
+    agent = SB3Agent("sac-fp", gym.make(ENV_ID), SACFPConfig(bonus=cfg, **FAST), seed=1)
     agent.learn(1, callback=lambda m, e: rows.append({**m.to_row(), **e}))
     (row,) = rows
     assert row["steps"] == 200 and row["bonus"] != 0.0
@@ -98,9 +103,9 @@ def test_sac_fp_episode_records_the_bonus_and_queries():
 
 
 def test_sac_fp_trains_through_the_loop_deterministically(tmp_path):
-    cfg = QuantFPFlowConfig(backend="circuit", alpha=0.25)
+    cfg = dict(backend="circuit", alpha=0.25)
     for out in ("a", "b"):
-        train("sac-fp", cfg, [0], 1, tmp_path / out, progress=False, agent_kwargs=FAST)
+        train(train_config("sac-fp", sb3=FAST, **cfg), RunConfig(1, [0], tmp_path / out, progress=False))
     rows = [read_episodes(tmp_path / out / "episodes.csv") for out in ("a", "b")]
     for r in rows[0] + rows[1]:
         r.pop("wall_time")
@@ -112,7 +117,7 @@ def test_sac_fp_trains_through_the_loop_deterministically(tmp_path):
 def test_bonus_by_backend_shows_a_constant_offset_for_the_qae_backends():
     from agent.fp_bonus import bonus_by_backend
 
-    res = bonus_by_backend(QuantFPFlowConfig(), refreshes=5, seed=1)
+    res = bonus_by_backend(BonusConfig(), refreshes=5, seed=1)
     b = res["backends"]
     assert b["exact"]["max_shape_deviation"] == 0.0 and b["exact"]["offsets"] == [0.0] * 5
     for name in ("circuit", "analytic"):
@@ -120,3 +125,36 @@ def test_bonus_by_backend_shows_a_constant_offset_for_the_qae_backends():
         assert len(set(np.round(b[name]["offsets"], 12))) > 1  # the shots are re-drawn per refresh
     assert b["annealed"]["max_shape_deviation"] > 1.0
     assert len(res["x"]) == len(res["exact"]) == 128
+
+
+class _Zero:
+    """A backend whose density has a zero: the bonus would be infinite."""
+
+    name = "zero"
+
+    def density(self, problem, seed):
+        rho = problem.rho_exact.copy()
+        rho[5] = 0.0
+        return DensityEstimate(rho, None, Cost(0, 0, 0, 0), "zero")
+
+
+def test_the_wrapper_and_quantfpflow_refresh_the_same_bonus_and_stop_alike():
+    """One refresh (agent.common.bonus.refresh_bonus) serves both: the same seed gives the same grids,
+    bit for bit, refresh after refresh; a zero density stops both with the same message."""
+    cfg = QuantFPFlowConfig(bonus=BonusConfig(backend="circuit"))
+    agent, bonus = QuantFPFlow(MultimodalRewardEnv(), cfg, seed=4), FPBonus(cfg.bonus, seed=4)
+    for _ in range(3):
+        agent.refresh_density()
+        bonus.refresh()
+        assert np.array_equal(agent.bonus_grid, bonus.grid)
+    x = BonusConfig().grid()[5]
+    for who, refresh, where in (
+        ("QuantFPFlow", QuantFPFlow(MultimodalRewardEnv(), cfg, seed=2, backend=_Zero()).refresh_density,
+         "seed 2, episode 0, global step 0"),
+        ("FP bonus", FPBonus(cfg.bonus, seed=2, backend=_Zero()).refresh, "seed 2, global step 0"),
+    ):
+        with pytest.raises(TrainingStopped) as info:
+            refresh()
+        assert str(info.value) == (f"{who} stopped ({where}): backend 'zero' returned rho*=0.0 at x_1={x} "
+                                   f"(1 bad grid points); the bonus log(1/rho*) would be infinite")
+        assert (info.value.seed, info.value.step) == (2, 0)

@@ -8,10 +8,11 @@ import pytest
 
 from agent import parallel
 from agent.baselines.random import RandomAgent
-from agent.quantfpflow.config import QuantFPFlowConfig
+from agent.config import RunConfig
 from agent.training import read_episodes, train
+from tests.agent.configs import train_config
 
-EXACT = QuantFPFlowConfig(backend="exact")
+EXACT = dict(backend="exact")
 
 
 def _files(out):
@@ -24,18 +25,19 @@ def _files(out):
 
 @pytest.mark.parametrize("agent_name", ["random", "quantfpflow"])
 def test_jobs_2_equals_serial(tmp_path, agent_name):
-    train(agent_name, EXACT, [0, 1], 2, tmp_path / "serial", progress=False)
-    train(agent_name, EXACT, [0, 1], 2, tmp_path / "jobs", progress=False, jobs=2)
+    train(train_config(agent_name, **EXACT), RunConfig(2, [0, 1], tmp_path / "serial", progress=False))
+    train(train_config(agent_name, **EXACT), RunConfig(2, [0, 1], tmp_path / "jobs", progress=False, jobs=2))
     assert _files(tmp_path / "jobs") == _files(tmp_path / "serial")
     assert len(_files(tmp_path / "jobs")[0]) == 4
     assert not (tmp_path / "jobs" / ".seeds").exists()  # staging merged and removed
 
 
 def test_jobs_2_stopped_seeds_and_seed_order_as_serial(tmp_path, capsys):
-    cfg = QuantFPFlowConfig(backend="exact", variant="paper")  # sigma overflows in episode 1
-    train("quantfpflow", cfg, [3, 1, 2], 3, tmp_path / "serial", progress=False)
+    cfg = dict(backend="exact", variant="paper")  # sigma overflows in episode 1
+    train(train_config("quantfpflow", **cfg), RunConfig(3, [3, 1, 2], tmp_path / "serial", progress=False))
     capsys.readouterr()
-    summary = train("quantfpflow", cfg, [3, 1, 2], 3, tmp_path / "jobs", progress=False, jobs=2)
+    summary = train(train_config("quantfpflow", **cfg),
+                    RunConfig(3, [3, 1, 2], tmp_path / "jobs", progress=False, jobs=2))
     assert set(summary["stopped"]) == {"1", "2", "3"}
     assert "seed 3, episode 1, step" in capsys.readouterr().err  # the parent prints the worker's message
     assert _files(tmp_path / "jobs") == _files(tmp_path / "serial")
@@ -43,8 +45,8 @@ def test_jobs_2_stopped_seeds_and_seed_order_as_serial(tmp_path, capsys):
 
 
 def test_killed_parallel_run_resumes_to_the_serial_files(tmp_path, monkeypatch):
-    cfg = QuantFPFlowConfig(backend="exact", horizon=40)
-    train("random", cfg, [0, 1, 2], 4, tmp_path / "full", progress=False)
+    cfg = dict(backend="exact", horizon=40)
+    train(train_config("random", **cfg), RunConfig(4, [0, 1, 2], tmp_path / "full", progress=False))
 
     # in-process workers (threads) so that the patched agent dies in seed 1's third episode
     threads = lambda max_workers, mp_context: ThreadPoolExecutor(1)
@@ -62,7 +64,7 @@ def test_killed_parallel_run_resumes_to_the_serial_files(tmp_path, monkeypatch):
     monkeypatch.setattr(RandomAgent, "learn", dying)
     part = tmp_path / "part"
     with pytest.raises(KeyboardInterrupt):
-        train("random", cfg, [0, 1, 2], 4, part, progress=False, jobs=2)
+        train(train_config("random", **cfg), RunConfig(4, [0, 1, 2], part, progress=False, jobs=2))
     monkeypatch.undo()
     staged = part / ".seeds" / "seed_1"
     merged = [r["seed"] for r in read_episodes(part / "episodes.csv")]
@@ -73,29 +75,31 @@ def test_killed_parallel_run_resumes_to_the_serial_files(tmp_path, monkeypatch):
         f.write(",".join(["1", "2"] + ["0"] * 11) + "\n")
     with open(staged / "visitation.csv", "a") as f:
         f.write("1,2,0\n")
-    train("random", cfg, [0, 1, 2], 4, part, resume=True, progress=False, jobs=2)
+    train(train_config("random", **cfg), RunConfig(4, [0, 1, 2], part, resume=True, progress=False, jobs=2))
     assert _files(part) == _files(tmp_path / "full")
     assert not (part / ".seeds").exists()
 
 
 def test_bad_jobs_and_ray_arguments(tmp_path, monkeypatch):
     with pytest.raises(ValueError, match="jobs must be an int >= 1, but is 0"):
-        train("random", EXACT, [0], 1, tmp_path / "a", jobs=0)
+        train(train_config("random", **EXACT), RunConfig(1, [0], tmp_path / "a", jobs=0))
     with pytest.raises(ValueError, match="not both"):
-        train("random", EXACT, [0], 1, tmp_path / "b", jobs=2, ray_address="local")
+        train(train_config("random", **EXACT), RunConfig(1, [0], tmp_path / "b", jobs=2, ray_address="local"))
     monkeypatch.setitem(sys.modules, "ray", None)  # as if Ray were not installed
     with pytest.raises(ImportError, match=r"quantfpflow\[distributed\]"):
-        train("random", EXACT, [0], 1, tmp_path / "c", progress=False, ray_address="local")
+        train(train_config("random", **EXACT),
+              RunConfig(1, [0], tmp_path / "c", progress=False, ray_address="local"))
     assert not (tmp_path / "c").exists()  # refused before anything was written
 
 
 @pytest.mark.slow
 def test_ray_local_equals_serial(tmp_path):
     ray = pytest.importorskip("ray")
-    cfg = QuantFPFlowConfig(backend="exact", horizon=50)
-    train("random", cfg, [0, 1], 2, tmp_path / "serial", progress=False)
+    cfg = dict(backend="exact", horizon=50)
+    train(train_config("random", **cfg), RunConfig(2, [0, 1], tmp_path / "serial", progress=False))
     try:
-        train("random", cfg, [0, 1], 2, tmp_path / "ray", progress=False, ray_address="local")
+        train(train_config("random", **cfg),
+              RunConfig(2, [0, 1], tmp_path / "ray", progress=False, ray_address="local"))
     finally:
         if ray.is_initialized():
             ray.shutdown()

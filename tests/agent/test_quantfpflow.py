@@ -1,29 +1,33 @@
-import dataclasses
 import math
 
 import numpy as np
 import pytest
 
-from agent.common.env import MultimodalRewardEnv
+from agent.common.bonus import BonusConfig, fp_potential
+from agent.common.env import EnvConfig, MultimodalRewardEnv
 from agent.common.metrics import gaussian_entropy
 from agent.common.protocol import TrainingStopped
-from agent.quantfpflow import (
-    QuantFPFlow,
-    actor_gradient,
-    fp_consistency_step,
-    fp_potential,
-)
+from agent.config import RunConfig
+from agent.quantfpflow import QuantFPFlow, actor_gradient, fp_consistency_step
 from agent.quantfpflow.config import QuantFPFlowConfig
 from qfp_circuits.backends import DensityEstimate
 from qfp_circuits.estimators.results import Cost
 
 D = 0.3
-EXACT = QuantFPFlowConfig(backend="exact")
+EXACT = QuantFPFlowConfig(bonus=BonusConfig(backend="exact"))
 
 
-def _agent(seed=0, **kw):
-    cfg = EXACT.replace(**kw)
-    return QuantFPFlow(MultimodalRewardEnv(start=cfg.start), cfg, seed=seed)
+def _build(env, seed=0, **flat):
+    """QuantFPFlow on ``env`` with EXACT changed by ``flat`` settings (QuantFPFlow's, the bonus's, a
+    backend knob or the env's)."""
+    env_names = set(EnvConfig.flat_names())
+    env_config = EnvConfig().replace(**{k: v for k, v in flat.items() if k in env_names})
+    config = EXACT.replace(**{k: v for k, v in flat.items() if k not in env_names})
+    return QuantFPFlow(env, config, seed=seed, env_config=env_config)
+
+
+def _agent(seed=0, **flat):
+    return _build(MultimodalRewardEnv(start=flat.get("start", "origin")), seed, **flat)
 
 
 def _collect(agent, n):
@@ -53,6 +57,7 @@ class RecordingEnv(MultimodalRewardEnv):
 
 def test_config_defaults_are_the_paper_table():
     c = QuantFPFlowConfig()
+    flat = {**c.to_flat(), **EnvConfig().to_flat(), "episodes": RunConfig().episodes}
     table = dict(
         alpha=0.5,
         beta=1.5,
@@ -69,11 +74,11 @@ def test_config_defaults_are_the_paper_table():
         state_dim=4,
         action_dim=2,
     )
-    assert {k: getattr(c, k) for k in table} == table
-    annealed = c.backends.annealed
+    assert {k: flat[k] for k in table} == table
+    annealed = c.bonus.backends.annealed
     assert (annealed.grover_iterations, annealed.annealing_steps) == (5, 6)  # the table's Algorithm 1 knobs
-    qae = c.backend_config
-    assert (c.backend, qae.eval_qubits, qae.shots, c.variant, c.fp_potential, c.fp_domain, c.start) == (
+    b, qae, start = c.bonus, c.bonus.backend_config, EnvConfig().start
+    assert (b.backend, qae.eval_qubits, qae.shots, c.variant, b.fp_potential, b.fp_domain, start) == (
         "circuit",
         8,
         16,
@@ -114,20 +119,25 @@ def test_config_defaults_are_the_paper_table():
     ],
 )
 def test_config_rejects_bad_values_naming_field_and_value(field, value):
+    owner = (RunConfig if field == "episodes" else EnvConfig() if field in EnvConfig.flat_names()
+             else QuantFPFlowConfig())
     with pytest.raises(ValueError, match=field) as info:
-        QuantFPFlowConfig().replace(**{field: value})
+        owner(episodes=value) if owner is RunConfig else owner.replace(**{field: value})
     assert repr(value) in str(info.value) or field == "action_dim"
 
 
-def test_config_dict_round_trip_and_unknown_keys():
-    c = QuantFPFlowConfig(variant="corrected", fp_domain=(-2, 2)).replace(shots=4, annealing_steps=3)
-    d = c.to_dict()
-    assert (d["shots"], d["annealing_steps"]) == (c.backends.qae.shots, c.backends.annealed.annealing_steps)
+def test_config_flat_round_trip_and_unknown_keys():
+    c = QuantFPFlowConfig(variant="corrected").replace(fp_domain=(-2, 2), shots=4, annealing_steps=3)
+    d = c.to_flat()
+    backends = c.bonus.backends
+    assert (d["shots"], d["annealing_steps"]) == (backends.qae.shots, backends.annealed.annealing_steps)
     assert (d["shots"], d["annealing_steps"]) == (4, 3)
-    assert d["fp_domain"] == [-2.0, 2.0]
-    assert QuantFPFlowConfig.from_dict(d) == c
+    assert d["fp_domain"] == [-2.0, 2.0] and c.bonus.fp_domain == (-2.0, 2.0)
+    assert QuantFPFlowConfig.from_flat(d) == c
     with pytest.raises(ValueError, match="unknown QuantFPFlowConfig keys \\['lr'\\]"):
-        QuantFPFlowConfig.from_dict({**d, "lr": 1.0})
+        QuantFPFlowConfig.from_flat({**d, "lr": 1.0})
+    with pytest.raises(ValueError, match="bonus must be a BonusConfig"):
+        QuantFPFlowConfig(bonus=None)
 
 
 # ---------------------------------------------------------------------------------------------- pure math
@@ -186,9 +196,8 @@ def test_drift_is_minus_the_potential_gradient(name):
 
 @pytest.mark.parametrize("variant", ["paper", "corrected"])
 def test_one_step_matches_algorithm_2_by_hand(variant):
-    cfg = dataclasses.replace(EXACT, horizon=1, variant=variant)
     env = RecordingEnv()
-    ag = QuantFPFlow(env, cfg, seed=5)
+    ag = _build(env, 5, horizon=1, variant=variant)
     ag.learn(1)
     ((s, a, r, s1),) = env.log
     s = s.astype(np.float32).astype(np.float64)  # the agent sees float32 observations
@@ -220,9 +229,8 @@ def test_episode_bonus_is_the_grid_lookup_at_each_state():
 
 
 def test_out_of_domain_steps_use_the_edge_value_and_are_counted():
-    cfg = dataclasses.replace(EXACT, fp_domain=(-0.5, 0.5), start="deceptive", variant="corrected")
     env = RecordingEnv(start="deceptive")
-    ag = QuantFPFlow(env, cfg, seed=0)
+    ag = _build(env, 0, fp_domain=(-0.5, 0.5), start="deceptive", variant="corrected")
     rows = _collect(ag, 1)
     x = np.array([s[0] for s, *_ in env.log]).astype(np.float32).astype(np.float64)
     outside = (x < -0.5) | (x > 0.5)
@@ -264,8 +272,7 @@ def test_paper_variant_moves_sigma_sq_away_from_D_in_training(offset):
 
 def test_paper_variant_sigma_overflow_stops_with_message_after_finished_episodes():
     rows = []
-    paper = QuantFPFlowConfig(backend="exact", variant="paper")
-    ag = QuantFPFlow(MultimodalRewardEnv(), paper, seed=0)  # sigma_0 = 1 > sqrt(D): blows up near step 225
+    ag = _agent(variant="paper")  # sigma_0 = 1 > sqrt(D): blows up near step 225
     with pytest.raises(TrainingStopped, match=r"seed 0, episode 1, step \d+") as info:
         ag.learn(3, callback=lambda m, e: rows.append(m))
     assert "sigma" in str(info.value) and info.value.episode == 1 == len(rows)
@@ -389,9 +396,8 @@ def test_predict():
 
 
 def test_policy_bias_one_step_matches_the_constant_feature_by_hand():
-    cfg = dataclasses.replace(EXACT, horizon=1, variant="corrected", policy_bias=True)
     env = RecordingEnv()
-    ag = QuantFPFlow(env, cfg, seed=5)
+    ag = _build(env, 5, horizon=1, variant="corrected", policy_bias=True)
     ag.learn(1)
     ((s, a, r, _),) = env.log
     s = s.astype(np.float32).astype(np.float64)

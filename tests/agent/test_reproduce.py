@@ -5,6 +5,7 @@ redoing its stages."""
 from __future__ import annotations
 
 import csv
+import dataclasses
 import json
 import math
 from pathlib import Path
@@ -368,10 +369,11 @@ def test_table1_trains_four_agents_and_writes_markdown(tmp_path, monkeypatch):
 
     real_train = table1.train
 
-    def small_train(agent, config, seeds, episodes, path, **kw):
-        small = {"agent_kwargs": {"learning_starts": 150, "batch_size": 16}}
-        extra = small if agent in ("sac", "ddpg") else {}
-        return real_train(agent, config, seeds, episodes, path, **kw, **extra)
+    def small_train(config, run):
+        if config.agent in ("sac", "ddpg"):
+            small = dataclasses.replace(config.algorithm, learning_starts=150, batch_size=16)
+            config = dataclasses.replace(config, algorithm=small)
+        return real_train(config, run)
 
     monkeypatch.setattr(table1, "train", small_train)
     md = table1.run_table1(tmp_path, seeds=2, episodes=1, backend="exact", progress=False)

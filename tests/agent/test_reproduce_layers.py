@@ -65,7 +65,7 @@ def test_runs_come_from_the_registry_so_adding_an_agent_is_one_entry(monkeypatch
     sweep = {k for k in full if k.startswith("sac-fp-alpha")}
     assert sweep == {"sac-fp-alpha0.1-deceptive", "sac-fp-alpha2-deceptive"}  # deceptive start only
     assert all(len(full[k].seeds) == SCALES["full"].sweep_seeds == 3 for k in sweep)
-    assert dict(full["sac-fp-alpha2-deceptive"].overrides)["alpha"] == 2.0
+    assert full["sac-fp-alpha2-deceptive"].config.bonus.alpha == 2.0
     extra = registry.RunSpec(
         "sac-bigbatch",
         "sac",
@@ -84,8 +84,9 @@ def test_runs_come_from_the_registry_so_adding_an_agent_is_one_entry(monkeypatch
     runs = {r.key: r for r in train_runs(SCALES["tiny"])}
     assert {"sac-bigbatch-origin", "sac-bigbatch-deceptive"} <= set(runs)
     r = runs["sac-bigbatch-origin"]
-    assert r.agent == "sac" and r.episodes == SCALES["tiny"].sb3_episodes
-    assert dict(r.agent_kwargs) == SCALES["tiny"].sb3.kwargs()
+    assert r.config.agent == "sac" and r.episodes == SCALES["tiny"].sb3_episodes
+    sac, budget = r.config.algorithm, SCALES["tiny"].sb3.kwargs()
+    assert {"learning_starts": sac.learning_starts, "batch_size": sac.batch_size} == budget
 
 
 def _imported(path: Path) -> set[str]:

@@ -242,12 +242,12 @@ def test_a_versus_entry_in_the_registry_adds_its_comparison_claims(tmp_path, mon
 
 
 def test_bonus_claim_reads_the_backends_bonus_at_barrier_wells_and_edges(tmp_path):
+    from agent.common.bonus import BonusConfig
     from agent.fp_bonus import bonus_by_backend
-    from agent.quantfpflow.config import QuantFPFlowConfig
     from agent.reproduce import claims_studies
     from agent.reproduce.analysis_studies import bonus_data
 
-    raw = bonus_by_backend(QuantFPFlowConfig(), ("exact", "circuit", "annealed"), refreshes=2)
+    raw = bonus_by_backend(BonusConfig(), ("exact", "circuit", "annealed"), refreshes=2)
     numbers = bonus_data(raw)
     pts = numbers["points"]
     # the paper's double well: wells near the reward's optima at -+1.5, the barrier between them

@@ -3,6 +3,7 @@
 Tiny budgets: 30-step episodes, nets of 16 x 16, learning from step 40 with batches of 16, so the
 episodes cross the warm-up, train, and the resumed ones draw from restored RNGs and replay buffers."""
 
+import dataclasses
 import json
 import shutil
 import time
@@ -13,13 +14,14 @@ import pytest
 
 from agent.baselines.sb3 import ENTROPY_EVERY, SB3Agent
 from agent.common import checkpoint
+from agent.common.env import make_env
 from agent.common.rundir import read_episodes
-from agent.quantfpflow import QuantFPFlowConfig
-from agent.runner import make_env
+from agent.config import RunConfig, TrainConfig
 from agent.training import train
+from tests.agent.configs import train_config
 from tests.agent.test_training import _rows, sigkill_and_resume
 
-CFG = QuantFPFlowConfig(horizon=30, backend="exact")
+CFG = dict(horizon=30, backend="exact")
 AGENTS = ["sac", "ddpg", "sac-fp"]
 COMMITTED = Path(__file__).resolve().parents[2] / "docs" / "results" / "full" / "runs"
 
@@ -66,7 +68,7 @@ def _single_call(agent: SB3Agent, episodes: int):
             self._on_training_start()
             return agent.episodes_done < episodes
 
-    agent.model.learn(total_timesteps=episodes * CFG.horizon, callback=Collect(), progress_bar=False)
+    agent.model.learn(total_timesteps=episodes * CFG["horizon"], callback=Collect(), progress_bar=False)
     return _no_wall(got)
 
 
@@ -90,7 +92,8 @@ def test_committed_quick_rows_are_reproduced(tmp_path, name):
     12-episode quick seeds were checked once the same way.)"""
     src = COMMITTED.parents[1] / "quick" / "runs" / f"{name}-origin"
     old = json.loads((src / "config.json").read_text())
-    train(name, QuantFPFlowConfig.from_dict(old["config"]), [0], 2, tmp_path, progress=False)
+    config, _ = TrainConfig.from_record(old)
+    train(config, RunConfig(2, [0], tmp_path, progress=False))
     committed = [r for r in read_episodes(src / "episodes.csv") if r["seed"] == "0"][:2]
     for r in committed:
         r.pop("wall_time")
@@ -100,7 +103,8 @@ def test_committed_quick_rows_are_reproduced(tmp_path, name):
 
 
 def _agent(name, seed=3):
-    return SB3Agent(name, make_env(CFG), CFG, seed=seed, **kw())
+    config = train_config(name, sb3=kw(), **CFG)
+    return SB3Agent(name, make_env(config.env), config.algorithm, seed=seed, env_config=config.env)
 
 
 @pytest.mark.parametrize("name", AGENTS)
@@ -153,12 +157,12 @@ def _interrupting(monkeypatch, seed, episode):
 
 @pytest.mark.parametrize("name", AGENTS)
 def test_kill_and_resume_equals_uninterrupted(tmp_path, monkeypatch, name):
-    train(name, CFG, [0, 1], 4, tmp_path / "full", progress=False, agent_kwargs=kw())
+    train(train_config(name, sb3=kw(), **CFG), RunConfig(4, [0, 1], tmp_path / "full", progress=False))
     part = tmp_path / "part"
     with monkeypatch.context() as mp:
         _interrupting(mp, 1, 1)
         with pytest.raises(KeyboardInterrupt):
-            train(name, CFG, [0, 1], 4, part, progress=False, agent_kwargs=kw())
+            train(train_config(name, sb3=kw(), **CFG), RunConfig(4, [0, 1], part, progress=False))
     ck = json.loads((part / "checkpoints" / "seed_1.json").read_text())
     assert ck["status"] == "running" and ck["episodes_done"] == 2 and ck["arrays"]["file"] == "seed_1.2.npz"
     assert sorted(p.name for p in (part / "checkpoints").iterdir()) == ["seed_0.json", "seed_1.2.npz",
@@ -166,7 +170,7 @@ def test_kill_and_resume_equals_uninterrupted(tmp_path, monkeypatch, name):
     with open(part / "episodes.csv", "a") as f:  # a kill between the row and the checkpoint
         f.write(open(tmp_path / "full" / "episodes.csv").read().splitlines()[7] + "\n")
     (part / "checkpoints" / "seed_1.3.npz.tmp").write_bytes(b"torn")  # a kill mid-write of the next npz
-    train(name, CFG, [0, 1], 4, part, resume=True, progress=False, agent_kwargs=kw())
+    train(train_config(name, sb3=kw(), **CFG), RunConfig(4, [0, 1], part, resume=True, progress=False))
     assert _rows(part) == _rows(tmp_path / "full")
     assert json.loads((part / "summary.json").read_text()) == json.loads(
         (tmp_path / "full" / "summary.json").read_text())
@@ -182,16 +186,17 @@ def test_killed_parallel_run_resumes_from_the_npz(tmp_path, monkeypatch):
 
     from agent import parallel
 
-    train("ddpg", CFG, [0, 1], 3, tmp_path / "full", progress=False, agent_kwargs=kw())
+    train(train_config("ddpg", sb3=kw(), **CFG), RunConfig(3, [0, 1], tmp_path / "full", progress=False))
     part = tmp_path / "part"
     threads = lambda max_workers, mp_context: ThreadPoolExecutor(1)  # noqa: E731
     monkeypatch.setattr(parallel, "ProcessPoolExecutor", threads)
     with monkeypatch.context() as mp:
         _interrupting(mp, 1, 0)
         with pytest.raises(KeyboardInterrupt):
-            train("ddpg", CFG, [0, 1], 3, part, progress=False, jobs=2, agent_kwargs=kw())
+            train(train_config("ddpg", sb3=kw(), **CFG), RunConfig(3, [0, 1], part, progress=False, jobs=2))
     assert (part / "checkpoints" / "seed_1.1.npz").exists()
-    train("ddpg", CFG, [0, 1], 3, part, resume=True, progress=False, jobs=2, agent_kwargs=kw())
+    train(train_config("ddpg", sb3=kw(), **CFG),
+          RunConfig(3, [0, 1], part, resume=True, progress=False, jobs=2))
     assert _rows(part) == _rows(tmp_path / "full")
     assert sorted(p.name for p in (part / "checkpoints").iterdir()) == ["seed_0.json", "seed_1.json"]
 
@@ -199,21 +204,22 @@ def test_killed_parallel_run_resumes_from_the_npz(tmp_path, monkeypatch):
 def test_old_format_checkpoint_restarts_its_seed(tmp_path, monkeypatch):
     """A running checkpoint from before SB3 state was saved (agent_state null, no npz) restarts that seed
     from scratch; so does one whose npz is lost (a RuntimeWarning names it); rows end as uninterrupted."""
-    train("sac", CFG, [0], 3, tmp_path / "full", progress=False, agent_kwargs=kw())
+    train(train_config("sac", sb3=kw(), **CFG), RunConfig(3, [0], tmp_path / "full", progress=False))
     for case in ("old", "lost"):
         part = tmp_path / case
         with monkeypatch.context() as mp:
             _interrupting(mp, 0, 1)
             with pytest.raises(KeyboardInterrupt):
-                train("sac", CFG, [0], 3, part, progress=False, agent_kwargs=kw())
+                train(train_config("sac", sb3=kw(), **CFG), RunConfig(3, [0], part, progress=False))
         ck_path = part / "checkpoints" / "seed_0.json"
         (part / "checkpoints" / "seed_0.2.npz").unlink()
         if case == "old":
             ck_path.write_text(json.dumps({"status": "running", "episodes_done": 2, "agent_state": None}))
-            train("sac", CFG, [0], 3, part, resume=True, progress=False, agent_kwargs=kw())
+            train(train_config("sac", sb3=kw(), **CFG), RunConfig(3, [0], part, resume=True, progress=False))
         else:
             with pytest.warns(RuntimeWarning, match=r"seed_0\.2\.npz is missing; seed 0 restarts"):
-                train("sac", CFG, [0], 3, part, resume=True, progress=False, agent_kwargs=kw())
+                train(train_config("sac", sb3=kw(), **CFG),
+                      RunConfig(3, [0], part, resume=True, progress=False))
         assert _rows(part) == _rows(tmp_path / "full")
 
 
@@ -240,9 +246,9 @@ def test_resuming_a_copy_of_a_committed_sac_run_keeps_its_config_and_finished_se
         raise Recorded
 
     monkeypatch.setattr(training, "train_seed", recorder)
-    config = QuantFPFlowConfig.from_dict(old["config"])
+    config, run = TrainConfig.from_record(old)
     with pytest.raises(Recorded):
-        train("sac", config, old["seeds"], None, out, resume=True, progress=False)
+        train(config, dataclasses.replace(run, out=out, resume=True, progress=False))
     new = json.loads((out / "config.json").read_text())
     new.pop("versions")
     assert new == {k: v for k, v in old.items() if k != "versions"}

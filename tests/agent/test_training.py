@@ -1,11 +1,11 @@
 import argparse
-import dataclasses
 import json
 
 import numpy as np
 import pytest
 
 from agent.cli import add_train_parser, config_from_args, run_train
+from agent.common.env import EnvConfig, make_env
 from agent.common.rundir import (
     CSV_COLUMNS,
     VISITATION_COLUMNS,
@@ -14,13 +14,13 @@ from agent.common.rundir import (
     visitation_counts,
     visitation_edges,
 )
+from agent.config import RunConfig
 from agent.quantfpflow import QuantFPFlow
-from agent.quantfpflow.config import QuantFPFlowConfig
-from agent.runner import make_env
 from agent.training import train
 from qfp_circuits.cli import main
+from tests.agent.configs import train_config
 
-CFG = QuantFPFlowConfig(backend="circuit", variant="corrected").replace(eval_qubits=5, shots=4)
+CFG = dict(backend="circuit", variant="corrected", eval_qubits=5, shots=4)
 
 
 def _rows(out):
@@ -44,7 +44,7 @@ def _check_visitation_sums(out):
 
 
 def test_writes_config_episodes_summary(tmp_path):
-    summary = train("quantfpflow", CFG, [0, 1], 2, tmp_path, progress=False)
+    summary = train(train_config("quantfpflow", **CFG), RunConfig(2, [0, 1], tmp_path, progress=False))
     cfg = json.loads((tmp_path / "config.json").read_text())
     assert cfg["agent"] == "quantfpflow" and cfg["seeds"] == [0, 1]
     assert cfg["config"]["episodes"] == 2 and cfg["config"]["variant"] == "corrected"
@@ -98,10 +98,11 @@ def test_visitation_counts_bins_and_edges():
 
 def test_visitation_equals_histogram_of_rerun_trajectory(tmp_path):
     """Random with seed 5: re-run its env by hand (same seed derivation) and histogram x_1 of s_{t+1}."""
-    cfg = QuantFPFlowConfig(horizon=50, start="deceptive")
-    train("random", cfg, [5], 3, tmp_path, progress=False)
+    cfg = dict(horizon=50, start="deceptive")
+    train(train_config("random", **cfg), RunConfig(3, [5], tmp_path, progress=False))
     edges, vis = read_visitation(tmp_path / "visitation.csv")
-    env = make_env(cfg).unwrapped
+    env_config = EnvConfig(horizon=50, start="deceptive")
+    env = make_env(env_config).unwrapped
     ss_action, ss_env, _ = np.random.SeedSequence(5).spawn(3)
     rng = np.random.default_rng(ss_action)
     env.reset(seed=int(ss_env.generate_state(1)[0]))
@@ -109,8 +110,8 @@ def test_visitation_equals_histogram_of_rerun_trajectory(tmp_path):
         if episode:
             env.reset()
         x1 = []
-        for _ in range(cfg.horizon):
-            env.step(rng.uniform(-1.0, 1.0, cfg.action_dim))
+        for _ in range(env_config.horizon):
+            env.step(rng.uniform(-1.0, 1.0, env_config.action_dim))
             x1.append(env.state[0])  # reward_at="next": the reward is evaluated at s_{t+1}
         x1 = np.array(x1)
         inside = x1[(x1 >= -3) & (x1 < 3)]
@@ -124,9 +125,9 @@ def test_visitation_equals_histogram_of_rerun_trajectory(tmp_path):
 
 
 def test_seeded_determinism(tmp_path):
-    train("quantfpflow", CFG, [3], 3, tmp_path / "a", progress=False)
-    train("quantfpflow", CFG, [3], 3, tmp_path / "b", progress=False)
-    train("quantfpflow", CFG, [4], 3, tmp_path / "c", progress=False)
+    train(train_config("quantfpflow", **CFG), RunConfig(3, [3], tmp_path / "a", progress=False))
+    train(train_config("quantfpflow", **CFG), RunConfig(3, [3], tmp_path / "b", progress=False))
+    train(train_config("quantfpflow", **CFG), RunConfig(3, [4], tmp_path / "c", progress=False))
     assert _rows(tmp_path / "a") == _rows(tmp_path / "b")
     assert [r["return"] for r in _rows(tmp_path / "a")[0]] != [r["return"] for r in _rows(tmp_path / "c")[0]]
     assert _rows(tmp_path / "a")[1] != _rows(tmp_path / "c")[1]
@@ -134,7 +135,7 @@ def test_seeded_determinism(tmp_path):
 
 @pytest.mark.parametrize("agent_name", ["quantfpflow", "random"])
 def test_kill_and_resume_equals_uninterrupted(tmp_path, monkeypatch, agent_name):
-    train(agent_name, CFG, [0, 1], 4, tmp_path / "full", progress=False)
+    train(train_config(agent_name, **CFG), RunConfig(4, [0, 1], tmp_path / "full", progress=False))
 
     # kill in the middle of seed 1's third episode (the episode in flight is lost)
     if agent_name == "quantfpflow":
@@ -162,7 +163,7 @@ def test_kill_and_resume_equals_uninterrupted(tmp_path, monkeypatch, agent_name)
 
         monkeypatch.setattr(RandomAgent, "learn", dying)
     with pytest.raises(KeyboardInterrupt):
-        train(agent_name, CFG, [0, 1], 4, tmp_path / "part", progress=False)
+        train(train_config(agent_name, **CFG), RunConfig(4, [0, 1], tmp_path / "part", progress=False))
     monkeypatch.undo()
     part = tmp_path / "part"
     assert len(read_episodes(part / "episodes.csv")) == 6
@@ -172,7 +173,7 @@ def test_kill_and_resume_equals_uninterrupted(tmp_path, monkeypatch, agent_name)
         f.write(",".join(["1", "2"] + ["0"] * (len(CSV_COLUMNS) - 2)) + "\n")
     with open(part / "visitation.csv", "a") as f:
         f.write("1,2,0,5\n")  # and a torn row
-    train(agent_name, CFG, [0, 1], 4, part, resume=True, progress=False)
+    train(train_config(agent_name, **CFG), RunConfig(4, [0, 1], part, resume=True, progress=False))
     assert _rows(part) == _rows(tmp_path / "full")
     assert json.loads((part / "summary.json").read_text()) == json.loads(
         (tmp_path / "full" / "summary.json").read_text()
@@ -180,36 +181,32 @@ def test_kill_and_resume_equals_uninterrupted(tmp_path, monkeypatch, agent_name)
 
 
 def test_out_dir_holding_another_run_is_refused(tmp_path):
-    train("random", CFG, [0], 1, tmp_path, progress=False)
+    train(train_config("random", **CFG), RunConfig(1, [0], tmp_path, progress=False))
     with pytest.raises(ValueError, match="resume"):
-        train("random", CFG, [0], 1, tmp_path, progress=False)
+        train(train_config("random", **CFG), RunConfig(1, [0], tmp_path, progress=False))
     differs = r"differs from this run in \['agent', .*'config.backend', .*'config.variant'\]"
     with pytest.raises(ValueError, match=differs):
-        train(
-            "quantfpflow",
-            QuantFPFlowConfig(backend="exact", variant="paper"),
-            [0],
-            1,
-            tmp_path,
-            resume=True,
-            progress=False,
-        )
+        train(train_config("quantfpflow", backend="exact", variant="paper"),
+              RunConfig(1, [0], tmp_path, resume=True, progress=False))
     with pytest.raises(ValueError, match=r"\['seeds'\]"):  # not an extension of [0]
-        train("random", CFG, [1, 0], 1, tmp_path, resume=True, progress=False)
+        train(train_config("random", **CFG), RunConfig(1, [1, 0], tmp_path, resume=True, progress=False))
     rows = _rows(tmp_path)
-    train("random", CFG, [0], 1, tmp_path, resume=True, progress=False)  # same run: nothing to do
+    train(train_config("random", **CFG),
+          RunConfig(1, [0], tmp_path, resume=True, progress=False))  # same run: nothing to do
     assert _rows(tmp_path) == rows
 
 
 @pytest.mark.parametrize("agent_name", ["random", "quantfpflow"])
 def test_resume_with_more_seeds_extends_the_run(tmp_path, agent_name):
     """A finished run resumed with its seeds plus more keeps the old seeds and equals a run of all."""
-    cfg = QuantFPFlowConfig(backend="exact")
-    train(agent_name, cfg, [0, 1, 2], 2, tmp_path / "full", progress=False)
-    train(agent_name, cfg, [0], 2, tmp_path / "part", progress=False)
+    cfg = dict(backend="exact")
+    train(train_config(agent_name, **cfg), RunConfig(2, [0, 1, 2], tmp_path / "full", progress=False))
+    train(train_config(agent_name, **cfg), RunConfig(2, [0], tmp_path / "part", progress=False))
     with pytest.raises(ValueError, match=r"\['seeds'\]"):
-        train(agent_name, cfg, [1, 2], 2, tmp_path / "part", resume=True, progress=False)
-    train(agent_name, cfg, [0, 1, 2], 2, tmp_path / "part", resume=True, progress=False)
+        train(train_config(agent_name, **cfg),
+              RunConfig(2, [1, 2], tmp_path / "part", resume=True, progress=False))
+    train(train_config(agent_name, **cfg),
+          RunConfig(2, [0, 1, 2], tmp_path / "part", resume=True, progress=False))
     assert _rows(tmp_path / "part") == _rows(tmp_path / "full")
     assert json.loads((tmp_path / "part" / "config.json").read_text())["seeds"] == [0, 1, 2]
     assert json.loads((tmp_path / "part" / "summary.json").read_text()) == json.loads(
@@ -218,8 +215,8 @@ def test_resume_with_more_seeds_extends_the_run(tmp_path, agent_name):
 
 
 def test_stopped_seed_keeps_finished_episodes_and_others_go_on(tmp_path, capsys):
-    cfg = QuantFPFlowConfig(backend="exact", variant="paper")  # sigma_0 = 1: sigma overflows in episode 1
-    summary = train("quantfpflow", cfg, [0, 1], 3, tmp_path, progress=False)
+    cfg = dict(backend="exact", variant="paper")  # sigma_0 = 1: sigma overflows in episode 1
+    summary = train(train_config("quantfpflow", **cfg), RunConfig(3, [0, 1], tmp_path, progress=False))
     rows = read_episodes(tmp_path / "episodes.csv")
     assert [(r["seed"], r["episode"]) for r in rows] == [("0", "0"), ("1", "0")]
     _check_visitation_sums(tmp_path)
@@ -230,23 +227,23 @@ def test_stopped_seed_keeps_finished_episodes_and_others_go_on(tmp_path, capsys)
     assert ck["status"] == "stopped" and ck["episodes_done"] == 1
     assert summary["per_seed"]["0"]["episodes"] == 1 and "table1_metrics" in summary["per_seed"]["0"]
     # resuming a stopped run changes nothing
-    train("quantfpflow", cfg, [0, 1], 3, tmp_path, resume=True, progress=False)
+    train(train_config("quantfpflow", **cfg), RunConfig(3, [0, 1], tmp_path, resume=True, progress=False))
     assert len(read_episodes(tmp_path / "episodes.csv")) == 2
     assert len((tmp_path / "visitation.csv").read_text().splitlines()) == 3
 
 
 def test_resume_refuses_visitation_out_of_step_with_episodes(tmp_path):
-    train("random", CFG, [0], 2, tmp_path, progress=False)
+    train(train_config("random", **CFG), RunConfig(2, [0], tmp_path, progress=False))
     lines = (tmp_path / "visitation.csv").read_text().splitlines()
     (tmp_path / "visitation.csv").write_text("\n".join(lines[:2]) + "\n")  # episode 1's row lost
     with pytest.raises(ValueError, match="different episodes"):
-        train("random", CFG, [0], 2, tmp_path, resume=True, progress=False)
+        train(train_config("random", **CFG), RunConfig(2, [0], tmp_path, resume=True, progress=False))
 
 
 @pytest.mark.parametrize("agent_name", ["sac", "ddpg"])
 def test_sb3_agents_end_to_end_and_unfinished_seeds_rerun(tmp_path, agent_name):
     kw = {"learning_starts": 150, "batch_size": 32}
-    train(agent_name, CFG, [0], 1, tmp_path, progress=False, agent_kwargs=kw)
+    train(train_config(agent_name, sb3=kw, **CFG), RunConfig(1, [0], tmp_path, progress=False))
     rows = _rows(tmp_path)
     assert len(rows[0]) == 1 and rows[0][0]["steps"] == "200" and rows[0][0]["oracle_queries"] == "0"
     _check_visitation_sums(tmp_path)
@@ -255,7 +252,7 @@ def test_sb3_agents_end_to_end_and_unfinished_seeds_rerun(tmp_path, agent_name):
     assert ck["status"] == "finished" and ck["agent_state"] is None  # no SB3 pickles
     ck["status"] = "running"  # as if killed before the seed finished
     ck_path.write_text(json.dumps(ck))
-    train(agent_name, CFG, [0], 1, tmp_path, resume=True, progress=False, agent_kwargs=kw)
+    train(train_config(agent_name, sb3=kw, **CFG), RunConfig(1, [0], tmp_path, resume=True, progress=False))
     assert _rows(tmp_path) == rows  # re-run from scratch, same seed, same rows
 
 
@@ -286,20 +283,34 @@ def test_cli(tmp_path, capsys):
         ]
     )
     cfg = config_from_args(args)
-    assert (cfg.backend, cfg.variant, cfg.start, cfg.index_qubits, cfg.backends.qae.shots) == (
+    qff, bonus = cfg.algorithm, cfg.bonus
+    assert (bonus.backend, qff.variant, cfg.env.start, bonus.index_qubits, bonus.backends.qae.shots) == (
         "exact",
         "corrected",
         "deceptive",
         6,
         16,
     )
-    assert (cfg.policy_bias, cfg.alpha) == (False, 0.5)  # defaults when the options are absent
+    assert (qff.policy_bias, bonus.alpha) == (False, 0.5)  # defaults when the options are absent
     more = config_from_args(
         parser.parse_args(
             ["train", "--agent", "quantfpflow", "--policy-bias", "--alpha", "0", "--seeds", "0", "--out", "x"]
         )
     )
-    assert (more.policy_bias, more.alpha) == (True, 0.0)
+    assert (more.algorithm.policy_bias, more.bonus.alpha) == (True, 0.0)
+    argv = ["train", "--agent", "sac-fp", "--alpha", "2", "--backend", "exact", "--start", "deceptive",
+            "--seeds", "0", "--out", "x"]
+    sac_fp = config_from_args(parser.parse_args(argv))
+    assert (sac_fp.algorithm.bonus.alpha, sac_fp.bonus.backend, sac_fp.env.start) == (2.0, "exact",
+                                                                                       "deceptive")
+    refusals = ((["--agent", "sac", "--alpha", "2"], "--alpha: --agent sac does not take it (only --agent "
+                                                     "quantfpflow / sac-fp)"),
+                (["--agent", "sac-fp", "--variant", "paper"], "--variant: --agent sac-fp does not take it "
+                                                              "(only --agent quantfpflow)"))
+    for argv, named in refusals:
+        assert main(["train", *argv, "--seeds", "0", "--out", str(tmp_path / "refused")]) == 2
+        assert f"qfpflow train: error: {named}" in capsys.readouterr().err
+    assert not (tmp_path / "refused").exists()
     assert run_train(args) == 0
     assert len(read_episodes(tmp_path / "q" / "episodes.csv")) == 4
     assert "seed 1: finished, 2 episodes" in capsys.readouterr().out
@@ -339,8 +350,8 @@ def test_cli(tmp_path, capsys):
 
 def test_resume_of_a_run_written_before_a_config_field_existed(tmp_path, monkeypatch):
     """A config.json and checkpoints without a later field (policy_bias) resume with its default."""
-    cfg = QuantFPFlowConfig(backend="exact", variant="corrected")
-    train("quantfpflow", cfg, [0], 4, tmp_path / "full", progress=False)
+    cfg = dict(backend="exact", variant="corrected")
+    train(train_config("quantfpflow", **cfg), RunConfig(4, [0], tmp_path / "full", progress=False))
     part = tmp_path / "part"
     original, calls = QuantFPFlow._run_episode, {"n": 0}
 
@@ -353,7 +364,7 @@ def test_resume_of_a_run_written_before_a_config_field_existed(tmp_path, monkeyp
     with monkeypatch.context() as mp:
         mp.setattr(QuantFPFlow, "_run_episode", dying)
         with pytest.raises(KeyboardInterrupt):
-            train("quantfpflow", cfg, [0], 4, part, progress=False)
+            train(train_config("quantfpflow", **cfg), RunConfig(4, [0], part, progress=False))
     run = json.loads((part / "config.json").read_text())
     del run["config"]["policy_bias"]
     (part / "config.json").write_text(json.dumps(run))
@@ -361,19 +372,12 @@ def test_resume_of_a_run_written_before_a_config_field_existed(tmp_path, monkeyp
     ck = json.loads(ck_path.read_text())
     del ck["agent_state"]["config"]["policy_bias"]
     ck_path.write_text(json.dumps(ck))
-    train("quantfpflow", cfg, [0], 4, part, resume=True, progress=False)
+    train(train_config("quantfpflow", **cfg), RunConfig(4, [0], part, resume=True, progress=False))
     assert _rows(part) == _rows(tmp_path / "full")
     # a field that is present with another value is still a different run
     with pytest.raises(ValueError, match=r"\['config.policy_bias'\]"):
-        train(
-            "quantfpflow",
-            dataclasses.replace(cfg, policy_bias=True),
-            [0],
-            4,
-            part,
-            resume=True,
-            progress=False,
-        )
+        train(train_config("quantfpflow", **cfg, policy_bias=True),
+              RunConfig(4, [0], part, resume=True, progress=False))
 
 
 def test_a_run_refused_before_its_first_episode_leaves_nothing_behind(tmp_path, monkeypatch):
@@ -386,51 +390,54 @@ def test_a_run_refused_before_its_first_episode_leaves_nothing_behind(tmp_path, 
 
     monkeypatch.setattr(QuantFPFlow, "refresh_density", no_memory)
     with pytest.raises(MemoryError, match="40 GiB"):
-        train("quantfpflow", CFG, [0, 1], 2, out, progress=False)
+        train(train_config("quantfpflow", **CFG), RunConfig(2, [0, 1], out, progress=False))
     assert not out.exists() and (tmp_path / "new").is_dir()
     monkeypatch.undo()
-    train("quantfpflow", CFG, [0, 1], 2, out, progress=False)  # the corrected command, no --resume
+    train(train_config("quantfpflow", **CFG),
+          RunConfig(2, [0, 1], out, progress=False))  # the corrected command, no --resume
     assert len(read_episodes(out / "episodes.csv")) == 4
     # an existing empty directory stays, emptied of what the failed call wrote
     (tmp_path / "empty").mkdir()
     monkeypatch.setattr(QuantFPFlow, "refresh_density", no_memory)
     with pytest.raises(MemoryError):
-        train("quantfpflow", CFG, [0], 2, tmp_path / "empty", progress=False)
+        train(train_config("quantfpflow", **CFG), RunConfig(2, [0], tmp_path / "empty", progress=False))
     assert (tmp_path / "empty").is_dir() and not any((tmp_path / "empty").iterdir())
 
 
 def test_bad_knobs_fail_before_the_run_directory_is_written(tmp_path):
     with pytest.raises(TypeError, match="no_such_argument"):
-        train("sac", CFG, [0], 1, tmp_path / "run", progress=False, agent_kwargs={"no_such_argument": 1})
+        train(train_config("sac", sb3={"no_such_argument": 1}, **CFG),
+              RunConfig(1, [0], tmp_path / "run", progress=False))
     assert not (tmp_path / "run").exists()
 
 
 def test_resume_refuses_a_checkpoint_ahead_of_the_csv_naming_both_counts(tmp_path):
-    train("random", CFG, [0, 1], 3, tmp_path, progress=False)
+    train(train_config("random", **CFG), RunConfig(3, [0, 1], tmp_path, progress=False))
     lines = (tmp_path / "episodes.csv").read_text().splitlines(keepends=True)
     (tmp_path / "episodes.csv").write_text("".join(lines[:-1]))  # seed 1 lost its last row
     with pytest.raises(ValueError, match=r"seed_1\.json says 3 episodes are done but episodes\.csv holds 2"):
-        train("random", CFG, [0, 1], 3, tmp_path, resume=True, progress=False)
+        train(train_config("random", **CFG), RunConfig(3, [0, 1], tmp_path, resume=True, progress=False))
 
 
 def test_unreadable_run_files_are_named(tmp_path):
-    train("random", CFG, [0], 2, tmp_path, progress=False)
+    train(train_config("random", **CFG), RunConfig(2, [0], tmp_path, progress=False))
     ck = tmp_path / "checkpoints" / "seed_0.json"
     ck.write_text(ck.read_text()[:10])
     with pytest.raises(ValueError, match=r"cannot read .*seed_0\.json"):
-        train("random", CFG, [0], 2, tmp_path, resume=True, progress=False)
+        train(train_config("random", **CFG), RunConfig(2, [0], tmp_path, resume=True, progress=False))
     (tmp_path / "config.json").write_text('{"agent": "ran')
     with pytest.raises(ValueError, match=r"cannot read .*config\.json"):
-        train("random", CFG, [0], 2, tmp_path, resume=True, progress=False)
+        train(train_config("random", **CFG), RunConfig(2, [0], tmp_path, resume=True, progress=False))
 
 
 def test_out_that_is_a_file_or_holds_orphan_checkpoints_is_refused(tmp_path):
     (tmp_path / "f").write_text("x")
     with pytest.raises(ValueError, match="is a file"):
-        train("random", CFG, [0], 1, tmp_path / "f", progress=False)
+        train(train_config("random", **CFG), RunConfig(1, [0], tmp_path / "f", progress=False))
     (tmp_path / "orphan" / "checkpoints").mkdir(parents=True)
     with pytest.raises(ValueError, match="no config.json"):
-        train("random", CFG, [0], 1, tmp_path / "orphan", resume=True, progress=False)
+        train(train_config("random", **CFG),
+              RunConfig(1, [0], tmp_path / "orphan", resume=True, progress=False))
 
 
 def sigkill_and_resume(tmp_path, agent_name, cfg, seeds, episodes, agent_kwargs=None, launches=8, seed=2024):
@@ -444,16 +451,16 @@ def sigkill_and_resume(tmp_path, agent_name, cfg, seeds, episodes, agent_kwargs=
     import sys
     import time
 
-    train(agent_name, cfg, seeds, episodes, tmp_path / "full", progress=False, agent_kwargs=agent_kwargs)
+    config = train_config(agent_name, sb3=agent_kwargs, **cfg)
+    train(config, RunConfig(episodes, seeds, tmp_path / "full", progress=False))
     out = tmp_path / "killed"
-    script = (
-        "import json, sys; from agent.quantfpflow import QuantFPFlowConfig; "
+    script = (  # the run as its config.json records it: TrainConfig.from_record gives it back
+        "import dataclasses, json, sys; from agent.config import TrainConfig; "
         "from agent.training import train; "
-        "train(sys.argv[3], QuantFPFlowConfig.from_dict(json.loads(sys.argv[2])), json.loads(sys.argv[4]), "
-        "int(sys.argv[5]), sys.argv[1], resume=True, progress=False, agent_kwargs=json.loads(sys.argv[6]))"
+        "config, run = TrainConfig.from_record(json.loads(sys.argv[2])); "
+        "train(config, dataclasses.replace(run, out=sys.argv[1], resume=True, progress=False))"
     )
-    args = [str(out), json.dumps(cfg.to_dict()), agent_name, json.dumps(seeds), str(episodes),
-            json.dumps(agent_kwargs or {})]
+    args = [str(out), json.dumps(config.record(RunConfig(episodes, seeds)))]
     env = {**os.environ, "PYTHONPATH": os.pathsep.join([os.getcwd(), os.environ.get("PYTHONPATH", "")])}
     rng = np.random.default_rng(seed)
     kills, seen = 0, []
@@ -491,4 +498,4 @@ def sigkill_and_resume(tmp_path, agent_name, cfg, seeds, episodes, agent_kwargs=
 def test_sigkill_at_random_moments_and_resume_equals_uninterrupted(tmp_path):
     """A real kill (SIGKILL of a training process at seeded random moments, no handler runs), resumed
     each time, ends with the rows of an uninterrupted run."""
-    sigkill_and_resume(tmp_path, "quantfpflow", dataclasses.replace(CFG, backend="exact"), [0, 1], 30)
+    sigkill_and_resume(tmp_path, "quantfpflow", {**CFG, "backend": "exact"}, [0, 1], 30)
