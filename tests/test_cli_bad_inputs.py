@@ -124,6 +124,10 @@ ROWS = [
         ("--shots", (*COUNT, str(2**53 + 1))), ("--alpha", ("-1", "nan", "inf", "abc")),
         ("--grover-iterations", ("-1", HUGE, "1000001", *INT_TEXT)),
         ("--annealing-steps", (*COUNT, "1000001")))],
+    # an option of another agent's config: refused, not recorded as a value the agent never uses
+    *[Row("train", opt, (value,), ("--agent", agent), named=f"{opt}: --agent {agent} does not take it")
+      for opt, value, agent in (("--alpha", "0.5", "sac"), ("--eval-qubits", "4", "random"),
+                                ("--variant", "paper", "sac-fp"), ("--backend", "exact", "ddpg"))],
     # ---- reproduce, and its target table1
     Row("reproduce", "--num-seeds", (*COUNT, "1001")), Row("reproduce", "--jobs", (*COUNT, "257")),
     Row("reproduce", "--agents", ("bogus",)), Row("reproduce", "--out", DIR_OUT),

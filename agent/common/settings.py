@@ -63,7 +63,9 @@ def _check(name: str, value, meta: dict):
             raise ValueError(f"{name} must be a bool, but is {value!r}")
         return value
     if kind is str:
-        if value not in meta["choices"]:
+        if meta["choices"] is None and not isinstance(value, str):
+            raise ValueError(f"{name} must be a str, but is {value!r}")
+        if meta["choices"] is not None and value not in meta["choices"]:
             raise ValueError(f"{name} must be one of {meta['choices']}, but is {value!r}")
         return value
     if kind is tuple:

@@ -9,6 +9,7 @@ from pathlib import Path
 import pytest
 
 from agent.common.bonus import BonusConfig
+from agent.common.env import EnvConfig
 from agent.common.settings import setting
 from agent.config import RunConfig, TrainConfig, resume_mismatch
 from agent.quantfpflow.config import QuantFPFlowConfig
@@ -112,3 +113,33 @@ def test_a_new_setting_is_one_field():
     assert Wider.from_flat(Wider(clip=3.0).to_flat()) == Wider(clip=3.0)
     with pytest.raises(ValueError, match=r"clip must be > 0, but is 0.0"):
         Wider(clip=0.0)
+
+
+def test_run_and_train_configs_refuse_bad_values_naming_them():
+    for kwargs, message in (
+        ({"seeds": (0, 0)}, r"seeds must be distinct ints >= 0, at least one, but are \[0, 0\]"),
+        ({"seeds": ()}, r"at least one, but are \[\]"),
+        ({"seeds": (2**32,)}, "seeds must be at most 2^32 - 1"),
+        ({"seeds": "01"}, "seeds must be a sequence of ints, but is '01'"),
+        ({"episodes": 0}, "episodes must be an int >= 1, but is 0"),
+        ({"episodes": 10**6 + 1}, "episodes must be an int <= 1,000,000, but is 1000001"),
+        ({"jobs": 2, "ray_address": "auto"}, "not both; got jobs=2 and ray_address='auto'"),
+        ({"ray_address": "bogus://x"}, "ray_address must be 'local', 'auto'"),
+        ({"out": 3}, "out must be a directory path, but is 3"),
+        ({"resume": 1}, "resume must be a bool, but is 1"),
+    ):
+        with pytest.raises(ValueError, match=message.replace("^", r"\^")):
+            RunConfig(**kwargs)
+    assert RunConfig(seeds=[3, 1]).seeds == (3, 1)
+    with pytest.raises(ValueError, match="unknown agent 'ppo'"):
+        TrainConfig("ppo")
+    with pytest.raises(ValueError, match="'sac' takes a SACConfig, but its config is a QuantFPFlowConfig"):
+        TrainConfig("sac", QuantFPFlowConfig())
+    with pytest.raises(ValueError, match="env must be an EnvConfig"):
+        TrainConfig("random", None, {"start": "origin"})
+    record = TrainConfig("random").record(RunConfig(2, (0,)))
+    with pytest.raises(ValueError, match=r"unknown config keys \['lr'\]"):
+        TrainConfig.from_record({**record, "config": {**record["config"], "lr": 1}})
+    assert TrainConfig.from_record(record) == (TrainConfig("random"), RunConfig(2, (0,)))
+    with pytest.raises(ValueError, match="action_dim must be <= state_dim"):
+        EnvConfig(state_dim=2, action_dim=3)
