@@ -50,7 +50,7 @@ def _build(p: argparse.ArgumentParser) -> argparse.ArgumentParser:
         nargs="+",
         default=None,
         metavar="AGENT",
-        help="train only these agents (quantfpflow random sac ddpg; default all); the report "
+        help="train only these agents (quantfpflow random sac ddpg sac-fp; default all); the report "
         "marks the claims of the others as not measured, and a later run without "
         "--agents into the same --out adds them",
     )

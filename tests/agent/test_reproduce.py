@@ -385,3 +385,17 @@ def test_table1_trains_four_agents_and_writes_markdown(tmp_path, monkeypatch):
     assert rows["random"]["seeds"] == 2 and rows["random"]["episodes_per_seed"] == 1
     with pytest.raises(ValueError, match="seeds"):
         table1.run_table1(tmp_path, seeds=0)
+
+
+def test_agents_option_help_names_every_agent_the_registry_trains():
+    import argparse
+
+    from agent.reproduce.cli import add_parser
+    from agent.reproduce.scales import AGENTS
+
+    sub = argparse.ArgumentParser().add_subparsers()
+    add_parser(sub)
+    p = sub.choices["reproduce"]
+    (action,) = [a for a in p._actions if "--agents" in a.option_strings]
+    listed = action.help.split("(")[1].split(";")[0].split()
+    assert sorted(listed) == sorted(AGENTS)
