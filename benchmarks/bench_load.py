@@ -24,7 +24,7 @@ if ROOT not in sys.path:
 
 from bench_statevector import best_time  # noqa: E402
 
-import statevector.apply as ap  # noqa: E402
+import statevector.kernels.dense as ap  # noqa: E402
 from statevector.apply import apply_1q, apply_matrix  # noqa: E402
 from statevector.blas import blas_info, blas_threads  # noqa: E402
 
@@ -35,7 +35,7 @@ def _spin() -> None:  # pragma: no cover - runs in a child
 
 
 def _threads2(fn, psi, n, u5) -> None:
-    """apply_matrix with its blocks split over two threads (statevector.apply.THREADS = 2)."""
+    """apply_matrix with its blocks split over two threads (statevector.kernels.dense.THREADS = 2)."""
     old, ap.THREADS, ap.PARALLEL_MIN_QUBITS = (ap.THREADS, ap.PARALLEL_MIN_QUBITS), 2, 0
     try:
         fn(psi, n, u5, (0, 2, 4, 6, 8))

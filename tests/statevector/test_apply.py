@@ -1,4 +1,4 @@
-"""Every kernel of statevector/apply.py against a plain reference: the full 2^n matrix, built here with
+"""Every kernel of statevector/kernels/ against a plain reference: the full 2^n matrix, built here with
 numpy.kron from 2x2 elementary matrices, independently of the package."""
 
 import itertools
@@ -9,6 +9,8 @@ import numpy as np
 import pytest
 
 import statevector.apply as ap
+from statevector.kernels import layout
+from tests.statevector.kernel_patch import patch
 from tests.statevector.random_circuits import random_state, random_unitary
 
 I2 = np.eye(2, dtype=complex)
@@ -94,7 +96,7 @@ def test_apply_1q(name):
 @pytest.mark.parametrize("block", [2, 3, 8])
 @pytest.mark.parametrize("name", ["x", "h", "generic", "diag"])
 def test_apply_1q_many_blocks(monkeypatch, block, name):
-    monkeypatch.setattr(ap, "BLOCK", block)
+    patch(monkeypatch, "BLOCK", block)
     u = ONE_QUBIT_MATRICES[name]
     rng = np.random.default_rng(block)
     for n, (q,), controls, cs in _cases(rng, n_max=8, per_n=4):
@@ -161,14 +163,14 @@ def test_control_slice_is_a_view():
     assert axis == {2: 0, 0: 1}
 
 
-@pytest.mark.parametrize("block", [2, ap.BLOCK])
+@pytest.mark.parametrize("block", [2, layout.BLOCK])
 def test_kernels_never_read_uninitialised_scratch(monkeypatch, block):
     """Cirq's trick: every scratch buffer the kernels allocate comes filled with NaN, so a kernel that
     reads one before writing it poisons the state."""
     real_empty, real_empty_like = np.empty, np.empty_like
     monkeypatch.setattr(np, "empty", lambda *a, **kw: _nan(real_empty(*a, **kw)))
     monkeypatch.setattr(np, "empty_like", lambda *a, **kw: _nan(real_empty_like(*a, **kw)))
-    monkeypatch.setattr(ap, "BLOCK", block)
+    patch(monkeypatch, "BLOCK", block)
     rng = np.random.default_rng(50)
     for n in (1, 3, 6, 9):
         psi = random_state(rng, n)

@@ -1,4 +1,4 @@
-"""The fast paths of statevector/apply.py (row / matmul / element-wise forms of apply_1q, the blocked
+"""The fast paths of statevector/kernels/ (row / matmul / element-wise forms of apply_1q, the blocked
 apply_ucry, cached layouts and per-thread scratch) against a plain dense reference: the full 2^n
 matrix, built here with numpy.kron, independently of the package. Every threshold is monkeypatched so
 that each branch runs, and a spy checks that it did."""
@@ -11,6 +11,8 @@ import numpy as np
 import pytest
 
 import statevector.apply as ap
+from statevector.kernels import layout, ucry
+from tests.statevector.kernel_patch import owner, patch
 
 I2 = np.eye(2, dtype=complex)
 P = [np.diag([1.0, 0.0]).astype(complex), np.diag([0.0, 1.0]).astype(complex)]
@@ -108,21 +110,21 @@ def cases(rng, n_values=(1, 2, 3, 4, 8, 10)):
 @pytest.fixture
 def nan_scratch(monkeypatch):
     """Scratch buffers full of NaN, so a kernel that reads one before writing it fails loudly."""
-    real = ap._buffer
+    real = layout.scratch
 
     def buffer(slot, shape, dtype):
         out = real(slot, shape, dtype)
         out.fill(np.nan)
         return out
 
-    monkeypatch.setattr(ap, "_buffer", buffer)
+    patch(monkeypatch, "scratch", buffer)
 
 
 @pytest.mark.parametrize("config", sorted(CONFIGS))
 @pytest.mark.parametrize("name", sorted(MATRICES))
 def test_apply_1q_matches_dense(monkeypatch, nan_scratch, config, name):
     for attr, value in CONFIGS[config].items():
-        monkeypatch.setattr(ap, attr, value)
+        patch(monkeypatch, attr, value)
     u = MATRICES[name]
     rng = np.random.default_rng(zlib.crc32(f"{config}/{name}".encode()))
     for n, q, cs, state in cases(rng, (1, 2, 3, 4, 8) if config != "default" else (1, 2, 3, 4, 8, 10)):
@@ -138,7 +140,7 @@ def test_apply_ucry_matches_dense(monkeypatch, nan_scratch, config):
     settings = {"no_expand": {"UCRY_EXPAND_BELOW": 0}, "expand_all": {"UCRY_EXPAND_BELOW": 1 << 62},
                 "table_cap": {"UCRY_TABLE_MAX": 0, "BLOCK": 8}}.get(config, CONFIGS.get(config, {}))
     for attr, value in settings.items():
-        monkeypatch.setattr(ap, attr, value)
+        patch(monkeypatch, attr, value)
     rng = np.random.default_rng(len(config))
     for n in (1, 2, 3, 4, 6, 8) + ((10,) if config == "default" else ()):
         for target in range(n):
@@ -171,13 +173,13 @@ def test_ucry_seven_controls_every_target():
 
 def _spy(monkeypatch, name):
     calls = []
-    real = getattr(ap, name)
+    real = getattr(owner(name), name)
 
     def wrapper(*args, **kwargs):
         calls.append(args)
         return real(*args, **kwargs)
 
-    monkeypatch.setattr(ap, name, wrapper)
+    patch(monkeypatch, name, wrapper)
     return calls
 
 
@@ -192,7 +194,7 @@ def _spy(monkeypatch, name):
 ])
 def test_each_branch_is_taken(monkeypatch, config, name, q, controls, path):
     for attr, value in config.items():
-        monkeypatch.setattr(ap, attr, value)
+        patch(monkeypatch, attr, value)
     calls = _spy(monkeypatch, path)
     rng = np.random.default_rng(0)
     n = 10
@@ -209,8 +211,8 @@ def test_ucry_expansion_branch_taken(target, ucontrols, expanded):
     rng = np.random.default_rng(1)
     psi = random_state(rng, 10)
     angles = rng.uniform(-1, 1, 8)
-    _, _, tshape, full, _ = ap._ucry_plan(10, target, (), 0, tuple(ucontrols), ap.BLOCK, ap.UCRY_EXPAND_BELOW,
-                                          ap.UCRY_TABLE_MAX)
+    _, _, tshape, full, _ = ucry._ucry_plan(10, target, (), 0, tuple(ucontrols), layout.BLOCK,
+                                            ucry.UCRY_EXPAND_BELOW, ucry.UCRY_TABLE_MAX)
     assert (full != tshape) == expanded
     expected = ucry_reference(10, angles, target, ucontrols, (), 0, psi)
     ap.apply_ucry(psi, 10, angles, target, ucontrols)
@@ -243,7 +245,7 @@ def test_scratch_is_per_thread():
     seen = {}
 
     def grab(key):
-        seen[key] = ap._buffer(0, (16,), np.complex128)
+        seen[key] = layout.scratch(0, (16,), np.complex128)
 
     threads = [threading.Thread(target=grab, args=(k,)) for k in range(2)]
     for t in threads:
@@ -258,7 +260,7 @@ def test_chunks_cover_every_element_once():
         for block in (1, 3, 4, 7, 16, 1 << 20):
             for keep in (None, len(shape) - 1):
                 count = np.zeros(shape, int)
-                for blk in ap._chunks(shape, block, keep):
+                for blk in layout.chunks(shape, block, keep):
                     count[blk] += 1
                     kept = shape[keep] if keep is not None else 1
                     assert count[blk].size <= block * kept

@@ -14,6 +14,7 @@ from statevector.circuit import Instruction
 from statevector.fusion import dense_cost, fuse, gate_cost, is_fusable
 from statevector.gates import Barrier, DiagonalGate, StandardGate, UnitaryGate
 from statevector.simulate import run_circuit
+from tests.statevector.kernel_patch import patch
 
 from .random_circuits import circuits, random_circuit, random_state, random_unitary
 
@@ -146,9 +147,9 @@ def test_cost_model_is_monotone():
                                              ((1, 2), (6, 3)), ((5, 0, 3, 6), ()), ((2,), (0, 1))])
 @pytest.mark.parametrize("block,threads", [(4, 1), (1 << 14, 1), (4, 2)])
 def test_apply_matrix_matches_tensordot_reference(qubits, controls, block, threads, monkeypatch):
-    monkeypatch.setattr(ap, "BLOCK", block)
-    monkeypatch.setattr(ap, "THREADS", threads)
-    monkeypatch.setattr(ap, "PARALLEL_MIN_QUBITS", 3)
+    patch(monkeypatch, "BLOCK", block)
+    patch(monkeypatch, "THREADS", threads)
+    patch(monkeypatch, "PARALLEL_MIN_QUBITS", 3)
     rng = np.random.default_rng(len(qubits) * 7 + len(controls))
     n = 7
     u = random_unitary(rng, 1 << len(qubits))

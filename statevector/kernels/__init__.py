@@ -1,0 +1,1 @@
+"""The state-vector kernels by concern; :mod:`statevector.apply` is their public entry point."""

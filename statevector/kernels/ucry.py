@@ -1,0 +1,128 @@
+"""The uniformly controlled RY (a multiplexor): RY(angles[i]) on the target where the multiplexer
+controls read i, in one blocked, vectorised pass over the state."""
+
+from __future__ import annotations
+
+import functools
+
+import numpy as np
+
+from . import layout
+from .onequbit import apply_1q
+
+__all__ = ["apply_ucry", "UCRY_EXPAND_BELOW", "UCRY_TABLE_MAX"]
+
+#: :func:`apply_ucry` expands its cos/sin tables over the trailing axes when the contiguous run below
+#: its lowest multiplexer control is shorter than this (so numpy's inner loop stays long) ...
+UCRY_EXPAND_BELOW = 64
+#: ... unless the expanded table would hold more than this many entries.
+UCRY_TABLE_MAX = 1 << 18
+
+
+
+@functools.lru_cache(maxsize=1024)
+def _ucry_plan(n, target, controls, ctrl_state, ucontrols, block: int, expand_below: int, table_max: int):
+    """How :func:`apply_ucry` walks ``t[cut.ia]``: its blocks, the transpose and shape that make the
+    2^k table (index ``sum_j b(ucontrols[j]) 2^j``) broadcast over the view (length 2 on the
+    multiplexer-control axes, 1 elsewhere), the shape it is expanded to, and each block's index into it.
+
+    The table is expanded (materialised) over the axes that a block spans when the contiguous run
+    below the lowest multiplexer control is shorter than ``expand_below``, so that numpy's inner loop
+    runs over the whole block rather than over that short run; not if it would exceed ``table_max``."""
+    cut = layout.cut(n, target, controls, ctrl_state, ucontrols)
+    vshape, k = cut.view_shape, len(cut.uaxes)
+    order = tuple(sorted(range(k), key=lambda i: cut.uaxes[k - 1 - i]))  # table axis i: ucontrols[k-1-i]
+    tshape = [1] * len(vshape)
+    for ax in cut.uaxes:
+        tshape[ax] = 2
+    tshape = tuple(tshape)
+    blocks = layout.chunks(vshape, block)
+    full = tshape
+    run = 1
+    for s in vshape[max(cut.uaxes) + 1:]:
+        run *= s
+    if run < expand_below:
+        ax = len(blocks[0]) - 1  # the axis that blocks cut into slices (-1: one block, the whole view)
+        shape = list(tshape)
+        for d in range(ax + 1, len(shape)):
+            shape[d] = vshape[d]
+        if ax >= 0 and tshape[ax] == 1:
+            sl = blocks[0][ax]
+            shape[ax] = sl.stop - sl.start
+        if int(np.prod(shape)) <= table_max:
+            full = tuple(shape)
+    return blocks, order, tshape, full, tuple(_table_index(blk, full, vshape) for blk in blocks)
+
+
+def _table_index(blk: tuple, tshape: tuple, vshape: tuple) -> tuple:
+    """A block's index into a table: the block's own index along axes the table spans, else 0 (a
+    leading integer index drops that axis from both) or the table's whole (broadcast) axis."""
+    out = []
+    for d, i in enumerate(blk):
+        if isinstance(i, int):
+            out.append(i if tshape[d] > 1 else 0)
+        elif tshape[d] == vshape[d] > 1:
+            out.append(i)
+        elif tshape[d] > 1:  # expanded to one block's length; the last block may be shorter
+            out.append(slice(0, min(i.stop, vshape[d]) - i.start))
+        else:
+            out.append(slice(None))
+    return tuple(out)
+
+
+_UCRY_TABLES: dict = {}
+_UCRY_TABLES_MAX = 64
+
+
+def _ucry_table(angles: np.ndarray, order, tshape, full, dtype) -> np.ndarray:
+    """cos(angles/2) and sin(angles/2) laid out (and expanded) for the multiplexor's view; memoised
+    by the angles' bytes and the layout, since a circuit applies the same multiplexor many times."""
+    key = (angles.tobytes(), tuple(order), tuple(tshape), tuple(full), np.dtype(dtype).str)
+    tab = _UCRY_TABLES.get(key)
+    if tab is not None:
+        return tab
+    k = angles.size.bit_length() - 1
+    half = angles * 0.5
+    tab = np.zeros((2, 1 << k), dtype=dtype)  # cos and sin side by side, expanded in one call
+    np.cos(half, out=tab[0].real)
+    np.sin(half, out=tab[1].real)
+    tab = tab.reshape((2,) * (k + 1)).transpose((0, *(1 + i for i in order))).reshape((2, *tshape))
+    if full != tshape:
+        expanded = np.empty((2, *full), dtype=dtype)
+        np.copyto(expanded, tab)
+        tab = expanded
+    tab.setflags(write=False)
+    if len(_UCRY_TABLES) >= _UCRY_TABLES_MAX:
+        _UCRY_TABLES.pop(next(iter(_UCRY_TABLES)))
+    _UCRY_TABLES[key] = tab
+    return tab
+
+
+def apply_ucry(psi, n, angles, target, ucontrols, controls=(), ctrl_state=0) -> None:
+    """Uniformly controlled RY: RY(angles[i]) on ``target`` where ``ucontrols`` read i; one pass."""
+    angles = np.asarray(angles, dtype=float)
+    ucontrols, controls = tuple(ucontrols), tuple(controls)
+    if not ucontrols:
+        c, s = np.cos(angles[0] / 2), np.sin(angles[0] / 2)
+        apply_1q(psi, n, np.array([[c, -s], [s, c]]), target, controls, ctrl_state)
+        return
+    cut = layout.cut(n, target, controls, ctrl_state, ucontrols)
+    t = psi.reshape(cut.shape)
+    a, b = t[cut.ia], t[cut.ib]
+    blocks, order, tshape, full, tix = _ucry_plan(n, target, controls, ctrl_state, ucontrols, layout.BLOCK,
+                                                  UCRY_EXPAND_BELOW, UCRY_TABLE_MAX)
+    tab = _ucry_table(angles, order, tshape, full, a.dtype)
+    c, s = tab[0], tab[1]
+    tmp1 = None
+    for blk, ti in zip(blocks, tix):
+        ab, bb, cb, sb = a[blk], b[blk], c[ti], s[ti]
+        if tmp1 is None or tmp1.shape != ab.shape:
+            tmp1, tmp2 = layout.scratch(0, ab.shape, a.dtype), layout.scratch(1, ab.shape, a.dtype)
+        np.multiply(ab, cb, out=tmp1)
+        np.multiply(bb, sb, out=tmp2)
+        np.subtract(tmp1, tmp2, out=tmp1)  # c a - s b
+        np.multiply(ab, sb, out=tmp2)
+        np.multiply(bb, cb, out=bb)
+        np.add(bb, tmp2, out=bb)  # c b + s a
+        np.copyto(ab, tmp1)
+
