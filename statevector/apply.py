@@ -24,7 +24,10 @@ no copy) and touches only that. Kernels:
 * :func:`apply_matrix` - a k-qubit matrix (the fused gates of :mod:`statevector.fusion`), block by
   block: each block of the state is gathered into a ``(2^k, rest)`` scratch array, multiplied by the
   matrix (one small BLAS call, kept in cache) and scattered back, so no full-size temporary exists;
-* :func:`apply_dense` - a k-qubit matrix by ``tensordot`` on the reshaped tensor (the reference).
+* :func:`apply_dense` - a k-qubit matrix by ``tensordot`` on the reshaped tensor (the reference);
+* :func:`row_norms`, :func:`gather_rows`, :func:`combine_rows` - the state as rows ``psi[i, r]`` over
+  a register (i its index, r the other qubits'): each row's norm, a copy of some rows, and the rows
+  rebuilt as combinations of a few (the eigen route of :mod:`statevector.simulate`).
 
 Speed: ``psi`` is reshaped not to ``(2,) * n`` but to the few axes that the gate's qubits cut it into
 (at most two per qubit), so numpy's inner loops run over long contiguous stretches; those layouts and
@@ -38,10 +41,10 @@ k-qubit matrix and the ``tensordot`` reference); this module is their one public
 
 from __future__ import annotations
 
-from .kernels.dense import apply_dense, apply_matrix
+from .kernels.dense import apply_dense, apply_matrix, combine_rows, gather_rows, row_norms
 from .kernels.layout import control_slice
 from .kernels.onequbit import apply_1q, apply_diagonal, apply_swap
 from .kernels.ucry import apply_ucry
 
 __all__ = ["control_slice", "apply_1q", "apply_diagonal", "apply_swap", "apply_ucry", "apply_matrix",
-           "apply_dense"]
+           "apply_dense", "row_norms", "gather_rows", "combine_rows"]

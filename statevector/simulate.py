@@ -23,7 +23,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .apply import apply_dense, apply_diagonal, apply_matrix
+from .apply import apply_dense, apply_diagonal, apply_matrix, combine_rows, gather_rows, row_norms
 from .blas import blas_threads
 from .dispatch import apply_leaf, reference_matrix, standard_matrix
 from .fusion import fuse
@@ -146,9 +146,9 @@ def _power_parts(op, qubits):
 def _power_runs(data, mapping):
     """Top-level instructions as ``[inst]`` lists, one each, except runs: a (controlled) power of a
     sub-circuit followed by more powers of the same sub-circuit on the same targets, with any gates
-    on other qubits in between (they commute with V and V^dagger on the targets). A run is a list of
-    ``(parts, inst)`` (``parts`` from :func:`_power_parts`, None for a gate in between) ending on a
-    power and holding at least two."""
+    on other qubits in between and after the last (they commute with V and V^dagger on the targets).
+    A run is a list of ``(parts, inst)`` (``parts`` from :func:`_power_parts`, None for a gate in
+    between) holding at least two powers."""
     data = list(data)
     parts = []
     for inst in data:
@@ -160,33 +160,48 @@ def _power_runs(data, mapping):
     out, i = [], 0
     while i < len(data):
         head = parts[i]
-        last, count, j = i, 1, i + 1
+        count, j = 1, i + 1
         while head is not None and j < len(data):
             p = parts[j]
             if p is not None and p[0] is head[0] and p[2] == head[2]:
-                last, count = j, count + 1
+                count += 1
             elif p is not None or not isinstance(getattr(data[j], "operation", None), Gate) \
                     or not getattr(data[j], "is_unitary", True) \
                     or set(mapping[q] for q in data[j].qubits) & set(head[2]):
                 break
             j += 1
-        if count >= 2:
-            out.append([(parts[t], data[t]) for t in range(i, last + 1)])
-            i = last + 1
+        if count >= 2:  # the gates on other qubits after the last power belong to it too
+            out.append([(parts[t], data[t]) for t in range(i, j)])
+            i = j
         else:
             out.append([data[i]])
             i += 1
     return out
 
 
-def _apply_power_run(psi, n, run, mapping) -> bool:
-    """Apply a run from :func:`_power_runs` through the eigendecomposition; False if refused."""
+def _apply_power_run(psi, n, run, mapping, low: int | None = None) -> bool:
+    """Apply a run from :func:`_power_runs` through the eigendecomposition; False if refused. ``low``:
+    psi is known to be zero beyond its first 2^low amplitudes (the first pass runs on those only).
+
+    After ``V^dagger`` the state is rows ``psi[i, r]`` over the eigenbasis of the targets, and nothing
+    in the run mixes rows (diagonal phases on the targets, gates on other qubits), so each row keeps its
+    norm to the end. Where all but a few rows are (numerically) empty, as in phase estimation, whose
+    ``A|0>`` lies in the span of two eigenvectors of Q, the run goes on a compact state of those rows
+    only (:func:`_compact_run`); the rows left out have a total norm of at most
+    :data:`EIGEN_DROP_TOL` times the state's, which bounds the change to the result."""
     eig = eigen_route(run[0][0][0])
     if eig is None:
         return False
     v, lam = eig
     targets = run[0][0][2]
-    apply_matrix(psi, n, v.conj().T, targets)
+    if not max(targets) < low < n:
+        low = n
+    head = psi[:1 << low]  # psi is zero beyond it, and stays so under V^dagger on the targets
+    apply_matrix(head, low, v.conj().T, targets)
+    keep = _support(row_norms(head, low, targets))
+    if len(keep) <= (1 << len(targets)) // 2:
+        _compact_run(psi, n, run, mapping, v, lam, targets, keep, low)
+        return True
     for parts, inst in run:
         if parts is None:
             apply_operation(psi, n, inst.operation, tuple(mapping[q] for q in inst.qubits))
@@ -195,6 +210,44 @@ def _apply_power_run(psi, n, run, mapping) -> bool:
             apply_diagonal(psi, n, lam ** e, targets, controls, ctrl_state)
     apply_matrix(psi, n, v, targets)
     return True
+
+
+#: :func:`_apply_power_run` leaves out the eigen-rows whose squared norms sum to at most
+#: ``EIGEN_DROP_TOL^2`` times the state's squared norm (the result moves by at most that much).
+EIGEN_DROP_TOL = 1e-14
+
+
+def _support(norms: np.ndarray) -> np.ndarray:
+    """The rows to keep, ascending: all but the smallest ones whose squared norms (``norms``) sum to at
+    most ``EIGEN_DROP_TOL^2`` of the total (at least one row)."""
+    order = np.argsort(norms, kind="stable")
+    csum = np.cumsum(norms[order])
+    drop = int(np.searchsorted(csum, EIGEN_DROP_TOL ** 2 * csum[-1], side="right"))
+    return np.sort(order[min(drop, norms.size - 1):])
+
+
+def _compact_run(psi, n, run, mapping, v, lam, targets, keep, low) -> None:
+    """The run on the kept eigen-rows only: a state of ``n - k + b`` qubits (the other qubits, renumbered
+    in order, and b qubits indexing the kept rows, padded with empty rows), then ``psi = V[:, keep] C``.
+    The rows are gathered from ``psi``'s first 2^low amplitudes (zero beyond)."""
+    k, m = len(targets), len(keep)
+    others = [q for q in range(n) if q not in set(targets)]
+    local = {q: j for j, q in enumerate(others)}
+    b = max(1, (m - 1).bit_length())
+    n2 = n - k + b
+    c = np.zeros(1 << n2, dtype=psi.dtype)
+    rows = c.reshape(1 << b, -1)
+    gather_rows(psi[:1 << low], low, targets, keep, rows[:m, :1 << (low - k)])
+    lam_rows = np.ones(1 << b, dtype=complex)
+    lam_rows[:m] = lam[keep]
+    row_qubits = tuple(range(n - k, n2))
+    for parts, inst in run:
+        if parts is None:
+            apply_operation(c, n2, inst.operation, tuple(local[mapping[q]] for q in inst.qubits))
+        else:
+            _, e, _, controls, ctrl_state = parts
+            apply_diagonal(c, n2, lam_rows ** e, row_qubits, tuple(local[q] for q in controls), ctrl_state)
+    combine_rows(psi, n, targets, v[:, keep], rows[:m])
 
 
 #: Rough costs in BLAS multiply-adds: one elementwise kernel pass per amplitude, and the Python
@@ -261,14 +314,44 @@ def run_circuit(circuit, psi: np.ndarray, method: str = "fast", qubits=None, fus
     n = psi.size.bit_length() - 1
     mapping = list(range(circuit.num_qubits)) if qubits is None else list(qubits)
     data = fuse(circuit.data, circuit.num_qubits) if fusion and method != "dense" else circuit.data
+    items = list(_power_runs(data, mapping)) if method == "fast" else [[i] for i in data]
+    # "fast": while the gates so far touch only the lowest `low` qubits and psi is zero beyond its
+    # first 2^low amplitudes (as |0...0> is), they run on that prefix as a `low`-qubit state
+    low = _prefix_width(items, mapping, psi, n) if method == "fast" else n
     with blas_threads(1) if n >= BLAS_PIN_MIN_QUBITS else contextlib.nullcontext():
-        for item in _power_runs(data, mapping) if method == "fast" else ([i] for i in data):
-            if len(item) > 1 and _apply_power_run(psi, n, item, mapping):
+        for item in items:
+            before = low
+            if low < n:
+                low = max(low, _item_width(item, mapping))
+            sub = psi[:1 << low] if low < n else psi
+            if len(item) > 1 and _apply_power_run(sub, low, item, mapping, before):
                 continue
             for inst in item if len(item) == 1 else (inst for _, inst in item):
-                apply_operation(psi, n, inst.operation, tuple(mapping[q] for q in inst.qubits),
+                apply_operation(sub, low, inst.operation, tuple(mapping[q] for q in inst.qubits),
                                 method=method)
     return psi
+
+
+def _item_width(item, mapping) -> int:
+    """1 + the highest qubit of psi that an item of :func:`_power_runs` touches."""
+    insts = item if len(item) == 1 else [inst for _, inst in item]
+    return 1 + max((mapping[q] for inst in insts for q in inst.qubits), default=-1)
+
+
+#: :func:`run_circuit` runs a prefix of the circuit on a prefix of psi only from this many qubits on.
+PREFIX_MIN_QUBITS = 12
+
+
+def _prefix_width(items, mapping, psi, n) -> int:
+    """The width the first item needs, if psi is zero beyond its first 2^width amplitudes; else n."""
+    if n < PREFIX_MIN_QUBITS or not items:
+        return n
+    low = _item_width(items[0], mapping)
+    step = 1 << 16
+    for start in range(1 << low, psi.size, step):  # stops at the first non-zero block
+        if psi[start:start + step].any():
+            return n
+    return low
 
 
 class _OneGate(NamedTuple):

@@ -50,13 +50,20 @@ def marginal_probabilities(probs: np.ndarray, n: int, qargs) -> np.ndarray:
     of all 2^n basis states (a state's ``|psi|^2`` or a density matrix's diagonal)."""
     if not n:
         return probs
-    t = probs.reshape((2,) * n)
-    keep = [n - 1 - q for q in reversed(qargs)]  # most significant first
-    drop = tuple(a for a in range(n) if a not in keep)
+    keep = set(qargs)
+    shape, kept = [], []  # highest qubit first: an axis of 2 per kept qubit, one axis per dropped run
+    for q in range(n - 1, -1, -1):
+        if q not in keep and kept and not kept[-1]:
+            shape[-1] *= 2
+        else:
+            shape.append(2)
+            kept.append(q in keep)
+    t = probs.reshape(shape)
+    drop = tuple(a for a, k in enumerate(kept) if not k)
     if drop:
-        t = t.sum(axis=drop)
-    remaining = sorted(keep)
-    return np.transpose(t, [remaining.index(a) for a in keep]).ravel()
+        t = t.sum(axis=drop)  # a few long axes: numpy sums long contiguous runs, not 2^n tiny ones
+    desc = sorted(keep, reverse=True)  # the axes of t
+    return np.transpose(t, [desc.index(q) for q in reversed(qargs)]).ravel()
 
 
 def _bits(index: int, n: int) -> str:
@@ -200,8 +207,15 @@ class Statevector:
         qargs = self._check_qargs(qargs)
         n = self.num_qubits
         check_probabilities(n)
-        probs = marginal_probabilities(self._data.real ** 2 + self._data.imag ** 2 if n else
-                                       np.abs(self._data) ** 2, n, qargs)
+        low = 0  # the lowest qubits, all left out: summed first, in one pass without a full-size temporary
+        while low < n and low not in qargs:
+            low += 1
+        if low:
+            x = np.ascontiguousarray(self._data).view(np.float64).reshape(-1, 2 << low)
+            probs = marginal_probabilities(np.einsum("ij,ij->i", x, x), n - low, [q - low for q in qargs])
+        else:
+            probs = marginal_probabilities(self._data.real ** 2 + self._data.imag ** 2 if n else
+                                           np.abs(self._data) ** 2, n, qargs)
         return np.round(probs, decimals) if decimals is not None else probs
 
     def probabilities_dict(self, qargs=None, decimals: int | None = None) -> dict[str, float]:

@@ -10,7 +10,8 @@ import numpy as np
 
 from . import layout
 
-__all__ = ["apply_matrix", "apply_dense", "SKIP_ZERO_MIN_QUBITS", "THREADS", "PARALLEL_MIN_QUBITS"]
+__all__ = ["apply_matrix", "apply_dense", "row_norms", "gather_rows", "combine_rows", "SKIP_ZERO_MIN_QUBITS",
+           "THREADS", "PARALLEL_MIN_QUBITS"]
 
 #: :func:`apply_matrix` skips all-zero blocks for matrices on at least this many qubits (where the
 #: product costs 2^k multiply-adds per amplitude, and a test for zeros one pass).
@@ -100,3 +101,59 @@ def apply_dense(psi, n, matrix, qubits, controls=(), ctrl_state=0) -> None:
     t_axes = [axis[q] for q in reversed(qubits)]  # u's input axes carry qubits[k-1], ..., qubits[0]
     res = np.tensordot(u, view, axes=(list(range(k, 2 * k)), t_axes))
     view[...] = np.moveaxis(res, list(range(k)), t_axes)
+
+
+# ---- the state as rows over a register: psi[i, r] with i the index of ``qubits`` (sum_j b(qubits[j]) 2^j)
+# and r the index of the other qubits (bit j = the j-th lowest other qubit) ------------------------------
+
+def _rows_view(psi, n, qubits):
+    shape, _, perm, blocks = _matrix_plan(n, tuple(qubits), (), 0, layout.BLOCK)
+    v = psi.reshape(shape).transpose(perm)
+    return v, v.shape[len(qubits):], blocks
+
+
+def row_norms(psi, n, qubits) -> np.ndarray:
+    """The squared norm of each row ``psi[i, :]`` (2^k floats), one blocked pass, no full-size temporary."""
+    v, _, blocks = _rows_view(psi, n, qubits)
+    dim = 1 << len(qubits)
+    out = np.zeros(dim)
+    b1 = None
+    for blk in blocks:
+        xb = v[blk]
+        if b1 is None or b1.shape != xb.shape:
+            b1 = layout.scratch(0, xb.shape, psi.dtype)
+        np.copyto(b1, xb)
+        f = b1.reshape(dim, -1).view(np.float64)
+        out += np.einsum("ij,ij->i", f, f)
+    return out
+
+
+def gather_rows(psi, n, qubits, rows, out: np.ndarray) -> None:
+    """``out[j, :] = psi[rows[j], :]`` for ``out`` of shape ``(len(rows), 2^(n-k))`` (each ``out[j]``
+    contiguous; ``out`` itself may be a column slice of a wider array)."""
+    v, rest, _ = _rows_view(psi, n, qubits)
+    k = len(qubits)
+    if out.shape != (len(rows), 1 << (n - k)):
+        raise ValueError(f"out {out.shape} does not fit {len(rows)} rows of {n - k} qubits")
+    for j, i in enumerate(rows):
+        np.copyto(out[j].reshape(rest), v[tuple((int(i) >> (k - 1 - a)) & 1 for a in range(k))])
+
+
+def combine_rows(psi, n, qubits, weights: np.ndarray, src: np.ndarray) -> None:
+    """``psi[i, :] = sum_j weights[i, j] src[j, :]`` (weights 2^k x m, src m x 2^(n-k)), overwriting
+    ``psi`` block by block: the m-row form of :func:`apply_matrix` after a gather."""
+    v, rest, blocks = _rows_view(psi, n, qubits)
+    k = len(qubits)
+    dim, m = 1 << k, weights.shape[1]
+    if weights.shape[0] != dim or src.shape[0] != m:
+        raise ValueError(f"weights {weights.shape} and rows {src.shape} do not fit {k} qubits")
+    w = np.asarray(weights, dtype=psi.dtype)
+    s = src.reshape((m,) + rest)
+    b2 = None
+    for blk in blocks:
+        xb = v[blk]
+        if b2 is None or b2.shape != xb.shape:
+            b2 = layout.scratch(1, xb.shape, psi.dtype)
+        sb = s[(slice(None),) + blk[k:]].reshape(m, -1)
+        np.matmul(w, sb, out=b2.reshape(dim, -1))
+        np.copyto(xb, b2)

@@ -265,3 +265,37 @@ def test_chunks_cover_every_element_once():
                     kept = shape[keep] if keep is not None else 1
                     assert count[blk].size <= block * kept
                 assert np.all(count == 1), (shape, block, keep)
+
+
+def rows_reference(psi, n, qubits):
+    """psi as rows [i, r] by index arithmetic: i = sum_j b(qubits[j]) 2^j, r = the other qubits in order."""
+    others = [q for q in range(n) if q not in qubits]
+    out = np.zeros((1 << len(qubits), 1 << len(others)), dtype=complex)
+    for idx in range(1 << n):
+        i = sum(((idx >> q) & 1) << j for j, q in enumerate(qubits))
+        r = sum(((idx >> q) & 1) << j for j, q in enumerate(others))
+        out[i, r] = psi[idx]
+    return out
+
+
+@pytest.mark.parametrize("qubits", [(0,), (3,), (1, 4), (4, 1), (0, 2, 5), (5, 3, 0, 1), (0, 1, 2, 3, 4, 5)])
+@pytest.mark.parametrize("block", [4, 1 << 14])
+def test_row_kernels_match_index_arithmetic(monkeypatch, nan_scratch, qubits, block):
+    patch(monkeypatch, "BLOCK", block)
+    n = 6
+    rng = np.random.default_rng(len(qubits) + block)
+    psi = random_state(rng, n)
+    ref = rows_reference(psi, n, qubits)
+    np.testing.assert_allclose(ap.row_norms(psi, n, qubits), np.sum(np.abs(ref) ** 2, axis=1), atol=1e-15)
+    pick = rng.choice(1 << len(qubits), size=min(3, 1 << len(qubits)), replace=False)
+    wide = np.full((len(pick), 2 << (n - len(qubits))), np.nan, dtype=complex)  # a column slice of it
+    ap.gather_rows(psi, n, qubits, pick, wide[:, : 1 << (n - len(qubits))])
+    np.testing.assert_array_equal(wide[:, : 1 << (n - len(qubits))], ref[pick])
+    w = rng.standard_normal((1 << len(qubits), len(pick))) + 0j
+    src = rng.standard_normal((len(pick), 1 << (n - len(qubits)))) + 1j
+    ap.combine_rows(psi, n, qubits, w, src)
+    np.testing.assert_allclose(rows_reference(psi, n, qubits), w @ src, atol=1e-13)
+    with pytest.raises(ValueError, match="do not fit"):
+        ap.combine_rows(psi, n, qubits, w[:, :1], src)
+    with pytest.raises(ValueError, match="does not fit"):
+        ap.gather_rows(psi, n, qubits, pick, wide)

@@ -39,7 +39,7 @@ def test_controlled_powers_match_walk_and_dense(seed, monkeypatch):
     monkeypatch.setattr(sm, "_apply_power_run",
                         lambda *a, f=sm._apply_power_run: taken.append(len(a[2])) or f(*a))
     out = states(qc, seed)
-    assert taken == [4 + 3]  # one run: the four powers and the three H between them
+    assert taken == [4 + 3 + 4]  # one run: the four powers, the three H between them and the four after
     assert np.max(np.abs(out["fast"] - out["gates"])) <= 1e-12
     assert np.max(np.abs(out["fast"] - out["dense"])) <= 1e-12
     assert sm.eigen_route(qc.data[3 + 1].operation.base.base) is not None
@@ -91,3 +91,91 @@ def test_guard_falls_back_to_the_matrix_power(monkeypatch):
     out = states(qc, 5)
     assert len(calls) == 3
     assert np.max(np.abs(out["fast"] - out["gates"])) <= 1e-12
+
+
+def grover_qpe(nw: int, m: int, seed: int) -> QuantumCircuit:
+    """QPE of a Grover operator Q = -A S0 A^dagger S_chi (good: the top work qubit reads 1) on A|0>,
+    which lies in the span of two eigenvectors of Q: the eigen route's compact case."""
+    a = random_circuit(np.random.default_rng(seed), nw, 12, kinds=["h", "ry", "rz", "cx", "u"])
+    q = QuantumCircuit(nw)
+    q.z(nw - 1)                                         # S_chi
+    q.compose(a.inverse(), inplace=True)
+    q.diagonal([-1.0] + [1.0] * ((1 << nw) - 1), list(range(nw)))  # S0 = I - 2|0><0|
+    q.compose(a, inplace=True)
+    q.diagonal([-1.0] * (1 << nw), list(range(nw)))     # the sign
+    work, ev = QuantumRegister(nw, "work"), QuantumRegister(m, "ev")
+    qc = QuantumCircuit(work, ev)
+    qc.append(a.to_gate("A"), work)
+    qc.h(ev)
+    gate = q.to_gate("Q")
+    for j in range(m):
+        qc.append(gate.power(2 ** j).control(1), [ev[j], *work])
+    for j in range(m):
+        qc.h(ev[j])
+    return qc
+
+
+def spy_prefix(monkeypatch) -> dict:
+    """The widths run_circuit starts with, per state size."""
+    seen: dict = {}
+    real = sm._prefix_width
+
+    def spy(items, mapping, psi, n):
+        out = real(items, mapping, psi, n)
+        seen.setdefault(n, []).append(out)
+        return out
+
+    monkeypatch.setattr(sm, "_prefix_width", spy)
+    return seen
+
+
+def zero_state(n):
+    psi = np.zeros(1 << n, dtype=complex)
+    psi[0] = 1
+    return psi
+
+
+def test_compact_route_on_the_two_eigenvectors_of_grover(monkeypatch):
+    qc = grover_qpe(4, 8, seed=3)  # 12 qubits: the prefix of psi runs too
+    kept = []
+    monkeypatch.setattr(sm, "_compact_run", lambda *a, f=sm._compact_run: kept.append(len(a[7])) or f(*a))
+    widths = spy_prefix(monkeypatch)
+    out = {meth: Statevector(zero_state(12)).evolve(qc, method=meth).data for meth in ("fast", "gates")}
+    assert kept == [2]
+    assert widths[12] == [5]  # the first gates (A, and H on the first evaluation qubit) on 2^5 amplitudes
+    assert np.max(np.abs(out["fast"] - out["gates"])) <= 1e-12
+    dense = Statevector(zero_state(12)).evolve(qc, method="dense").data
+    assert np.max(np.abs(out["fast"] - dense)) <= 1e-12
+
+
+def test_compact_route_off_gives_the_same_state(monkeypatch):
+    qc = grover_qpe(3, 5, seed=4)
+    fast = Statevector(zero_state(8)).evolve(qc).data
+    monkeypatch.setattr(sm, "EIGEN_DROP_TOL", 0.0)  # nothing is dropped: the full eigen route
+    monkeypatch.setattr(sm, "_compact_run", None)  # fails if called
+    full = Statevector(zero_state(8)).evolve(qc).data
+    assert np.max(np.abs(fast - full)) <= 1e-12
+
+
+def test_support_drops_at_most_the_tolerance():
+    norms = np.array([0.5, 1e-31, 0.25, 2e-30, 0.0, 0.25])
+    assert sm._support(norms).tolist() == [0, 2, 5]
+    assert sm._support(np.zeros(4)).tolist() == [3]  # an empty state keeps one (empty) row
+    rng = np.random.default_rng(0)
+    for _ in range(20):
+        norms = rng.uniform(0, 1, 16) ** 40
+        keep = sm._support(norms)
+        dropped = np.delete(norms, keep)
+        assert dropped.sum() <= sm.EIGEN_DROP_TOL ** 2 * norms.sum()
+        assert keep.size == 16 or norms[keep].min() >= dropped.max()
+
+
+def test_prefix_is_not_taken_when_psi_is_not_zero_above(monkeypatch):
+    qc = grover_qpe(4, 8, seed=5)
+    psi = zero_state(12) * np.sqrt(0.5)
+    psi[-1] = np.sqrt(0.5)  # one amplitude at the top: the state is not zero beyond any prefix
+    widths = spy_prefix(monkeypatch)
+    fast = Statevector(psi).evolve(qc).data
+    assert widths[12] == [12]
+    gates = Statevector(psi).evolve(qc, method="gates").data
+    assert np.max(np.abs(fast - gates)) <= 1e-12
