@@ -28,6 +28,8 @@ the number of qubits of the dense matrix.
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 from .dispatch import apply_leaf, standard_matrix
@@ -126,20 +128,16 @@ def _fused_matrix(group: _Group, qubits: list[int]) -> np.ndarray:
         for inst in group.insts:
             apply_leaf(vec, k, inst.operation, tuple(local[q] for q in inst.qubits))
         return vec
-    # column j of U is U|j>: the 2^k columns side by side are one 2k-qubit "state" whose low k
-    # qubits are the row index (flat index j * 2^k + i), so a kernel applies a gate to all columns
+    # U row-major is a 2k-qubit "state" whose high k qubits are the row index, so a kernel applies a
+    # gate to all columns at once (on the row qubits j + k). A pending run of 1-qubit gates on row bit j
+    # is one batched 2x2 product over the rows seen as (higher bits, bit j, lower bits and columns); a
+    # standard gate whose action is a row permutation or scaling (cx, cz, swap, ...: cached) one pass
     dim = 1 << k
-    mat = np.eye(dim, dtype=complex).ravel()
+    u = np.eye(dim, dtype=complex)
     pending: dict[int, np.ndarray] = {}
 
-    def apply_pending(j: int) -> None:
-        g = pending.pop(j)
-        view = mat.reshape(-1, 2, 1 << j)  # (higher row bits and columns, row bit j, lower row bits)
-        a, b = view[:, 0], view[:, 1]
-        a0 = g[0, 0] * a + g[0, 1] * b
-        b *= g[1, 1]
-        b += g[1, 0] * a
-        a[...] = a0
+    def flush(j: int) -> np.ndarray:
+        return np.matmul(pending.pop(j), u.reshape(1 << (k - 1 - j), 2, dim << j)).reshape(dim, dim)
 
     for inst in group.insts:
         js = tuple(local[q] for q in inst.qubits)
@@ -149,11 +147,53 @@ def _fused_matrix(group: _Group, qubits: list[int]) -> np.ndarray:
             continue
         for j in js:
             if j in pending:
-                apply_pending(j)
-        apply_leaf(mat, 2 * k, inst.operation, js)
+                u = flush(j)
+        key = _gate_key(inst.operation)
+        kind, data = _embedded(key, js, k) if key is not None else ("", None)
+        if kind == "perm":
+            u = u[data]
+        elif kind == "diag":
+            u *= data[:, None]
+        else:
+            apply_leaf(u.ravel(), 2 * k, inst.operation, tuple(j + k for j in js))
     for j in list(pending):
-        apply_pending(j)
-    return mat.reshape(dim, dim).T
+        u = flush(j)
+    return u
+
+
+def _gate_key(op):
+    """A hashable key of a standard gate (possibly controlled), else None."""
+    if isinstance(op, StandardGate):
+        return op.name, op.params
+    if isinstance(op, ControlledGate) and isinstance(op.base, StandardGate):
+        return op.base.name, op.base.params, op.num_ctrl_qubits, op.ctrl_state
+    return None
+
+
+def _embed(op, js: tuple, k: int) -> tuple:
+    """The action of ``op`` on local qubits ``js`` of k as ``("perm", src)`` (``(E U)[r] = U[src[r]]``),
+    ``("diag", d)`` or ``("dense", None)``; E built with the simulator's own kernel on the identity."""
+    dim = 1 << k
+    cols = np.eye(dim, dtype=complex).ravel()
+    apply_leaf(cols, 2 * k, op, js)
+    e = cols.reshape(dim, dim).T
+    if np.count_nonzero(e) == dim:
+        src = np.argmax(e != 0, axis=1)  # the one column each row reads
+        if np.all(e[np.arange(dim), src] == 1):
+            return "perm", src
+        if np.array_equal(src, np.arange(dim)):
+            return "diag", np.ascontiguousarray(e.diagonal())
+    return "dense", None
+
+
+@functools.lru_cache(maxsize=4096)
+def _embedded(key, js: tuple, k: int) -> tuple:
+    """:func:`_embed` of the standard gate that ``key`` (:func:`_gate_key`) names, built once (read-only)."""
+    base = StandardGate(key[0], key[1])
+    kind, data = _embed(base if len(key) == 2 else ControlledGate.of(base, key[2], key[3]), js, k)
+    if data is not None:
+        data.setflags(write=False)
+    return kind, data
 
 
 def _emitted_cost(group: _Group, n: int) -> float:

@@ -218,3 +218,29 @@ def test_measurements_and_conditioned_gates_are_fusion_barriers():
     qc2 = QuantumCircuit(qr, cr)
     qc2.append(sub.to_gate(), [0]).c_if(cr, 0)  # a conditioned sub-circuit is not inlined
     assert fuse(qc2.data, 2)[0] is qc2.data[0]
+
+
+@pytest.mark.parametrize(("gate", "qubits", "kind"), [
+    (StandardGate("x").control(1), (2, 0), "perm"), (StandardGate("swap"), (1, 2), "perm"),
+    (StandardGate("x").control(2, ctrl_state=1), (0, 2, 1), "perm"),
+    (StandardGate("z").control(1), (0, 1), "diag"), (StandardGate("p", (0.3,)).control(2), (2, 1, 0), "diag"),
+    (StandardGate("h").control(1), (1, 0), "dense"), (StandardGate("ry", (0.2,)).control(1), (0, 2), "dense"),
+])
+def test_fused_matrix_builds_each_kind_of_gate_exactly(gate, qubits, kind):
+    """The fused group's matrix (1-qubit runs batched, cached permutations and scalings, other gates by
+    the kernels) against the plain reference matrix of the same gates as one sub-circuit."""
+    import statevector.fusion as fu
+    from statevector.dispatch import reference_matrix
+
+    assert fu._embedded(fu._gate_key(gate), qubits, 3)[0] == kind
+    rng = np.random.default_rng(len(qubits))
+    qc = QuantumCircuit(3)
+    for q in range(3):
+        qc.unitary(random_unitary(rng, 2), [q])
+    qc.append(gate, list(qubits))
+    qc.ry(0.4, qubits[-1])
+    qc.append(gate, list(qubits))
+    qc.rz(0.9, 0)
+    group = fu._Group(qc.data[0], False, 0.0)
+    group.insts = list(qc.data)
+    np.testing.assert_allclose(fu._fused_matrix(group, [0, 1, 2]), reference_matrix(qc.to_gate()), atol=1e-13)
