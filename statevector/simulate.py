@@ -347,10 +347,11 @@ def _prefix_width(items, mapping, psi, n) -> int:
     if n < PREFIX_MIN_QUBITS or not items:
         return n
     low = _item_width(items[0], mapping)
-    step = 1 << 16
-    for start in range(1 << low, psi.size, step):  # stops at the first non-zero block
+    start, step = 1 << low, 64
+    while start < psi.size:  # blocks growing to 2^16: a state that is not zero above stops at once
         if psi[start:start + step].any():
             return n
+        start, step = start + step, min(2 * step, 1 << 16)
     return low
 
 

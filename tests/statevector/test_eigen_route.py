@@ -179,3 +179,15 @@ def test_prefix_is_not_taken_when_psi_is_not_zero_above(monkeypatch):
     assert widths[12] == [12]
     gates = Statevector(psi).evolve(qc, method="gates").data
     assert np.max(np.abs(fast - gates)) <= 1e-12
+
+
+@pytest.mark.parametrize("where", [None, 1 << 5, (1 << 5) + 100, 3000, (1 << 14) - 1])
+def test_prefix_width_scans_every_amplitude_above(where):
+    qc = QuantumCircuit(14)
+    qc.h(4)
+    qc.cx(4, 13)
+    items = [[inst] for inst in qc.data]
+    psi = zero_state(14)
+    if where is not None:
+        psi[where] = 1e-300  # any non-zero amplitude beyond the first 2^5 rules the prefix out
+    assert sm._prefix_width(items, list(range(14)), psi, 14) == (5 if where is None else 14)
