@@ -118,7 +118,7 @@ def apply_1q(psi, n, matrix, qubit, controls=(), ctrl_state=0) -> None:
             np.copyto(ab, bb)
             np.copyto(bb, tmp)
         return
-    real = all(c.imag == 0 for c in coeffs)
+    real = u00.imag == u01.imag == u10.imag == u11.imag == 0
     if cut.lowest and psi.dtype == np.complex128:
         if qubit <= KRON_MAX_QUBIT:
             _apply_rows(psi, n, coeffs, qubit, cut)
