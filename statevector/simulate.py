@@ -199,7 +199,7 @@ def _apply_power_run(psi, n, run, mapping, low: int | None = None) -> bool:
     head = psi[:1 << low]  # psi is zero beyond it, and stays so under V^dagger on the targets
     apply_matrix(head, low, v.conj().T, targets)
     keep = _support(row_norms(head, low, targets))
-    if len(keep) <= (1 << len(targets)) // 2:
+    if len(keep) <= (1 << len(targets)) // 8:  # the compact state: at most an eighth of psi
         _compact_run(psi, n, run, mapping, v, lam, targets, keep, low)
         return True
     for parts, inst in run:
