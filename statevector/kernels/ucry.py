@@ -10,7 +10,11 @@ import numpy as np
 from . import layout
 from .onequbit import apply_1q
 
-__all__ = ["apply_ucry", "UCRY_EXPAND_BELOW", "UCRY_TABLE_MAX"]
+__all__ = ["apply_ucry", "UCRY_EXPAND_BELOW", "UCRY_TABLE_MAX", "UCRY_FULL_MAX_QUBITS"]
+
+#: An uncontrolled ucry on a state of at most this many qubits goes through two tables as long as the
+#: state (:func:`_ucry_full`: three numpy calls instead of the blocked form's seven on the halves).
+UCRY_FULL_MAX_QUBITS = 12
 
 #: :func:`apply_ucry` expands its cos/sin tables over the trailing axes when the contiguous run below
 #: its lowest multiplexer control is shorter than this (so numpy's inner loop stays long) ...
@@ -106,6 +110,9 @@ def apply_ucry(psi, n, angles, target, ucontrols, controls=(), ctrl_state=0) -> 
         c, s = np.cos(angles[0] / 2), np.sin(angles[0] / 2)
         apply_1q(psi, n, np.array([[c, -s], [s, c]]), target, controls, ctrl_state)
         return
+    if not controls and n <= UCRY_FULL_MAX_QUBITS and psi.dtype == np.complex128:
+        _ucry_full(psi, n, angles, target, ucontrols)
+        return
     cut = layout.cut(n, target, controls, ctrl_state, ucontrols)
     t = psi.reshape(cut.shape)
     a, b = t[cut.ia], t[cut.ib]
@@ -126,3 +133,51 @@ def apply_ucry(psi, n, angles, target, ucontrols, controls=(), ctrl_state=0) -> 
         np.add(bb, tmp2, out=bb)  # c b + s a
         np.copyto(ab, tmp1)
 
+
+
+def _full_tables(angles: np.ndarray, n: int, target: int, ucontrols: tuple) -> tuple:
+    """Per float of the state's float view: cos(angle/2), and -sin (target bit 0) or +sin (bit 1) of
+    the angle its multiplexer controls select; for targets <= 2 also the index of each float's partner
+    (the amplitude with the target bit flipped). Memoised like :func:`_ucry_table`."""
+    key = ("full", angles.tobytes(), n, target, ucontrols)
+    tab = _UCRY_TABLES.get(key)
+    if tab is not None:
+        return tab
+    idx = np.arange(1 << n)
+    sel = np.zeros(1 << n, dtype=np.intp)
+    for j, u in enumerate(ucontrols):
+        sel |= ((idx >> u) & 1) << j
+    half = angles * 0.5
+    cos = np.repeat(np.cos(half)[sel], 2)
+    sin = np.repeat(np.sin(half)[sel] * (((idx >> target) & 1) * 2.0 - 1.0), 2)
+    perm = None
+    if target <= 2:  # a reversed view of runs this short is slower than one gather
+        partner = 2 * (idx ^ (1 << target))
+        perm = np.empty(2 << n, dtype=np.intp)
+        perm[0::2], perm[1::2] = partner, partner + 1
+    for arr in (cos, sin, perm):
+        if arr is not None:
+            arr.setflags(write=False)
+    if len(_UCRY_TABLES) >= _UCRY_TABLES_MAX:
+        _UCRY_TABLES.pop(next(iter(_UCRY_TABLES)))
+    tab = _UCRY_TABLES[key] = (cos, sin, perm)
+    return tab
+
+
+def _ucry_full(psi, n, angles, target, ucontrols) -> None:
+    """``x <- cos * x + (+-sin) * partner(x)`` on the float view of the whole state (small states)."""
+    if target in ucontrols or any(not 0 <= q < n for q in (target, *ucontrols)) \
+            or len(set(ucontrols)) != len(ucontrols) or angles.size != 1 << len(ucontrols):
+        raise ValueError(f"target {target} and multiplexer controls {ucontrols} must be distinct qubits of "
+                         f"0..{n - 1}, with 2^{len(ucontrols)} angles (got {angles.size})")
+    cos, sin, perm = _full_tables(angles, n, target, ucontrols)
+    x = psi.view(np.float64)
+    tmp = layout.scratch(0, x.shape, np.float64)
+    if perm is not None:
+        np.take(x, perm, out=tmp)
+        tmp *= sin
+    else:
+        run = 2 << target
+        np.multiply(sin.reshape(-1, 2, run), x.reshape(-1, 2, run)[:, ::-1], out=tmp.reshape(-1, 2, run))
+    x *= cos
+    x += tmp

@@ -135,10 +135,11 @@ def test_apply_1q_matches_dense(monkeypatch, nan_scratch, config, name):
 
 
 @pytest.mark.parametrize("config", ["default", "tiny_blocks", "odd_blocks", "no_expand", "expand_all",
-                                    "table_cap"])
+                                    "table_cap", "blocked_only"])
 def test_apply_ucry_matches_dense(monkeypatch, nan_scratch, config):
     settings = {"no_expand": {"UCRY_EXPAND_BELOW": 0}, "expand_all": {"UCRY_EXPAND_BELOW": 1 << 62},
-                "table_cap": {"UCRY_TABLE_MAX": 0, "BLOCK": 8}}.get(config, CONFIGS.get(config, {}))
+                "table_cap": {"UCRY_TABLE_MAX": 0, "BLOCK": 8},
+                "blocked_only": {"UCRY_FULL_MAX_QUBITS": 0}}.get(config, CONFIGS.get(config, {}))
     for attr, value in settings.items():
         patch(monkeypatch, attr, value)
     rng = np.random.default_rng(len(config))
@@ -159,8 +160,11 @@ def test_apply_ucry_matches_dense(monkeypatch, nan_scratch, config):
                                            err_msg=f"n={n} t={target} uc={ucontrols} c={controls}")
 
 
-def test_ucry_seven_controls_every_target():
-    """The benchmark's gate: 7 multiplexer controls, on every target of 8 qubits."""
+@pytest.mark.parametrize("full_max", [0, 12])
+def test_ucry_seven_controls_every_target(monkeypatch, full_max):
+    """The benchmark's gate: 7 multiplexer controls, on every target of 8 qubits (blocked and full-table
+    forms)."""
+    patch(monkeypatch, "UCRY_FULL_MAX_QUBITS", full_max)
     rng = np.random.default_rng(7)
     for n, target in [(8, t) for t in range(8)]:
         ucontrols = [(target + 1 + j) % n for j in range(7)]
