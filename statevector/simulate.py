@@ -9,7 +9,10 @@ Three methods, all exact and tested against each other:
   phase estimation, goes through its eigendecomposition ``U = V D V^dagger``: since ``V^dagger V = I``
   on every control branch, the run is ``V . prod_j C-D^(e_j) . V^dagger``, two dense applications and
   one diagonal pass per power (:func:`eigen_route`, with a guard that falls back when the Schur form
-  of U is not diagonal to 1e-12 or does not reproduce U to 1e-12);
+  of U is not diagonal to 1e-12 or does not reproduce U to 1e-12), on the few eigen-rows that hold
+  the state where the rest are empty to :data:`EIGEN_DROP_TOL` (:func:`_apply_power_run`); and while
+  the gates so far touch only the lowest w qubits of a state that is zero beyond its first 2^w
+  amplitudes (|0...0>), they run on that prefix alone (:func:`run_circuit`);
 * ``"gates"``: the same kernels, every sub-circuit and power walked gate by gate;
 * ``"dense"``: the reference path, every top-level instruction through its full matrix (built by
   :func:`statevector.dispatch.reference_matrix`, gate by gate) and :func:`apply_dense`.

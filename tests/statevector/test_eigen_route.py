@@ -191,3 +191,15 @@ def test_prefix_width_scans_every_amplitude_above(where):
     if where is not None:
         psi[where] = 1e-300  # any non-zero amplitude beyond the first 2^5 rules the prefix out
     assert sm._prefix_width(items, list(range(14)), psi, 14) == (5 if where is None else 14)
+
+
+def test_full_route_from_the_prefix_matches(monkeypatch):
+    """The full eigen route (nothing dropped) with its first V^dagger on the prefix of psi."""
+    qc = grover_qpe(4, 8, seed=6)
+    gates = Statevector(zero_state(12)).evolve(qc, method="gates").data
+    monkeypatch.setattr(sm, "EIGEN_DROP_TOL", 0.0)
+    monkeypatch.setattr(sm, "_compact_run", None)  # fails if called
+    widths = spy_prefix(monkeypatch)
+    fast = Statevector(zero_state(12)).evolve(qc).data
+    assert widths[12] == [5]
+    assert np.max(np.abs(fast - gates)) <= 1e-12
