@@ -294,6 +294,17 @@ def _plan(insts, n: int, max_qubits: int, max_diagonal_qubits: int) -> tuple[lis
             total += cost
             out.append(inst)
             continue
+        if nq == 1:  # the common case, one group touched or none: no width arithmetic
+            g = owner.get(inst.qubits[0])
+            if g is None:
+                owner[inst.qubits[0]] = _Group(inst, diag, cost)
+                continue
+            merged_diag = diag and g.diagonal
+            if len(g.qubits) <= min(limit, max_diagonal_qubits if merged_diag else max_qubits):
+                g.insts.append(inst)
+                g.cost += cost
+                g.diagonal = merged_diag
+                continue
         touched = []
         for q in inst.qubits:
             g = owner.get(q)

@@ -85,6 +85,21 @@ def test_diagonal_runs_merge_into_one_diagonal():
     assert np.max(np.abs(got - run(qc, psi, fusion=False))) <= 1e-12
 
 
+def test_a_one_qubit_gate_on_a_wide_diagonal_group_closes_it():
+    qc = QuantumCircuit(4)
+    qc.cz(0, 1)
+    qc.cz(2, 3)
+    qc.cz(1, 2)  # one diagonal group on 4 qubits: wider than max_qubits = 2, fine for a diagonal
+    qc.rz(0.4, 3)  # diagonal, 1 qubit: joins it
+    qc.h(1)  # not diagonal: the 4-qubit group cannot take it and is emitted first
+    qc.s(1)
+    out = fuse(qc.data, 4, max_qubits=2)
+    assert isinstance(out[0].operation, DiagonalGate) and len(out[0].qubits) == 4
+    assert all(len(i.qubits) <= 1 for i in out[1:])
+    psi = random_state(np.random.default_rng(2), 4)
+    assert np.max(np.abs(run(qc, psi, fusion=True) - run(qc, psi, fusion=False))) <= 1e-12
+
+
 def test_barriers_and_non_gate_instructions_stop_fusion():
     qc = QuantumCircuit(2)
     qc.h(0)
