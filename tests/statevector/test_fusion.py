@@ -14,6 +14,7 @@ from statevector.circuit import Instruction
 from statevector.fusion import dense_cost, fuse, gate_cost, is_fusable
 from statevector.gates import Barrier, DiagonalGate, StandardGate, UnitaryGate
 from statevector.simulate import run_circuit
+from tests.statevector.kernel_patch import patch
 
 from .random_circuits import circuits, random_circuit, random_state, random_unitary
 
@@ -84,6 +85,21 @@ def test_diagonal_runs_merge_into_one_diagonal():
     assert np.max(np.abs(got - run(qc, psi, fusion=False))) <= 1e-12
 
 
+def test_a_one_qubit_gate_on_a_wide_diagonal_group_closes_it():
+    qc = QuantumCircuit(4)
+    qc.cz(0, 1)
+    qc.cz(2, 3)
+    qc.cz(1, 2)  # one diagonal group on 4 qubits: wider than max_qubits = 2, fine for a diagonal
+    qc.rz(0.4, 3)  # diagonal, 1 qubit: joins it
+    qc.h(1)  # not diagonal: the 4-qubit group cannot take it and is emitted first
+    qc.s(1)
+    out = fuse(qc.data, 4, max_qubits=2)
+    assert isinstance(out[0].operation, DiagonalGate) and len(out[0].qubits) == 4
+    assert all(len(i.qubits) <= 1 for i in out[1:])
+    psi = random_state(np.random.default_rng(2), 4)
+    assert np.max(np.abs(run(qc, psi, fusion=True) - run(qc, psi, fusion=False))) <= 1e-12
+
+
 def test_barriers_and_non_gate_instructions_stop_fusion():
     qc = QuantumCircuit(2)
     qc.h(0)
@@ -146,9 +162,9 @@ def test_cost_model_is_monotone():
                                              ((1, 2), (6, 3)), ((5, 0, 3, 6), ()), ((2,), (0, 1))])
 @pytest.mark.parametrize("block,threads", [(4, 1), (1 << 14, 1), (4, 2)])
 def test_apply_matrix_matches_tensordot_reference(qubits, controls, block, threads, monkeypatch):
-    monkeypatch.setattr(ap, "BLOCK", block)
-    monkeypatch.setattr(ap, "THREADS", threads)
-    monkeypatch.setattr(ap, "PARALLEL_MIN_QUBITS", 3)
+    patch(monkeypatch, "BLOCK", block)
+    patch(monkeypatch, "THREADS", threads)
+    patch(monkeypatch, "PARALLEL_MIN_QUBITS", 3)
     rng = np.random.default_rng(len(qubits) * 7 + len(controls))
     n = 7
     u = random_unitary(rng, 1 << len(qubits))
@@ -217,3 +233,29 @@ def test_measurements_and_conditioned_gates_are_fusion_barriers():
     qc2 = QuantumCircuit(qr, cr)
     qc2.append(sub.to_gate(), [0]).c_if(cr, 0)  # a conditioned sub-circuit is not inlined
     assert fuse(qc2.data, 2)[0] is qc2.data[0]
+
+
+@pytest.mark.parametrize(("gate", "qubits", "kind"), [
+    (StandardGate("x").control(1), (2, 0), "perm"), (StandardGate("swap"), (1, 2), "perm"),
+    (StandardGate("x").control(2, ctrl_state=1), (0, 2, 1), "perm"),
+    (StandardGate("z").control(1), (0, 1), "diag"), (StandardGate("p", (0.3,)).control(2), (2, 1, 0), "diag"),
+    (StandardGate("h").control(1), (1, 0), "dense"), (StandardGate("ry", (0.2,)).control(1), (0, 2), "dense"),
+])
+def test_fused_matrix_builds_each_kind_of_gate_exactly(gate, qubits, kind):
+    """The fused group's matrix (1-qubit runs batched, cached permutations and scalings, other gates by
+    the kernels) against the plain reference matrix of the same gates as one sub-circuit."""
+    import statevector.fusion as fu
+    from statevector.dispatch import reference_matrix
+
+    assert fu._embedded(fu._gate_key(gate), qubits, 3)[0] == kind
+    rng = np.random.default_rng(len(qubits))
+    qc = QuantumCircuit(3)
+    for q in range(3):
+        qc.unitary(random_unitary(rng, 2), [q])
+    qc.append(gate, list(qubits))
+    qc.ry(0.4, qubits[-1])
+    qc.append(gate, list(qubits))
+    qc.rz(0.9, 0)
+    group = fu._Group(qc.data[0], False, 0.0)
+    group.insts = list(qc.data)
+    np.testing.assert_allclose(fu._fused_matrix(group, [0, 1, 2]), reference_matrix(qc.to_gate()), atol=1e-13)
