@@ -36,6 +36,7 @@ from .gates import (
     UCRYGate,
     UnitaryGate,
 )
+from .kernels.layout import split_shape
 from .limits import check_shots
 from .memory import check_amplitudes, format_count
 from .noise.errors import QuantumError
@@ -118,14 +119,9 @@ def _superop_plan(num: int, qubits: tuple, chunk: int) -> tuple[tuple, tuple]:
     """The shape that cuts a vector of ``num`` qubits at ``qubits`` (gaps merged into one axis each)
     and, per chunk of about ``chunk`` elements (cut along the outermost gap axis), the index of every
     block j in 0..2^k-1 (the block where ``qubits[b]`` reads bit b of j) within that chunk."""
-    shape, axis, prev = [], {}, num
-    for q in sorted(qubits, reverse=True):
-        if prev - 1 - q:
-            shape.append(1 << (prev - 1 - q))
-        axis[q] = len(shape)
-        shape.append(2)
-        prev = q
-    shape.append(1 << prev)  # always one trailing axis, so that every block is a view, never a scalar
+    shape, axis = split_shape(num, qubits)
+    if 0 in qubits:
+        shape.append(1)  # always one trailing axis, so that every block is a view, never a scalar
     special = set(axis.values())
     gaps = [d for d in range(len(shape) - 1) if d not in special and shape[d] > 1]  # never the trailing axis
     g = gaps[0] if gaps else None
