@@ -43,10 +43,11 @@ from statevector.simulate import apply_operation  # noqa: E402
 
 GATES = ("h", "ry", "cx", "ccx", "ucry")
 NUM_UCRY_CONTROLS = 7
-#: Targets on which a gate meets the goal: within this factor of the copy floor at n >= 20 ...
-FLOOR_TARGET = 3.0
-#: ... and under this many microseconds per gate at n <= 10.
-OVERHEAD_TARGET_US = 15.0
+#: The speed issue's targets: 1-qubit and controlled gates within this factor of the copy floor at
+#: n >= 20 (it names 22-24 qubits) ...
+FLOOR_TARGET = 1.5
+#: ... and under this many microseconds per gate at n <= 10, the 7-control ucry included.
+OVERHEAD_TARGET_US = 10.0
 
 
 def gate_qubits(gate: str, target: int, n: int) -> list[int]:
