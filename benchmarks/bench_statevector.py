@@ -1,8 +1,9 @@
 """Time per gate of the statevector kernels, as a ratio to the memory floor (one ``np.copyto`` of the
 state), next to Qiskit Aer and qulacs measured in the same run.
 
-For each n and each gate (h, ry, cx, ccx, a 7-control ucry) on a low (0), middle (n // 2) and high
-(n - 1) target, with controls on the qubits just above the target (cyclically):
+For each n and each gate (h, ry, a complex u, cx, ccx, a 7-control ucry) on the low targets 0, 1, 2,
+3 and 5 (where the run of amplitudes below the target is short and the kernel forms change), a middle
+(n // 2) and a high (n - 1) target, with controls on the qubits just above the target (cyclically):
 
 * ``kernel``: ``statevector.simulate.apply_operation`` on a preallocated state (the public dispatch
   path of ``run_circuit`` without the state copy), with OpenBLAS held to one thread as ``run_circuit``
@@ -19,6 +20,7 @@ numpy's BLAS thread pools (threadpoolctl, if installed) and OPENBLAS_CORETYPE if
     python3 benchmarks/bench_statevector.py            # n = 10, 14, 18, 22, 24
     python3 benchmarks/bench_statevector.py --quick    # n = 10, 14, 18
     python3 benchmarks/bench_statevector.py --json out.json
+    python3 benchmarks/bench_statevector.py --qubits 22 --processes 5   # medians over 5 processes
 """
 
 from __future__ import annotations
@@ -41,13 +43,22 @@ from statevector import QuantumCircuit, Statevector  # noqa: E402
 from statevector.blas import blas_threads  # noqa: E402
 from statevector.simulate import apply_operation  # noqa: E402
 
-GATES = ("h", "ry", "cx", "ccx", "ucry")
+GATES = ("h", "ry", "u", "cx", "ccx", "ucry")
+#: The angles of the complex 1-qubit gate ``u(theta, phi, lam)``.
+U_ANGLES = (0.3, 0.4, 0.5)
 NUM_UCRY_CONTROLS = 7
 #: The speed issue's targets: 1-qubit and controlled gates within this factor of the copy floor at
 #: n >= 20 (it names 22-24 qubits) ...
 FLOOR_TARGET = 1.5
 #: ... and under this many microseconds per gate at n <= 10, the 7-control ucry included.
 OVERHEAD_TARGET_US = 10.0
+
+
+def positions(n: int) -> tuple:
+    """(label, target) of the positions measured: qubits 0-3 and 5 (short runs below the target, where
+    the kernel forms change), the middle one and the highest."""
+    low = [("low", 0)] + [(f"q{q}", q) for q in (1, 2, 3, 5) if q < n // 2]
+    return (*low, ("mid", n // 2), ("high", n - 1))
 
 
 def gate_qubits(gate: str, target: int, n: int) -> list[int]:
@@ -67,6 +78,8 @@ def ours(gate: str, qubits: list[int], n: int) -> QuantumCircuit:
         qc.h(qubits[0])
     elif gate == "ry":
         qc.ry(0.3, qubits[0])
+    elif gate == "u":
+        qc.u(*U_ANGLES, qubits[0])
     elif gate == "cx":
         qc.cx(*qubits)
     elif gate == "ccx":
@@ -115,6 +128,8 @@ class Aer:
                 qc.h(qubits[0])
             elif gate == "ry":
                 qc.ry(0.3, qubits[0])
+            elif gate == "u":
+                qc.u(*U_ANGLES, qubits[0])
             elif gate == "cx":
                 qc.cx(*qubits)
             elif gate == "ccx":
@@ -150,6 +165,7 @@ class Qulacs:
         state = self.q.QuantumState(n)
         state.load(psi)
         op = {"h": lambda: g.H(qubits[0]), "ry": lambda: g.RY(qubits[0], 0.3),
+              "u": lambda: g.U3(qubits[0], *U_ANGLES),
               "cx": lambda: g.CNOT(*qubits), "ccx": lambda: g.TOFFOLI(*qubits)}[gate]()
         return best_time(lambda: op.update_quantum_state(state), repeats)
 
@@ -184,7 +200,7 @@ def bench(n: int, repeats: int, aer, qul, rng) -> list[dict]:
     floor = best_time(lambda: np.copyto(dst, psi), repeats)
     rows = []
     for gate in GATES:
-        for label, target in (("low", 0), ("mid", n // 2), ("high", n - 1)):
+        for label, target in positions(n):
             qubits = gate_qubits(gate, target, n)
             qc = ours(gate, qubits, n)
             inst = qc.data[0]
@@ -244,7 +260,14 @@ def main(argv=None) -> None:
     parser.add_argument("--repeats", type=int, default=5, help="repeats per timing (the minimum is kept)")
     parser.add_argument("--qubits", type=int, nargs="*", help="explicit list of n (overrides --quick)")
     parser.add_argument("--no-aer", action="store_true", help="skip Qiskit Aer")
+    parser.add_argument("--processes", type=int, default=1, metavar="K",
+                        help="measure in K fresh processes and report each cell's median ratio (the same "
+                             "kernel lands at different speeds in different processes here, up to 1.4x)")
     args = parser.parse_args(argv)
+    if args.processes < 1:
+        parser.error(f"--processes: {args.processes} is not a positive count")
+    if args.processes > 1:
+        return across_processes(args, argv if argv is not None else sys.argv[1:])
     ns = args.qubits or ([10, 14, 18] if args.quick else [10, 14, 18, 22, 24])
     info = machine_info()
     for k, v in info.items():
@@ -265,6 +288,53 @@ def main(argv=None) -> None:
     if args.json:
         with open(args.json, "w") as fh:
             json.dump({"machine": info, "rows": rows}, fh, indent=1)
+
+
+def across_processes(args, argv: list) -> None:
+    """Run this script K times in fresh processes; per cell, the median (and range) of each ratio."""
+    import subprocess
+    import tempfile
+
+    forwarded, skip = [], False
+    for a in argv:  # everything but --processes / --json
+        if skip:
+            skip = False
+        elif a in ("--processes", "--json"):
+            skip = True
+        elif not a.startswith(("--processes=", "--json=")):
+            forwarded.append(a)
+    runs = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for i in range(args.processes):
+            out = os.path.join(tmp, f"run{i}.json")
+            subprocess.run([sys.executable, os.path.abspath(__file__), *forwarded, "--json", out],
+                           check=True, stdout=subprocess.DEVNULL)
+            with open(out) as fh:
+                runs.append(json.load(fh))
+            print(f"# process {i + 1}/{args.processes} done", flush=True)
+    info = runs[0]["machine"]
+    for k, v in info.items():
+        print(f"# {k}: {v}")
+    rows = []
+    for cells in zip(*(r["rows"] for r in runs)):
+        row = dict(cells[0])
+        floor = float(np.median([c["copy_s"] for c in cells]))
+        row["copy_s"] = floor
+        for key in ("kernel_s", "evolve_s", "aer_s", "qulacs_s"):
+            if row.get(key) is not None:
+                ratios = [c[key] / c["copy_s"] for c in cells]
+                row[key] = float(np.median(ratios)) * floor
+                row[key.replace("_s", "_ratio_range")] = [min(ratios), max(ratios)]
+        rows.append(row)
+    print(f"\nmedian over {args.processes} processes of each ratio to that process's copy floor:")
+    report(rows)
+    print("\nrange over the processes (kernel/copy):")
+    for r in rows:
+        lo, hi = r["kernel_ratio_range"]
+        print(f"  n={r['n']} {r['gate']:>4} {r['pos']:>4}: {lo:5.2f} - {hi:5.2f}")
+    if args.json:
+        with open(args.json, "w") as fh:
+            json.dump({"machine": info, "processes": args.processes, "rows": rows}, fh, indent=1)
 
 
 if __name__ == "__main__":

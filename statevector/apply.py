@@ -6,11 +6,13 @@ shape ``(2,) * n`` in which axis ``n - 1 - q`` carries qubit q (little-endian, a
 Every kernel takes an optional control set: it first cuts the control-satisfied slice (a strided view,
 no copy) and touches only that. Kernels:
 
-* :func:`apply_1q` - a 2x2 matrix on one qubit. X is a slice swap and diagonal matrices are a slice
-  scaling (Cirq's and PennyLane's habit); any other matrix goes, in cache-sized blocks, through the
-  cheapest of three exact forms (chosen by measurement, see ``benchmarks/README.md``):
+* :func:`apply_1q` - a 2x2 matrix on one qubit. X is a slice swap (runs of up to ``SWAP_RUN_MAX``
+  amplitudes below the target moved as single elements) and diagonal matrices are a slice scaling
+  (Cirq's and PennyLane's habit); any other matrix goes, in cache-sized blocks, through the cheapest of
+  three exact forms (chosen by measurement at each target position, see ``benchmarks/README.md``):
 
-  - target qubit ``q <= KRON_MAX_QUBIT`` (the contiguous run below the target is short): each row of
+  - target qubit ``q <= KRON_MAX_QUBIT`` (real U) or ``KRON_MAX_QUBIT_COMPLEX`` (complex U; the
+    contiguous run below the target is short): each row of
     ``2^(q+1)`` amplitudes, seen as ``2^(q+2)`` reals, times the real ``kron(U, I)`` matrix (one BLAS
     call per block instead of strided element-wise passes);
   - a real matrix (H, RY, ...) on a higher target: ``U @ x`` on the float view ``(.., 2, 2^(q+1))``;

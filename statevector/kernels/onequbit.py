@@ -9,13 +9,26 @@ import numpy as np
 
 from . import layout
 
-__all__ = ["apply_1q", "apply_diagonal", "apply_swap", "KRON_MAX_QUBIT", "MATMUL_MIN_INNER"]
+__all__ = ["apply_1q", "apply_diagonal", "apply_swap", "KRON_MAX_QUBIT", "KRON_MAX_QUBIT_COMPLEX",
+           "MATMUL_MIN_INNER"]
 
-#: Targets ``q <= KRON_MAX_QUBIT`` (below every control) use the row form ``x @ kron(U, I_{2^q})``.
+#: Targets ``q <= KRON_MAX_QUBIT`` (below every control) use the row form ``x @ kron(U, I_{2^q})`` for
+#: a real 2x2 matrix, ``q <= KRON_MAX_QUBIT_COMPLEX`` for a complex one. Measured (one BLAS thread,
+#: benchmarks/README.md, "kernel choice by target position"): at 10-22 qubits the row form wins for
+#: real matrices up to q = 2 (q = 3: 2.1x the copy floor at 22 qubits against the matmul form's 1.6x)
+#: and for complex ones up to q = 3 (at 22 qubits 2.1x against the element-wise form's 2.8x).
 KRON_MAX_QUBIT = 2
-#: A complex (non-real) 2x2 matrix uses ``U @ x`` once the run below the target is this long.
-MATMUL_MIN_INNER = 1 << 8
-#: :func:`apply_ucry` expands its cos/sin tables over the trailing axes when the contiguous run below
+KRON_MAX_QUBIT_COMPLEX = 3
+#: A complex (non-real) 2x2 matrix uses ``U @ x`` once the run below the target is this long (q >= 6:
+#: at 10-18 qubits 0.8x the element-wise form's time, at 22 even).
+MATMUL_MIN_INNER = 1 << 6
+#: X on a target below every control, with at most this many amplitudes below it, swaps runs viewed as
+#: single elements (:func:`_swap_halves`).
+SWAP_RUN_MAX = 8
+#: ... on states of at least this many qubits (below, the extra views cost more than the short runs).
+SWAP_RUN_MIN_QUBITS = 12
+#: Bytes of each slice that one block of the X swap moves (three copies of it stay in L2 cache).
+SWAP_SPAN_BYTES = 1 << 17
 
 
 @functools.lru_cache(maxsize=1024)
@@ -93,6 +106,40 @@ def _apply_elementwise(a, b, u00, u01, u10, u11) -> None:
         np.copyto(ab, tmp1)
 
 
+@functools.lru_cache(maxsize=1024)
+def _run_cut(n, qubit, controls, ctrl_state, itemsize) -> tuple:
+    """The void dtype of one run of ``2^qubit`` amplitudes and the cut of the state seen as such runs."""
+    item = np.dtype((np.void, itemsize << qubit))
+    return item, layout.cut(n - qubit, 0, tuple(c - qubit for c in controls), ctrl_state)
+
+
+def _swap_halves(psi, n, qubit, controls, ctrl_state, cut: layout.Cut) -> None:
+    """X (optionally controlled): exchange the target's 0 and 1 slices through scratch, block by block.
+
+    When the target lies below every control and the run below it is short (2^qubit <=
+    :data:`SWAP_RUN_MAX` amplitudes), each slice is a long list of short runs, which numpy would copy
+    one run at a time (2-3x the copy floor at qubits 1-3 of 22). Such a run is then viewed as one
+    opaque element of ``2^qubit`` amplitudes (a void dtype), so that each slice is a plain strided
+    vector: the same bytes move, in long loops. Blocks span about :data:`SWAP_SPAN_BYTES`.
+    """
+    if cut.lowest and 0 < qubit and 1 << qubit <= SWAP_RUN_MAX and n >= SWAP_RUN_MIN_QUBITS \
+            and psi.flags.c_contiguous:
+        item, cut = _run_cut(n, qubit, controls, ctrl_state, psi.itemsize)
+        t = psi.reshape(-1).view(item).reshape(cut.shape)
+    else:
+        item = psi.dtype
+        t = psi.reshape(cut.shape)
+    a, b = t[cut.ia], t[cut.ib]
+    tmp = None
+    for blk in layout.chunks(a.shape, max(1, SWAP_SPAN_BYTES // item.itemsize)):
+        ab, bb = a[blk], b[blk]
+        if tmp is None or tmp.shape != ab.shape:
+            tmp = layout.scratch(0, ab.shape, item)
+        np.copyto(tmp, ab)
+        np.copyto(ab, bb)
+        np.copyto(bb, tmp)
+
+
 def apply_1q(psi, n, matrix, qubit, controls=(), ctrl_state=0) -> None:
     """Apply a 2x2 ``matrix`` on ``qubit`` (optionally controlled), in place."""
     cut = layout.cut(n, qubit, tuple(controls), ctrl_state)
@@ -108,19 +155,11 @@ def apply_1q(psi, n, matrix, qubit, controls=(), ctrl_state=0) -> None:
             b *= u11
         return
     if u00 == 0 and u11 == 0 and u01 == 1 and u10 == 1:  # X: swap the two slices
-        a, b = t[cut.ia], t[cut.ib]
-        tmp = None
-        for blk in layout.chunks(a.shape, layout.BLOCK):
-            ab, bb = a[blk], b[blk]
-            if tmp is None or tmp.shape != ab.shape:
-                tmp = layout.scratch(0, ab.shape, a.dtype)
-            np.copyto(tmp, ab)
-            np.copyto(ab, bb)
-            np.copyto(bb, tmp)
+        _swap_halves(psi, n, qubit, tuple(controls), ctrl_state, cut)
         return
     real = u00.imag == u01.imag == u10.imag == u11.imag == 0
     if cut.lowest and psi.dtype == np.complex128:
-        if qubit <= KRON_MAX_QUBIT:
+        if qubit <= (KRON_MAX_QUBIT if real else KRON_MAX_QUBIT_COMPLEX):
             _apply_rows(psi, n, coeffs, qubit, cut)
             return
         if real:

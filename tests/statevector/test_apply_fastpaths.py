@@ -71,11 +71,13 @@ MATRICES = {
 #: Threshold settings that between them send every gate through every branch.
 CONFIGS = {
     "default": {},
-    "tiny_blocks": {"BLOCK": 4},
-    "odd_blocks": {"BLOCK": 3},  # the last block of an axis is shorter than the others
-    "no_rows": {"KRON_MAX_QUBIT": -1, "MATMUL_MIN_INNER": 1},  # matmul forms only
-    "rows_everywhere": {"KRON_MAX_QUBIT": 64, "BLOCK": 8},
-    "elementwise": {"KRON_MAX_QUBIT": -1, "MATMUL_MIN_INNER": 1 << 62},
+    "tiny_blocks": {"BLOCK": 4, "SWAP_SPAN_BYTES": 64},
+    "odd_blocks": {"BLOCK": 3, "SWAP_SPAN_BYTES": 48},  # the last block of an axis is shorter
+    "no_run_swap": {"SWAP_RUN_MAX": 0},  # X always swaps complex slices
+    "run_swap_everywhere": {"SWAP_RUN_MIN_QUBITS": 0, "SWAP_SPAN_BYTES": 64},
+    "no_rows": {"KRON_MAX_QUBIT": -1, "KRON_MAX_QUBIT_COMPLEX": -1, "MATMUL_MIN_INNER": 1},  # matmul only
+    "rows_everywhere": {"KRON_MAX_QUBIT": 64, "KRON_MAX_QUBIT_COMPLEX": 64, "BLOCK": 8},
+    "elementwise": {"KRON_MAX_QUBIT": -1, "KRON_MAX_QUBIT_COMPLEX": -1, "MATMUL_MIN_INNER": 1 << 62},
 }
 
 
@@ -114,7 +116,10 @@ def nan_scratch(monkeypatch):
 
     def buffer(slot, shape, dtype):
         out = real(slot, shape, dtype)
-        out.fill(np.nan)
+        if np.dtype(dtype).kind == "V":  # runs moved as opaque elements: all-ones bytes (NaNs)
+            out.view(np.uint8).fill(0xFF)
+        else:
+            out.fill(np.nan)
         return out
 
     patch(monkeypatch, "scratch", buffer)
@@ -192,8 +197,11 @@ def _spy(monkeypatch, name):
     ({}, "u", 2, (5,), "_apply_rows"),
     ({}, "ry", 5, (), "_apply_matmul"),
     ({}, "h", 7, (9,), "_apply_matmul"),
-    ({"MATMUL_MIN_INNER": 8}, "u", 3, (), "_apply_matmul"),
-    ({}, "u", 3, (), "_apply_elementwise"),  # complex, short run: element-wise
+    ({"MATMUL_MIN_INNER": 8, "KRON_MAX_QUBIT_COMPLEX": 2}, "u", 3, (), "_apply_matmul"),
+    ({}, "u", 3, (), "_apply_rows"),  # complex: the row form one qubit further than real
+    ({}, "ry", 3, (), "_apply_matmul"),
+    ({}, "u", 6, (), "_apply_matmul"),
+    ({}, "u", 4, (), "_apply_elementwise"),  # complex, short run: element-wise
     ({}, "h", 3, (1,), "_apply_elementwise"),  # a control below the target: element-wise
 ])
 def test_each_branch_is_taken(monkeypatch, config, name, q, controls, path):
@@ -208,6 +216,35 @@ def test_each_branch_is_taken(monkeypatch, config, name, q, controls, path):
     ap.apply_1q(psi, n, MATRICES[name], q, controls, state)
     assert calls, f"{path} was not taken"
     np.testing.assert_allclose(psi, expected, atol=1e-12)
+
+
+@pytest.mark.parametrize(("q", "controls", "runs"), [
+    (0, (), False), (1, (), True), (2, (5, 7), True), (3, (4,), True), (4, (6,), False),
+    (2, (1,), False),  # a control below the target: complex slices
+])
+def test_x_swaps_short_runs_as_single_elements(monkeypatch, q, controls, runs):
+    """X on a target below its controls with a short run below it moves each run as one void element."""
+    patch(monkeypatch, "SWAP_RUN_MIN_QUBITS", 10)
+    dtypes = []
+    real = layout.scratch
+
+    def buffer(slot, shape, dtype):
+        dtypes.append(np.dtype(dtype))
+        out = real(slot, shape, dtype)
+        out.view(np.uint8).fill(0xFF)  # NaN-like garbage in whatever dtype
+        return out
+
+    patch(monkeypatch, "scratch", buffer)
+    rng = np.random.default_rng(q)
+    n = 10
+    for state in range(1 << len(controls)):
+        psi = random_state(rng, n)
+        expected = controlled(n, [{q: MATRICES["x"]}], controls, state, psi)
+        ap.apply_1q(psi, n, MATRICES["x"], q, controls, state)
+        np.testing.assert_array_equal(psi, expected)
+    assert {d.kind for d in dtypes} == ({"V"} if runs else {"c"})
+    if runs:
+        assert {d.itemsize for d in dtypes} == {16 << q}
 
 
 @pytest.mark.parametrize(("target", "ucontrols", "expanded"), [(5, [0, 1, 2], True), (0, [7, 8, 9], False)])
