@@ -20,8 +20,11 @@ Sizes of any magnitude are formatted without integer-to-string conversion limits
 
 from __future__ import annotations
 
+import functools
 import math
 import os
+import threading
+import time
 from dataclasses import dataclass
 
 __all__ = [
@@ -36,6 +39,13 @@ _UNLIMITED = 1 << 60
 SMALL_BYTES = 1 << 20
 """Allocations of at most this many bytes are not checked (reading the limits costs ~0.4 ms)."""
 KERNEL_OVERHEAD = 4 << 20
+LIMIT_REUSE_SECONDS = 0.5
+"""A reading of the limit serves :func:`check_allocation` for this long (reading it costs ~0.1 ms, more
+than a whole 10-qubit circuit run) ...
+"""
+LIMIT_REUSE_FRACTION = 0.25
+"""... for requests of at most this fraction of what it found available; a larger request, or an older
+reading, reads the limit afresh, so a request near the limit is always checked against a fresh one."""
 """Fixed bytes of a circuit run besides its copies of the state: the kernels' scratch blocks and small
 tables (``statevector.state.PEAK_MODEL``, measured in tests/statevector/test_memory.py)."""
 
@@ -116,12 +126,19 @@ def _mounts(proc: str) -> list[tuple[str, str, str, str]]:
 
 def _cgroup_dirs(proc: str) -> list[tuple[str, str, str, str]]:
     """(version, directory, limit file, usage file) for this process's memory cgroup and each ancestor
-    up to its mount point, innermost first."""
+    up to its mount point, innermost first; found once per process (and ``proc``), since a process
+    rarely moves between cgroups and finding them costs ~60 us (the limits themselves are read every
+    time)."""
+    return list(_cgroup_dirs_of(proc, os.getpid()))
+
+
+@functools.lru_cache(maxsize=16)
+def _cgroup_dirs_of(proc: str, pid: int) -> tuple:
     try:
         with open(os.path.join(proc, "self", "cgroup")) as fh:
             lines = fh.read().splitlines()
     except OSError:
-        return []
+        return ()
     mounts = _mounts(proc)
     out = []
     for line in lines:
@@ -148,7 +165,7 @@ def _cgroup_dirs(proc: str) -> list[tuple[str, str, str, str]]:
                     break
                 here = os.path.dirname(here)
             break
-    return out
+    return tuple(out)
 
 
 def memory_limit(proc: str = "/proc") -> MemoryLimit:
@@ -179,13 +196,31 @@ def available_bytes() -> int | None:
     return memory_limit().available
 
 
+_last = threading.local()  # (memory_limit function, monotonic time, MemoryLimit) of the last reading
+
+
+def _reading_for(nbytes: int) -> MemoryLimit:
+    """The last reading of :func:`memory_limit` if it is fresh and ``nbytes`` is small against it
+    (:data:`LIMIT_REUSE_SECONDS`, :data:`LIMIT_REUSE_FRACTION`), else a new one."""
+    now = time.monotonic()
+    last = getattr(_last, "reading", None)
+    if last is not None:
+        func, when, limit = last
+        if func is memory_limit and now - when <= LIMIT_REUSE_SECONDS and (
+                limit.available is None or nbytes <= LIMIT_REUSE_FRACTION * limit.available):
+            return limit
+    limit = memory_limit()
+    _last.reading = (memory_limit, now, limit)
+    return limit
+
+
 def check_allocation(nbytes: int, what: str) -> None:
     """Raise ``MemoryError`` naming ``what``, its peak ``nbytes`` and the limit, if it does not fit."""
     if nbytes < 0:
         raise ValueError(f"a peak in bytes must be >= 0, got {format_count(nbytes)}")
     if nbytes <= SMALL_BYTES:
         return
-    limit = memory_limit()
+    limit = _reading_for(nbytes)
     if limit.available is not None and nbytes > limit.available:
         raise MemoryError(f"{what} needs {format_bytes(nbytes)} at its peak; this process may allocate "
                           f"{format_bytes(limit.available)} ({limit.source})")

@@ -124,6 +124,53 @@ def test_paths_refuse_before_allocating(monkeypatch):
         QuantumCircuit(QuantumRegister(10_000, "a"), QuantumRegister(10_000, "b"))
 
 
+def _counting_limit(monkeypatch, available):
+    calls = []
+
+    def limit(proc="/proc"):
+        calls.append(proc)
+        return mem.MemoryLimit(available, "test limit")
+
+    monkeypatch.setattr(mem, "memory_limit", limit)
+    return calls
+
+
+def test_a_fresh_reading_serves_small_requests_only(monkeypatch):
+    clock = [1000.0]
+    monkeypatch.setattr(mem.time, "monotonic", lambda: clock[0])
+    calls = _counting_limit(monkeypatch, 400 << 20)
+    mem.check_allocation(50 << 20, "a")
+    mem.check_allocation(100 << 20, "b")  # <= 1/4 of 400 MiB, 0 s later: the same reading
+    assert len(calls) == 1
+    mem.check_allocation(101 << 20, "c")  # above a quarter: read again
+    assert len(calls) == 2
+    clock[0] += mem.LIMIT_REUSE_SECONDS + 0.01
+    mem.check_allocation(2 << 20, "d")  # an old reading: read again
+    assert len(calls) == 3
+    with pytest.raises(MemoryError, match=r"e needs 419,430,401 bytes"):
+        mem.check_allocation((400 << 20) + 1, "e")  # near or over the limit: always a fresh reading
+    assert len(calls) == 4
+
+
+def test_a_reading_does_not_outlive_a_changed_limit_function(monkeypatch):
+    """A reading taken under one memory_limit (the real one, or a test's) never answers for another."""
+    _counting_limit(monkeypatch, 1 << 40)
+    mem.check_allocation(8 << 20, "a")
+    calls = _counting_limit(monkeypatch, 4 << 20)
+    with pytest.raises(MemoryError, match="b needs 8,388,608 bytes"):
+        mem.check_allocation(8 << 20, "b")
+    assert len(calls) == 1
+
+
+def test_cgroup_discovery_is_cached_per_process_but_limits_are_read_each_time(tmp_path):
+    proc = _fake_proc(tmp_path, ["0::/job"], [("/", str(tmp_path / "cg"), "cgroup2", "")])
+    _write(tmp_path / "cg" / "job", memory_max=str(1 << 30), memory_current=str(1 << 28))
+    first = mem.memory_limit(proc).available
+    (tmp_path / "cg" / "job" / "memory.current").write_text(str(1 << 29))
+    assert (first, mem.memory_limit(proc).available) == ((1 << 30) - (1 << 28), 1 << 29)
+    assert mem._cgroup_dirs_of.cache_info().hits >= 1
+
+
 # ---- measured peaks ---------------------------------------------------------------------------------
 SETUP = """
 import numpy as np
