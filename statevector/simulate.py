@@ -41,7 +41,7 @@ from .instruction import Instruction
 from .limits import check_gate_count
 from .memory import KERNEL_OVERHEAD, check_amplitudes
 
-__all__ = ["METHODS", "run_circuit", "apply_operation", "unitary", "flat_size", "standard_matrix",
+__all__ = ["METHODS", "FUSION_THRESHOLD", "run_circuit", "apply_operation", "unitary", "flat_size", "standard_matrix",
            "MAX_OPERATOR_QUBITS", "OPERATOR_PEAK_COPIES"]
 
 METHODS = ("fast", "gates", "dense")
@@ -63,6 +63,11 @@ _eigen_cache: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 #: ``run_circuit`` holds OpenBLAS to one thread from this state size on (below it the kernels' BLAS
 #: calls are too small to be threaded, and setting the pool twice per call costs more than a gate).
 BLAS_PIN_MIN_QUBITS = 12
+#: Fusion is on by default from this state size on (Aer's ``fusion_threshold``, also 14): below it,
+#: planning and building the fused matrices cost more than the kernel calls they save (fusion on /
+#: off 1.3-1.9x slower at 4-12 qubits on six circuit shapes, 1.34x faster at 14 and 2.1x at 16;
+#: ``benchmarks/bench_fusion_threshold.py``).
+FUSION_THRESHOLD = 14
 
 #: The eigen route's guard: max |offdiag(T)| of U's complex Schur form T and max |V D V^dagger - U|.
 EIGEN_TOL = 1e-12
@@ -304,17 +309,18 @@ def apply_operation(psi, n, op, qubits, controls=(), ctrl_state=0, method="fast"
 def run_circuit(circuit, psi: np.ndarray, method: str = "fast", qubits=None, fusion=None) -> np.ndarray:
     """Run ``circuit`` on the vector ``psi`` in place (on ``qubits`` of it if given); return ``psi``.
 
-    ``fusion`` (default: on for ``"fast"``, off otherwise) first merges runs of small gates with
+    ``fusion`` (default: on for ``"fast"`` on a state of at least :data:`FUSION_THRESHOLD` qubits, off
+    otherwise; True or False forces it) first merges runs of small gates with
     :func:`statevector.fusion.fuse`. BLAS is held to one thread meanwhile (:mod:`statevector.blas`)
     for states of at least :data:`BLAS_PIN_MIN_QUBITS` qubits. ``circuit`` is anything with ``data``
     (a list of :class:`~statevector.instruction.Instruction`) and ``num_qubits``."""
     if method not in METHODS:
         raise ValueError(f"unknown simulation method {method!r}; choose one of {METHODS}")
+    n = psi.size.bit_length() - 1
     if fusion is None:
-        fusion = method == "fast"
+        fusion = method == "fast" and n >= FUSION_THRESHOLD
     elif not isinstance(fusion, bool):
         raise ValueError(f"fusion must be True, False or None, got {fusion!r}")
-    n = psi.size.bit_length() - 1
     mapping = list(range(circuit.num_qubits)) if qubits is None else list(qubits)
     data = fuse(circuit.data, circuit.num_qubits) if fusion and method != "dense" else circuit.data
     items = list(_power_runs(data, mapping)) if method == "fast" else [[i] for i in data]

@@ -142,7 +142,7 @@ def test_compact_route_on_the_two_eigenvectors_of_grover(monkeypatch):
     widths = spy_prefix(monkeypatch)
     out = {meth: Statevector(zero_state(12)).evolve(qc, method=meth).data for meth in ("fast", "gates")}
     assert kept == [2]
-    assert widths[12] == [5]  # the first gates (A, and H on the first evaluation qubit) on 2^5 amplitudes
+    assert widths[12] == [4]  # the first gate (A, on the work qubits) on 2^4 amplitudes (12 qubits: unfused)
     assert np.max(np.abs(out["fast"] - out["gates"])) <= 1e-12
     dense = Statevector(zero_state(12)).evolve(qc, method="dense").data
     assert np.max(np.abs(out["fast"] - dense)) <= 1e-12
@@ -201,5 +201,5 @@ def test_full_route_from_the_prefix_matches(monkeypatch):
     monkeypatch.setattr(sm, "_compact_run", None)  # fails if called
     widths = spy_prefix(monkeypatch)
     fast = Statevector(zero_state(12)).evolve(qc).data
-    assert widths[12] == [5]
+    assert widths[12] == [4]  # A on the 4 work qubits first
     assert np.max(np.abs(fast - gates)) <= 1e-12

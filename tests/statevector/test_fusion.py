@@ -13,7 +13,7 @@ from statevector.blas import blas_info, blas_threads
 from statevector.circuit import Instruction
 from statevector.fusion import dense_cost, fuse, gate_cost, is_fusable
 from statevector.gates import Barrier, DiagonalGate, StandardGate, UnitaryGate
-from statevector.simulate import run_circuit
+from statevector.simulate import FUSION_THRESHOLD, run_circuit
 from tests.statevector.kernel_patch import patch
 
 from .random_circuits import circuits, random_circuit, random_state, random_unitary
@@ -32,7 +32,7 @@ def test_fused_equals_unfused_on_random_circuits(qc):
         fused = QuantumCircuit(qc.num_qubits)
         fused.data = fuse(qc.data, qc.num_qubits, max_qubits=k)
         assert np.max(np.abs(run(fused, psi, fusion=False) - ref)) <= 1e-12
-    assert np.max(np.abs(run(qc, psi) - ref)) <= 1e-12
+    assert np.max(np.abs(run(qc, psi, fusion=True) - ref)) <= 1e-12
 
 
 @pytest.mark.parametrize("seed", range(4))
@@ -42,9 +42,29 @@ def test_fused_equals_unfused_on_larger_random_circuits(seed):
     qc = random_circuit(rng, n, 120)
     psi = random_state(rng, n)
     ref = run(qc, psi, method="gates")
-    out = run(qc, psi)  # fusion on by default
+    out = run(qc, psi, fusion=True)
     assert np.max(np.abs(out - ref)) <= 1e-12
     assert len(fuse(qc.data, n)) < len(qc.data)
+
+
+@pytest.mark.parametrize(("n", "fused"), [(FUSION_THRESHOLD - 1, False), (FUSION_THRESHOLD, True)])
+def test_fusion_is_on_by_default_from_the_threshold(monkeypatch, n, fused):
+    """As Aer's fusion_threshold: the default fuses states of at least FUSION_THRESHOLD qubits only."""
+    import statevector.simulate as sim
+
+    calls = []
+    real = sim.fuse
+    monkeypatch.setattr(sim, "fuse", lambda *a, **kw: calls.append(a[1]) or real(*a, **kw))
+    rng = np.random.default_rng(n)
+    qc = random_circuit(rng, n, 30)
+    psi = random_state(rng, n)
+    out = run(qc, psi)
+    assert calls == ([n] if fused else [])
+    np.testing.assert_allclose(out, run(qc, psi, method="gates"), atol=1e-12)
+    calls.clear()
+    run(qc, psi, fusion=True)  # forced either way
+    run(qc, psi, fusion=False)
+    assert calls == [n]
 
 
 def _layered(n, layers, rng):
