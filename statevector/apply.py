@@ -16,7 +16,9 @@ no copy) and touches only that. Kernels:
     ``2^(q+1)`` amplitudes, seen as ``2^(q+2)`` reals, times the real ``kron(U, I)`` matrix (one BLAS
     call per block instead of strided element-wise passes);
   - a real matrix (H, RY, ...) on a higher target: ``U @ x`` on the float view ``(.., 2, 2^(q+1))``;
-  - a complex matrix: ``U @ x`` on ``(.., 2, 2^q)`` once ``2^q >= MATMUL_MIN_INNER``, otherwise
+  - a complex matrix: from ``TRANSPOSED_MIN_QUBITS`` qubits and for a run of ``TRANSPOSED_MIN_INNER``
+    to ``TRANSPOSED_MAX_INNER`` amplitudes below the target, one GEMM per block transposed to
+    ``(2, .., run)``; otherwise ``U @ x`` on ``(.., 2, 2^q)`` once ``2^q >= MATMUL_MIN_INNER``, else
     element-wise passes over the two halves (H: ``(a + b, a - b) / sqrt 2``).
 
   The BLAS forms need the target to lie below every control (the usual case); otherwise element-wise.

@@ -10,7 +10,7 @@ import numpy as np
 from . import layout
 
 __all__ = ["apply_1q", "apply_diagonal", "apply_swap", "KRON_MAX_QUBIT", "KRON_MAX_QUBIT_COMPLEX",
-           "MATMUL_MIN_INNER"]
+           "MATMUL_MIN_INNER", "TRANSPOSED_MIN_QUBITS", "TRANSPOSED_MIN_INNER", "TRANSPOSED_MAX_INNER"]
 
 #: Targets ``q <= KRON_MAX_QUBIT`` (below every control) use the row form ``x @ kron(U, I_{2^q})`` for
 #: a real 2x2 matrix, ``q <= KRON_MAX_QUBIT_COMPLEX`` for a complex one. Measured (one BLAS thread,
@@ -22,6 +22,13 @@ KRON_MAX_QUBIT_COMPLEX = 3
 #: A complex (non-real) 2x2 matrix uses ``U @ x`` once the run below the target is this long (q >= 6:
 #: at 10-18 qubits 0.8x the element-wise form's time, at 22 even).
 MATMUL_MIN_INNER = 1 << 6
+#: A complex 2x2 on a target below every control with a run of TRANSPOSED_MIN_INNER..TRANSPOSED_MAX_INNER
+#: amplitudes below it, on a state of at least TRANSPOSED_MIN_QUBITS qubits, goes through one GEMM per
+#: block on the block transposed to (2, ..., run) (:func:`_apply_transposed`): at 14-22 qubits 0.7-0.8x
+#: the element-wise form's time for q = 4-6, even with ``U @ x`` at q = 7; slower below 14 qubits.
+TRANSPOSED_MIN_QUBITS = 14
+TRANSPOSED_MIN_INNER = 1 << 4
+TRANSPOSED_MAX_INNER = 1 << 7
 #: X on a target below every control, with at most this many amplitudes below it, swaps runs viewed as
 #: single elements (:func:`_swap_halves`).
 SWAP_RUN_MAX = 8
@@ -78,6 +85,24 @@ def _apply_matmul(psi, u: np.ndarray, cut: layout.Cut) -> None:
             tmp = layout.scratch(0, xb.shape, u.dtype)
         np.matmul(u, xb, out=tmp)
         np.copyto(xb, tmp)
+
+
+def _apply_transposed(psi, u: np.ndarray, cut: layout.Cut) -> None:
+    """Target below every control, complex U: each block ``(..., 2, run)`` is copied to scratch as
+    ``(2, ..., run)``, multiplied by U in one GEMM (2 x 2 by 2 x block/2) and copied back: three passes
+    over a cache-resident block where the element-wise form makes seven and ``U @ x`` one small GEMM
+    per run."""
+    shape = cut.shape if cut.tpos < len(cut.shape) - 1 else cut.shape + (1,)
+    x = psi.reshape(shape)[cut.idx]  # (..., 2, run): the target axis is followed by the run
+    tmp = out = None
+    for blk in layout.chunks(x.shape, max(1, layout.BLOCK // 2), x.ndim - 2):  # BLOCK amplitudes a block
+        moved = np.moveaxis(x[blk], -2, 0)  # a view: writing it writes psi
+        if tmp is None or tmp.shape != moved.shape:
+            tmp = layout.scratch(0, moved.shape, psi.dtype)
+            out = layout.scratch(1, (2, moved.size // 2), psi.dtype)
+        np.copyto(tmp, moved)
+        np.matmul(u, tmp.reshape(2, -1), out=out)
+        np.copyto(moved, out.reshape(moved.shape))
 
 
 def _apply_elementwise(a, b, u00, u01, u10, u11) -> None:
@@ -164,6 +189,9 @@ def apply_1q(psi, n, matrix, qubit, controls=(), ctrl_state=0) -> None:
             return
         if real:
             _apply_matmul(psi, np.array([[u00.real, u01.real], [u10.real, u11.real]]), cut)
+            return
+        if n >= TRANSPOSED_MIN_QUBITS and TRANSPOSED_MIN_INNER <= 1 << qubit <= TRANSPOSED_MAX_INNER:
+            _apply_transposed(psi, np.array([[u00, u01], [u10, u11]]), cut)
             return
         if 1 << qubit >= MATMUL_MIN_INNER:
             _apply_matmul(psi, np.array([[u00, u01], [u10, u11]]), cut)

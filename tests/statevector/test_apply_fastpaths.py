@@ -74,6 +74,8 @@ CONFIGS = {
     "tiny_blocks": {"BLOCK": 4, "SWAP_SPAN_BYTES": 64},
     "odd_blocks": {"BLOCK": 3, "SWAP_SPAN_BYTES": 48},  # the last block of an axis is shorter
     "no_run_swap": {"SWAP_RUN_MAX": 0},  # X always swaps complex slices
+    "transposed": {"TRANSPOSED_MIN_QUBITS": 0, "TRANSPOSED_MIN_INNER": 1, "TRANSPOSED_MAX_INNER": 1 << 62,
+                   "KRON_MAX_QUBIT_COMPLEX": -1, "BLOCK": 8},  # every complex U on a lowest target
     "run_swap_everywhere": {"SWAP_RUN_MIN_QUBITS": 0, "SWAP_SPAN_BYTES": 64},
     "no_rows": {"KRON_MAX_QUBIT": -1, "KRON_MAX_QUBIT_COMPLEX": -1, "MATMUL_MIN_INNER": 1},  # matmul only
     "rows_everywhere": {"KRON_MAX_QUBIT": 64, "KRON_MAX_QUBIT_COMPLEX": 64, "BLOCK": 8},
@@ -216,6 +218,27 @@ def test_each_branch_is_taken(monkeypatch, config, name, q, controls, path):
     ap.apply_1q(psi, n, MATRICES[name], q, controls, state)
     assert calls, f"{path} was not taken"
     np.testing.assert_allclose(psi, expected, atol=1e-12)
+
+
+@pytest.mark.parametrize(("q", "controls"), [(4, ()), (5, (9,)), (6, (7, 12)), (7, (13,))])
+def test_transposed_gemm_matches_elementwise_at_14_qubits(monkeypatch, nan_scratch, q, controls):
+    """The transposed-GEMM form, taken by default for complex U at 14 qubits and runs of 16-128, against
+    the element-wise form (itself tested against dense matrices above)."""
+    calls = _spy(monkeypatch, "_apply_transposed")
+    rng = np.random.default_rng(q)
+    n = 14
+    u = random_unitary(rng)
+    for state in range(1 << len(controls)):
+        psi = random_state(rng, n)
+        ref = psi.copy()
+        ap.apply_1q(psi, n, u, q, controls, state)
+        with monkeypatch.context() as m:
+            for attr, value in CONFIGS["elementwise"].items():
+                patch(m, attr, value)
+            patch(m, "TRANSPOSED_MIN_QUBITS", 64)
+            ap.apply_1q(ref, n, u, q, controls, state)
+        np.testing.assert_allclose(psi, ref, atol=1e-12)
+    assert len(calls) == 1 << len(controls)
 
 
 @pytest.mark.parametrize(("q", "controls", "runs"), [
