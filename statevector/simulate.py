@@ -41,8 +41,8 @@ from .instruction import Instruction
 from .limits import check_gate_count
 from .memory import KERNEL_OVERHEAD, check_amplitudes
 
-__all__ = ["METHODS", "FUSION_THRESHOLD", "run_circuit", "apply_operation", "unitary", "flat_size", "standard_matrix",
-           "MAX_OPERATOR_QUBITS", "OPERATOR_PEAK_COPIES"]
+__all__ = ["METHODS", "FUSION_THRESHOLD", "run_circuit", "apply_operation", "unitary", "flat_size",
+           "standard_matrix", "MAX_OPERATOR_QUBITS", "OPERATOR_PEAK_COPIES"]
 
 METHODS = ("fast", "gates", "dense")
 
