@@ -37,8 +37,10 @@ COMPLEX_BYTES = 16
 _UNLIMITED = 1 << 60
 """cgroup v1 reports "no limit" as a page-rounded 2^63 - 1; anything above this counts as unlimited."""
 SMALL_BYTES = 1 << 20
-"""Allocations of at most this many bytes are not checked (reading the limits costs ~0.4 ms)."""
+"""Allocations of at most this many bytes are not checked (reading the limits costs ~0.05-0.1 ms)."""
 KERNEL_OVERHEAD = 4 << 20
+"""Fixed bytes of a circuit run besides its copies of the state: the kernels' scratch blocks and small
+tables (``statevector.state.PEAK_MODEL``, measured in tests/statevector/test_memory.py)."""
 LIMIT_REUSE_SECONDS = 0.5
 """A reading of the limit serves :func:`check_allocation` for this long (reading it costs ~0.1 ms, more
 than a whole 10-qubit circuit run) ...
@@ -46,8 +48,6 @@ than a whole 10-qubit circuit run) ...
 LIMIT_REUSE_FRACTION = 0.25
 """... for requests of at most this fraction of what it found available; a larger request, or an older
 reading, reads the limit afresh, so a request near the limit is always checked against a fresh one."""
-"""Fixed bytes of a circuit run besides its copies of the state: the kernels' scratch blocks and small
-tables (``statevector.state.PEAK_MODEL``, measured in tests/statevector/test_memory.py)."""
 
 
 @dataclass(frozen=True)
