@@ -10,7 +10,8 @@ import numpy as np
 from . import layout
 
 __all__ = ["apply_1q", "apply_diagonal", "apply_swap", "KRON_MAX_QUBIT", "KRON_MAX_QUBIT_COMPLEX",
-           "MATMUL_MIN_INNER", "TRANSPOSED_MIN_QUBITS", "TRANSPOSED_MIN_INNER", "TRANSPOSED_MAX_INNER"]
+           "MATMUL_MIN_INNER", "TRANSPOSED_MIN_QUBITS", "TRANSPOSED_MIN_INNER", "TRANSPOSED_MAX_INNER",
+           "SMALL_MATMUL_MAX_QUBITS", "SMALL_MATMUL_MIN_INNER"]
 
 #: Targets ``q <= KRON_MAX_QUBIT`` (below every control) use the row form ``x @ kron(U, I_{2^q})`` for
 #: a real 2x2 matrix, ``q <= KRON_MAX_QUBIT_COMPLEX`` for a complex one. Measured (one BLAS thread,
@@ -29,6 +30,11 @@ MATMUL_MIN_INNER = 1 << 6
 TRANSPOSED_MIN_QUBITS = 14
 TRANSPOSED_MIN_INNER = 1 << 4
 TRANSPOSED_MAX_INNER = 1 << 7
+#: On a state of at most SMALL_MATMUL_MAX_QUBITS qubits a complex 2x2 with a run of at least
+#: SMALL_MATMUL_MIN_INNER below its target is one unblocked ``x[...] = U @ x`` (no scratch, no blocks:
+#: 4-7 us at 10 qubits where the blocked forms take 10-13 us).
+SMALL_MATMUL_MAX_QUBITS = 10
+SMALL_MATMUL_MIN_INNER = 1 << 5
 #: X on a target below every control, with at most this many amplitudes below it, swaps runs viewed as
 #: single elements (:func:`_swap_halves`).
 SWAP_RUN_MAX = 8
@@ -67,10 +73,15 @@ def _apply_rows(psi, n, coeffs, qubit, cut: layout.Cut) -> None:
         np.copyto(xb, tmp)
 
 
+def _pair_shape(cut: layout.Cut) -> tuple:
+    """The cut's shape ending ``(..., 2, run)``: the target's axis, then the run below it (1 at q = 0)."""
+    return cut.shape if cut.tpos < len(cut.shape) - 1 else cut.shape + (1,)
+
+
 def _apply_matmul(psi, u: np.ndarray, cut: layout.Cut) -> None:
     """Target below every control: ``U @ x`` per block over ``(..., 2, run)``, on the float view (the
     run doubled) when U is real."""
-    shape = cut.shape if cut.tpos < len(cut.shape) - 1 else cut.shape + (1,)  # (..., 2, run)
+    shape = _pair_shape(cut)  # (..., 2, run)
     if u.dtype == np.float64:
         x = psi.view(np.float64).reshape(shape[:-1] + (2 * shape[-1],))[cut.idx]
         block = 2 * layout.BLOCK
@@ -92,7 +103,7 @@ def _apply_transposed(psi, u: np.ndarray, cut: layout.Cut) -> None:
     ``(2, ..., run)``, multiplied by U in one GEMM (2 x 2 by 2 x block/2) and copied back: three passes
     over a cache-resident block where the element-wise form makes seven and ``U @ x`` one small GEMM
     per run."""
-    shape = cut.shape if cut.tpos < len(cut.shape) - 1 else cut.shape + (1,)
+    shape = _pair_shape(cut)
     x = psi.reshape(shape)[cut.idx]  # (..., 2, run): the target axis is followed by the run
     tmp = out = None
     for blk in layout.chunks(x.shape, max(1, layout.BLOCK // 2), x.ndim - 2):  # BLOCK amplitudes a block
@@ -189,6 +200,11 @@ def apply_1q(psi, n, matrix, qubit, controls=(), ctrl_state=0) -> None:
             return
         if real:
             _apply_matmul(psi, np.array([[u00.real, u01.real], [u10.real, u11.real]]), cut)
+            return
+        if n <= SMALL_MATMUL_MAX_QUBITS and 1 << qubit >= SMALL_MATMUL_MIN_INNER:
+            shape = _pair_shape(cut)
+            x = psi.reshape(shape)[cut.idx]  # (..., 2, run)
+            x[...] = np.matmul(np.array([[u00, u01], [u10, u11]]), x)
             return
         if n >= TRANSPOSED_MIN_QUBITS and TRANSPOSED_MIN_INNER <= 1 << qubit <= TRANSPOSED_MAX_INNER:
             _apply_transposed(psi, np.array([[u00, u01], [u10, u11]]), cut)

@@ -75,11 +75,14 @@ CONFIGS = {
     "odd_blocks": {"BLOCK": 3, "SWAP_SPAN_BYTES": 48},  # the last block of an axis is shorter
     "no_run_swap": {"SWAP_RUN_MAX": 0},  # X always swaps complex slices
     "transposed": {"TRANSPOSED_MIN_QUBITS": 0, "TRANSPOSED_MIN_INNER": 1, "TRANSPOSED_MAX_INNER": 1 << 62,
-                   "KRON_MAX_QUBIT_COMPLEX": -1, "BLOCK": 8},  # every complex U on a lowest target
+                   "KRON_MAX_QUBIT_COMPLEX": -1, "SMALL_MATMUL_MAX_QUBITS": -1, "BLOCK": 8},  # every lowest
     "run_swap_everywhere": {"SWAP_RUN_MIN_QUBITS": 0, "SWAP_SPAN_BYTES": 64},
-    "no_rows": {"KRON_MAX_QUBIT": -1, "KRON_MAX_QUBIT_COMPLEX": -1, "MATMUL_MIN_INNER": 1},  # matmul only
+    "no_rows": {"KRON_MAX_QUBIT": -1, "KRON_MAX_QUBIT_COMPLEX": -1, "MATMUL_MIN_INNER": 1,
+                "SMALL_MATMUL_MAX_QUBITS": -1},  # the blocked matmul forms only
     "rows_everywhere": {"KRON_MAX_QUBIT": 64, "KRON_MAX_QUBIT_COMPLEX": 64, "BLOCK": 8},
-    "elementwise": {"KRON_MAX_QUBIT": -1, "KRON_MAX_QUBIT_COMPLEX": -1, "MATMUL_MIN_INNER": 1 << 62},
+    "elementwise": {"KRON_MAX_QUBIT": -1, "KRON_MAX_QUBIT_COMPLEX": -1, "MATMUL_MIN_INNER": 1 << 62,
+                    "SMALL_MATMUL_MAX_QUBITS": -1},
+    "small_matmul": {"SMALL_MATMUL_MIN_INNER": 1, "KRON_MAX_QUBIT_COMPLEX": -1},  # every complex U unblocked
 }
 
 
@@ -202,7 +205,7 @@ def _spy(monkeypatch, name):
     ({"MATMUL_MIN_INNER": 8, "KRON_MAX_QUBIT_COMPLEX": 2}, "u", 3, (), "_apply_matmul"),
     ({}, "u", 3, (), "_apply_rows"),  # complex: the row form one qubit further than real
     ({}, "ry", 3, (), "_apply_matmul"),
-    ({}, "u", 6, (), "_apply_matmul"),
+    ({"SMALL_MATMUL_MAX_QUBITS": 9}, "u", 6, (), "_apply_matmul"),  # at 10 qubits: the unblocked form
     ({}, "u", 4, (), "_apply_elementwise"),  # complex, short run: element-wise
     ({}, "h", 3, (1,), "_apply_elementwise"),  # a control below the target: element-wise
 ])
