@@ -334,3 +334,36 @@ def mode_collapse_data(runs: list[RunData], start: str = "origin", betas=KL_BETA
             tot[np.abs(BIN_CENTRES + 1.5) < 0.5].sum() / tot.sum()
         )
     return data
+
+
+def alpha_sweep_data(runs) -> dict[str, Any]:
+    """The sac-fp alpha sweep from the deceptive start (issue: "an alpha sweep of at least three values
+    on a few seeds first"): per alpha, the seeds ended of the sweep's seeds and each one's final-80
+    global-optimum rate and env return. The paper's alpha comes from the main sac-fp run, restricted to
+    the seeds the sweep runs plan, so that every alpha is read on the same seeds. {} without a sweep."""
+    from agent.baselines.config import SACFPConfig
+
+    specs = {spec.key: spec for spec in RUNS}
+    mine = [r for r in runs if r.agent == "sac-fp" and r.start == "deceptive"]
+    sweep = [r for r in mine if r.key != "sac-fp-deceptive"]
+    if not sweep:
+        return {}
+    seeds = sorted({s for r in sweep for s in (r.planned or r.seeds)})
+    rows = []
+    for r in mine:
+        spec = specs.get(r.key[: -len("-deceptive")])
+        config = spec.algorithm if spec is not None and spec.algorithm is not None else SACFPConfig()
+        ended = [s for s in r.seeds if s in seeds and s in r.episodes]
+        tail = {s: {k: r.episodes[s][k][-min(FINAL_EPISODES, r.episodes[s][k].size):] for k in
+                    ("global_rate", "env_return")} for s in ended}
+        rows.append({
+            "alpha": float(config.bonus.alpha),
+            "run": r.key,
+            "seeds_ended": ended,
+            "seeds_planned": seeds,
+            "global_rate": [float(tail[s]["global_rate"].mean()) for s in ended],
+            "env_return": [float(tail[s]["env_return"].mean()) for s in ended],
+        })
+    return {"start": "deceptive", "final_episodes": FINAL_EPISODES,
+            "rows": sorted(rows, key=lambda row: row["alpha"])}
+

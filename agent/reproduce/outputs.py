@@ -82,6 +82,7 @@ def write_outputs(out, scale, labels: dict[str, str], meta: dict, progress: bool
     out = Path(out)
     runs = load_runs(out / "runs", labels)
     write_json(out / "data" / "runs.json", run_table(runs))
+    write_json(out / "data" / "alpha_sweep.json", an.alpha_sweep_data(runs))
     numbers = figure_numbers(out, runs)
     for name, data in numbers.items():
         write_json(out / "data" / f"fig_{name}.json", data)

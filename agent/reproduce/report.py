@@ -58,6 +58,22 @@ def _rendered_line(rendered: dict | None) -> list[str]:
             f"{rendered['git_commit']}), from the runs as they stood"]
 
 
+def _sweep_lines(sweep: dict | None) -> list[str]:
+    """The sac-fp alpha sweep's table (data/alpha_sweep.json), or nothing without a sweep."""
+    if not sweep or not sweep.get("rows"):
+        return []
+    lines = ["", f"## The sac-fp alpha sweep ({sweep['start']} start, final {sweep['final_episodes']} "
+             "episodes, the same seeds for every alpha)", "",
+             "| alpha | run | seeds ended / planned | global-optimum rate per seed | env return per seed |",
+             "|---|---|---|---|---|"]
+    for r in sweep["rows"]:
+        lines.append(f"| {r['alpha']:g} | `{r['run']}` | {len(r['seeds_ended'])} / {len(r['seeds_planned'])} "
+                     f"({', '.join(map(str, r['seeds_ended'])) or 'none'}) | "
+                     f"{', '.join(f'{v:.3f}' for v in r['global_rate']) or '-'} | "
+                     f"{', '.join(f'{v:.1f}' for v in r['env_return']) or '-'} |")
+    return lines
+
+
 def write_report(out, rows, scale, meta: dict) -> Path:
     """Write ``out/report.md`` from the claim rows, the scale and run_meta; returns its path."""
     out = Path(out)
@@ -139,6 +155,7 @@ def write_report(out, rows, scale, meta: dict) -> Path:
     for name, text in FIGURE_CAPTIONS.items():
         mark = "" if (out / f"{name}.png").exists() else " (missing)"
         lines.append(f"- `{name}.png`{mark}: {text} Data: `data/fig_{name}.json`.")
+    lines += _sweep_lines(read_json(out / "data" / "alpha_sweep.json"))
     lines += ["", "## Runs", "", "| run | agent | start | seeds ended / planned |", "|---|---|---|---|"]
     lines += [f"| `{r['key']}` | {r['agent']} | {r['start']} | {len(r['finished'])} / {len(r['planned'])}"
               + (f" ({', '.join(map(str, r['finished']))})" if len(r["finished"]) < len(r["planned"]) else "")

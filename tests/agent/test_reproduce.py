@@ -399,3 +399,30 @@ def test_agents_option_help_names_every_agent_the_registry_trains():
     (action,) = [a for a in p._actions if "--agents" in a.option_strings]
     listed = action.help.split("(")[1].split(";")[0].split()
     assert sorted(listed) == sorted(AGENTS)
+
+
+def _sweep_run(key, seeds, planned, offset):
+    n = 100
+    eps = {s: {"global_rate": np.r_[np.zeros(n - 80), np.full(80, offset + s / 10)],
+               "env_return": np.r_[np.full(n - 80, -1e3), np.full(80, 100.0 * (offset + s))]} for s in seeds}
+    return RunData(key, "sac-fp", key, "deceptive", "circuit", None, Path("."), list(seeds), eps,
+                   planned=list(planned))
+
+
+def test_alpha_sweep_reads_every_alpha_on_the_sweep_seeds():
+    from agent.reproduce.analysis import alpha_sweep_data
+    from agent.reproduce.report import _sweep_lines
+
+    main = _sweep_run("sac-fp-deceptive", range(5), range(10), 0.5)
+    low = _sweep_run("sac-fp-alpha0.1-deceptive", [0, 1], [0, 1, 2], 0.1)
+    assert alpha_sweep_data([main]) == {}  # no sweep run: nothing to show
+    data = alpha_sweep_data([main, low])
+    assert [r["alpha"] for r in data["rows"]] == [0.1, 0.5]
+    lo, paper = data["rows"]
+    assert lo["seeds_ended"] == [0, 1] and lo["seeds_planned"] == [0, 1, 2]
+    assert paper["seeds_ended"] == [0, 1, 2]  # the main run on the sweep's seeds only
+    np.testing.assert_allclose(lo["global_rate"], [0.1, 0.2])  # the final 80 episodes, not the first 20
+    np.testing.assert_allclose(paper["env_return"], [50.0, 150.0, 250.0])
+    table = "\n".join(_sweep_lines(data))
+    assert "| 0.1 | `sac-fp-alpha0.1-deceptive` | 2 / 3 (0, 1) | 0.100, 0.200 | 10.0, 110.0 |" in table
+    assert _sweep_lines({}) == []
