@@ -12,6 +12,7 @@ from typing import Any
 
 import numpy as np
 
+from agent.baselines.config import SACFPConfig
 from agent.common.bonus import BonusConfig
 from agent.common.metrics import aggregate_seeds
 from agent.quantfpflow.config import QuantFPFlowConfig
@@ -341,8 +342,6 @@ def alpha_sweep_data(runs) -> dict[str, Any]:
     on a few seeds first"): per alpha, the seeds ended of the sweep's seeds and each one's final-80
     global-optimum rate and env return. The paper's alpha comes from the main sac-fp run, restricted to
     the seeds the sweep runs plan, so that every alpha is read on the same seeds. {} without a sweep."""
-    from agent.baselines.config import SACFPConfig
-
     specs = {spec.key: spec for spec in RUNS}
     mine = [r for r in runs if r.agent == "sac-fp" and r.start == "deceptive"]
     sweep = [r for r in mine if r.key != "sac-fp-deceptive"]
@@ -366,4 +365,3 @@ def alpha_sweep_data(runs) -> dict[str, Any]:
         })
     return {"start": "deceptive", "final_episodes": FINAL_EPISODES,
             "rows": sorted(rows, key=lambda row: row["alpha"])}
-
