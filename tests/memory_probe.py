@@ -1,5 +1,7 @@
 """Measured peaks for the memory-model tests: each case runs in a fresh subprocess, measured by the
-allocator (tracemalloc: numpy reports its buffers) or by the kernel (peak RSS, VmHWM, reset first)."""
+allocator (tracemalloc: numpy reports its buffers) or by the kernel (peak RSS, VmHWM, reset first).
+The compiled kernels are warmed up before measuring: importing numba (LLVM) costs about 100 MB of
+resident memory once per process, which no per-call model includes."""
 
 from __future__ import annotations
 
@@ -19,6 +21,8 @@ import json, sys, tracemalloc
 setup, mode, cases = sys.argv[1], sys.argv[2], json.loads(sys.argv[3])
 ns = {}
 exec(setup, ns)
+from statevector.kernels import compiled  # numba's one-off import and compile: per process, not per call
+compiled.warm_up()
 def status(key):  # bytes of a kB figure of /proc/self/status
     with open("/proc/self/status") as fh:
         return next(int(line.split()[1]) * 1024 for line in fh if line.startswith(key + ":"))

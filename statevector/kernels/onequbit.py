@@ -7,7 +7,7 @@ import functools
 
 import numpy as np
 
-from . import layout
+from . import compiled, layout
 
 __all__ = ["apply_1q", "apply_diagonal", "apply_swap", "KRON_MAX_QUBIT", "KRON_MAX_QUBIT_COMPLEX",
            "MATMUL_MIN_INNER", "TRANSPOSED_MIN_QUBITS", "TRANSPOSED_MIN_INNER", "TRANSPOSED_MAX_INNER",
@@ -191,9 +191,12 @@ def apply_1q(psi, n, matrix, qubit, controls=(), ctrl_state=0) -> None:
             b *= u11
         return
     if u00 == 0 and u11 == 0 and u01 == 1 and u10 == 1:  # X: swap the two slices
-        _swap_halves(psi, n, qubit, tuple(controls), ctrl_state, cut)
+        if not compiled.try_apply_1q(psi, n, coeffs, qubit, controls, ctrl_state, "x"):
+            _swap_halves(psi, n, qubit, tuple(controls), ctrl_state, cut)
         return
     real = u00.imag == u01.imag == u10.imag == u11.imag == 0
+    if compiled.try_apply_1q(psi, n, coeffs, qubit, controls, ctrl_state, "real" if real else "complex"):
+        return
     if cut.lowest and psi.dtype == np.complex128:
         if qubit <= (KRON_MAX_QUBIT if real else KRON_MAX_QUBIT_COMPLEX):
             _apply_rows(psi, n, coeffs, qubit, cut)

@@ -7,7 +7,7 @@ import functools
 
 import numpy as np
 
-from . import layout
+from . import compiled, layout
 from .onequbit import apply_1q
 
 __all__ = ["apply_ucry", "UCRY_EXPAND_BELOW", "UCRY_TABLE_MAX", "UCRY_FULL_MAX_QUBITS"]
@@ -109,6 +109,9 @@ def apply_ucry(psi, n, angles, target, ucontrols, controls=(), ctrl_state=0) -> 
     if not ucontrols:
         c, s = np.cos(angles[0] / 2), np.sin(angles[0] / 2)
         apply_1q(psi, n, np.array([[c, -s], [s, c]]), target, controls, ctrl_state)
+        return
+    if angles.size == 1 << len(ucontrols) and target not in ucontrols \
+            and compiled.try_apply_ucry(psi, n, angles, target, ucontrols, controls, ctrl_state):
         return
     if not controls and n <= UCRY_FULL_MAX_QUBITS and psi.dtype == np.complex128:
         _ucry_full(psi, n, angles, target, ucontrols)

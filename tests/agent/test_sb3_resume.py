@@ -7,6 +7,7 @@ import dataclasses
 import json
 import shutil
 import time
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -224,18 +225,23 @@ def test_old_format_checkpoint_restarts_its_seed(tmp_path, monkeypatch):
 
 
 def test_resuming_a_copy_of_a_committed_sac_run_keeps_its_config_and_finished_seeds(tmp_path, monkeypatch):
-    """The committed full-scale SAC run (old code: running seeds with agent_state null) resumes with the
-    same config.json record, keeps its finished seeds, and restarts its unfinished ones from scratch.
+    """The committed full-scale SAC run resumes with the same config.json record, keeps its finished
+    seeds, and restarts its unfinished ones from scratch: a running seed's checkpoint holds either
+    agent_state null (as the old code wrote it) or arrays in an .npz that is not committed (a clean
+    clone lacks it; the copy here drops it, as the training of this checkout may be writing one).
     Training is replaced by a recorder: no seed is trained here."""
     import agent.training as training
 
     src = COMMITTED / "sac-origin"
     out = tmp_path / "sac-origin"
-    shutil.copytree(src, out)
-    old = json.loads((src / "config.json").read_text())
-    cks = {int(p.stem.split("_")[1]): json.loads(p.read_text()) for p in (src / "checkpoints").glob("*.json")}
+    shutil.copytree(src, out, ignore=shutil.ignore_patterns("*.npz", "*.npz.tmp"))  # as in a clean clone
+    old = json.loads((out / "config.json").read_text())
+    cks = {int(p.stem.split("_")[1]): json.loads(p.read_text()) for p in (out / "checkpoints").glob("*.json")}
     finished = [s for s in old["seeds"] if cks.get(s, {}).get("status") == "finished"]
-    assert finished and all(cks[s]["agent_state"] is None for s in cks)  # as the old code wrote them
+    assert finished and all(cks[s]["agent_state"] is None for s in finished)
+    running = [s for s in cks if s not in finished]
+    assert all(cks[s]["agent_state"] is None or not (out / "checkpoints" / cks[s]["arrays"]["file"]).exists()
+               for s in running)
     tasks = []
 
     class Recorded(Exception):
@@ -247,8 +253,10 @@ def test_resuming_a_copy_of_a_committed_sac_run_keeps_its_config_and_finished_se
 
     monkeypatch.setattr(training, "train_seed", recorder)
     config, run = TrainConfig.from_record(old)
-    with pytest.raises(Recorded):
-        train(config, dataclasses.replace(run, out=out, resume=True, progress=False))
+    with warnings.catch_warnings():  # a running seed whose arrays are missing restarts, with a warning
+        warnings.filterwarnings("ignore", r".*\.npz is missing; seed \d+ restarts", RuntimeWarning)
+        with pytest.raises(Recorded):
+            train(config, dataclasses.replace(run, out=out, resume=True, progress=False))
     new = json.loads((out / "config.json").read_text())
     new.pop("versions")
     assert new == {k: v for k, v in old.items() if k != "versions"}

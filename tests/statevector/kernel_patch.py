@@ -3,9 +3,9 @@ name lives in one module of statevector.kernels, which reads it at call time."""
 
 from __future__ import annotations
 
-from statevector.kernels import dense, layout, onequbit, ucry
+from statevector.kernels import compiled, dense, layout, onequbit, ucry
 
-MODULES = (layout, onequbit, ucry, dense)
+MODULES = (layout, onequbit, ucry, dense, compiled)
 
 
 def owner(name: str):

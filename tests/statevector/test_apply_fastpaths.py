@@ -1,7 +1,8 @@
 """The fast paths of statevector/kernels/ (row / matmul / element-wise forms of apply_1q, the blocked
 apply_ucry, cached layouts and per-thread scratch) against a plain dense reference: the full 2^n
 matrix, built here with numpy.kron, independently of the package. Every threshold is monkeypatched so
-that each branch runs, and a spy checks that it did."""
+that each branch runs, and a spy checks that it did. These are the numpy forms: the compiled kernels
+(statevector/kernels/compiled.py) are off here and tested in test_compiled_kernels.py."""
 
 import itertools
 import zlib
@@ -50,6 +51,16 @@ def ucry_reference(n, angles, target, ucontrols, controls, ctrl_state, psi):
 def random_state(rng, n, dtype=complex):
     v = rng.normal(size=1 << n) + 1j * rng.normal(size=1 << n)
     return (v / np.linalg.norm(v)).astype(dtype)
+
+
+def random_multiplexer(rng, n, target, k):
+    """A random ucry on ``target``: k multiplexer controls and up to 2 controls among the other
+    qubits, a control state and 2^k angles."""
+    pick = rng.permutation([q for q in range(n) if q != target]).tolist()
+    ucontrols, rest = pick[:k], pick[k:]
+    controls = tuple(rest[:int(rng.integers(0, min(len(rest), 2) + 1))])
+    state = int(rng.integers(0, 1 << len(controls))) if controls else 0
+    return ucontrols, controls, state, rng.uniform(-np.pi, np.pi, 1 << k)
 
 
 def random_unitary(rng):
@@ -114,6 +125,12 @@ def cases(rng, n_values=(1, 2, 3, 4, 8, 10)):
                 yield n, q, cs, int(rng.integers(0, 1 << len(cs))) if cs else 0
 
 
+@pytest.fixture(autouse=True)
+def numpy_kernels(monkeypatch):
+    """The numpy forms only (the compiled loop would otherwise take over on >= 10 qubits)."""
+    patch(monkeypatch, "ENABLED", False)
+
+
 @pytest.fixture
 def nan_scratch(monkeypatch):
     """Scratch buffers full of NaN, so a kernel that reads one before writing it fails loudly."""
@@ -158,11 +175,7 @@ def test_apply_ucry_matches_dense(monkeypatch, nan_scratch, config):
             others = [q for q in range(n) if q != target]
             for _ in range(3 if n < 8 else 1):
                 k = int(rng.integers(0, min(len(others), 7 if n < 10 else 3) + 1))
-                pick = rng.permutation(others).tolist()
-                ucontrols, rest = pick[:k], pick[k:]
-                controls = tuple(rest[:int(rng.integers(0, min(len(rest), 2) + 1))])
-                state = int(rng.integers(0, 1 << len(controls))) if controls else 0
-                angles = rng.uniform(-np.pi, np.pi, 1 << k)
+                ucontrols, controls, state, angles = random_multiplexer(rng, n, target, k)
                 psi = random_state(rng, n)
                 expected = ucry_reference(n, angles, target, ucontrols, controls, state, psi)
                 ap.apply_ucry(psi, n, angles, target, ucontrols, controls, state)

@@ -1,0 +1,197 @@
+"""Compiled single-pass kernels (numba, optional) for a 2x2 matrix on a low target.
+
+On a target q with a short run of 2^q amplitudes below it, every numpy form is a sequence of whole
+passes over the state (a GEMM per block with a 2^(q+1)-wide matrix, or element-wise products through
+scratch), 1.3-2.2x the copy floor at 22 qubits for q = 1-5. The loop every compiled simulator runs
+(Aer, qulacs, qsim) reads each pair of amplitudes once and writes it once: one pass. This module holds
+that loop, compiled by numba when numba is installed (``pip install quantfpflow[fast]``); without
+numba, or with ``QUANTFPFLOW_KERNELS=numpy`` in the environment, or :data:`ENABLED` set to False, the
+numpy kernels run, and they stay the reference every compiled kernel is tested against
+(tests/statevector/test_compiled_kernels.py).
+
+Which (gate kind, state size, target) goes here was measured against the numpy forms on one core
+(``python3 benchmarks/bench_compiled.py --low``; benchmarks/README.md, "Compiled kernels on low
+targets"): :data:`RANGES`. Every kernel runs on one thread (no thread pool, so no collapse on a shared
+machine) and releases the GIL.
+"""
+
+from __future__ import annotations
+
+import os
+
+import numpy as np
+
+__all__ = ["ENABLED", "RANGES", "MIN_QUBITS", "ALL_TARGETS_MAX_QUBITS", "available", "warm_up",
+           "use_compiled", "try_apply_1q", "try_apply_ucry"]
+
+#: False: never use the compiled kernels (tests set it to compare the two paths).
+ENABLED = os.environ.get("QUANTFPFLOW_KERNELS", "").strip().lower() != "numpy"
+#: States of fewer qubits stay on numpy: there a gate costs a few microseconds either way, and the
+#: first compiled call of a process costs about 0.3 s and 100 MB of resident memory (importing numba
+#: and LLVM, loading numba's cache; about 2 s more once after installation, to compile); see
+#: :func:`warm_up`.
+MIN_QUBITS = 10
+#: Up to this many qubits the compiled loop takes every target (at 10-14 qubits 0.3-0.7x the numpy
+#: forms' time at every target measured, 0.9-1.04x on targets 0-1 at 14) ...
+ALL_TARGETS_MAX_QUBITS = 14
+#: ... above, per gate kind, only these targets (inclusive): at 18 and 22 qubits the numpy row form is
+#: faster on targets 0-1 (1.2-2.6x the compiled loop's speed) and the GEMM forms on targets >= 7 at 22.
+#: "x": X and its controlled forms (a swap); "real": real coefficients (on the float view); "ucry":
+#: the uniformly controlled RY with every multiplexer control above the target.
+RANGES = {"complex": (2, 6), "real": (2, 6), "x": (0, 4), "ucry": (0, 64)}
+
+_kernels = None  # (pairs, swap, ucry) once compiled, False when numba is missing
+
+
+def _build():
+    from numba import njit  # optional dependency, imported on first use
+
+    @njit(cache=True, nogil=True)
+    def pairs(x, r, mask, val, u00, u01, u10, u11):  # pragma: no cover (compiled)
+        """(a, b) <- (u00 a + u01 b, u10 a + u11 b) for the pairs (x[j], x[j + r]) of every block
+        of 2r elements whose start ``b`` has ``b & mask == val``; x complex (r = 2^q) or the float
+        view with real coefficients (r = 2^(q+1), mask and val shifted left by one)."""
+        for b in range(0, x.size, 2 * r):
+            if (b & mask) != val:
+                continue
+            for j in range(b, b + r):
+                a = x[j]
+                c = x[j + r]
+                x[j] = u00 * a + u01 * c
+                x[j + r] = u10 * a + u11 * c
+
+    @njit(cache=True, nogil=True)
+    def swap(x, r, mask, val):  # pragma: no cover (compiled)
+        """Exchange x[j] and x[j + r] in every block of 2r elements passing the control test."""
+        for b in range(0, x.size, 2 * r):
+            if (b & mask) != val:
+                continue
+            for j in range(b, b + r):
+                a = x[j]
+                x[j] = x[j + r]
+                x[j + r] = a
+
+    @njit(cache=True, nogil=True)
+    def ucry(x, r, mask, val, shifts, cos, sin):  # pragma: no cover (compiled)
+        """RY(angle i) on the pairs (x[j], x[j + r]) of each block of 2r floats of the float view, i
+        read from the block's start at the bit positions ``shifts`` (every one above the target)."""
+        for b in range(0, x.size, 2 * r):
+            if (b & mask) != val:
+                continue
+            i = 0
+            for k in range(shifts.size):
+                i |= ((b >> shifts[k]) & 1) << k
+            c = cos[i]
+            s = sin[i]
+            for j in range(b, b + r):
+                a = x[j]
+                d = x[j + r]
+                x[j] = c * a - s * d
+                x[j + r] = s * a + c * d
+
+    return pairs, swap, ucry
+
+
+def available() -> bool:
+    """True when numba is installed (the kernels are compiled, or loaded from numba's cache, on the
+    first call that needs them)."""
+    global _kernels
+    if _kernels is None:
+        try:
+            _kernels = _build()
+        except ImportError:
+            _kernels = False
+    return _kernels is not False
+
+
+def warm_up() -> bool:
+    """Pay the compiled kernels' one-off cost now (import numba, compile or load every signature the
+    gates use) rather than at the first gate that needs them; False when numba is missing."""
+    if not available():
+        return False
+    pairs, swap, ucry = _kernels
+    x = np.zeros(4, dtype=np.complex128)
+    pairs(x, 1, 0, 0, 1j, 0j, 0j, 1j)  # the signatures try_apply_* call: Python ints and complexes
+    pairs(x.view(np.float64), 2, 0, 0, 1.0, 0.0, 0.0, 1.0)
+    swap(x, 1, 0, 0)
+    ucry(x.view(np.float64), 2, 0, 0, np.array([2], dtype=np.int64), np.ones(2), np.zeros(2))
+    return True
+
+
+def _distinct_in_range(n, qubits) -> bool:
+    """Every qubit in 0..n-1 and none twice (else the numpy path runs and refuses them by name)."""
+    return len(set(qubits)) == len(qubits) and all(0 <= q < n for q in qubits)
+
+
+def _mask(controls, ctrl_state) -> tuple[int, int]:
+    mask = val = 0
+    for j, c in enumerate(controls):
+        mask |= 1 << c
+        if (ctrl_state >> j) & 1:
+            val |= 1 << c
+    return mask, val
+
+
+def use_compiled(kind: str, n: int, qubit: int) -> bool:
+    """Whether a 2x2 of ``kind`` on ``qubit`` of an n-qubit state goes through the compiled loop (when
+    numba is installed and every control lies above the target): the measured rule above."""
+    if not ENABLED or n < MIN_QUBITS:
+        return False
+    if n <= ALL_TARGETS_MAX_QUBITS:
+        return True
+    lo, hi = RANGES[kind]
+    return lo <= qubit <= hi
+
+
+def try_apply_1q(psi, n, coeffs: tuple, qubit, controls, ctrl_state, kind: str) -> bool:
+    """Apply the 2x2 ``coeffs`` (u00, u01, u10, u11; complex) with the compiled loop if
+    :func:`use_compiled` says so, every control lies above the target and the kernels are available;
+    False (nothing done) otherwise.
+
+    ``kind``: "x" (the swap), "real" (real coefficients, run on the float view) or "complex"."""
+    if not (use_compiled(kind, n, qubit) and psi.dtype == np.complex128 and psi.flags.c_contiguous
+            and all(c > qubit for c in controls) and _distinct_in_range(n, (qubit, *controls))
+            and available()):
+        return False
+    pairs, swap, _ = _kernels
+    mask, val = _mask(controls, ctrl_state)
+    x = psi.reshape(-1)
+    if kind == "x":
+        swap(x, 1 << qubit, mask, val)
+    elif kind == "real":
+        u00, u01, u10, u11 = (float(c.real) for c in coeffs)
+        pairs(x.view(np.float64), 2 << qubit, mask << 1, val << 1, u00, u01, u10, u11)
+    else:
+        pairs(x, 1 << qubit, mask, val, *coeffs)
+    return True
+
+
+def try_apply_ucry(psi, n, angles: np.ndarray, target, ucontrols, controls, ctrl_state) -> bool:
+    """The uniformly controlled RY (``angles[i]`` where ``ucontrols`` read i) with the compiled loop,
+    when :func:`use_compiled` says so and every multiplexer control and control lies above the target;
+    False (nothing done) otherwise. The 2^k cos/sin tables are built per call (2^k <= 2^n / 2)."""
+    if not (use_compiled("ucry", n, target) and psi.dtype == np.complex128 and psi.flags.c_contiguous
+            and all(c > target for c in (*controls, *ucontrols))
+            and _distinct_in_range(n, (target, *controls, *ucontrols)) and available()):
+        return False
+    mask, val = _mask(controls, ctrl_state)
+    shifts, cos, sin = _ucry_tables(np.asarray(angles, dtype=np.float64), tuple(ucontrols))
+    _kernels[2](psi.reshape(-1).view(np.float64), 2 << target, mask << 1, val << 1, shifts, cos, sin)
+    return True
+
+
+_TABLES: dict = {}
+_TABLES_MAX = 64
+
+
+def _ucry_tables(angles: np.ndarray, ucontrols: tuple) -> tuple:
+    """The float view's bit positions of the multiplexer controls and cos/sin of the half angles,
+    memoised by the angles' bytes (a circuit applies the same multiplexor many times)."""
+    key = (angles.tobytes(), ucontrols)
+    tab = _TABLES.get(key)
+    if tab is None:
+        if len(_TABLES) >= _TABLES_MAX:
+            _TABLES.pop(next(iter(_TABLES)))
+        shifts = np.array([u + 1 for u in ucontrols], dtype=np.int64)
+        tab = _TABLES[key] = (shifts, np.cos(angles * 0.5), np.sin(angles * 0.5))
+    return tab
