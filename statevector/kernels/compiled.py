@@ -37,8 +37,9 @@ ALL_TARGETS_MAX_QUBITS = 14
 #: ... above, per gate kind, only these targets (inclusive): at 18 and 22 qubits the numpy row form is
 #: faster on targets 0-1 (1.2-2.6x the compiled loop's speed) and the GEMM forms on targets >= 7 at 22.
 #: "x": X and its controlled forms (a swap); "real": real coefficients (on the float view); "ucry":
-#: the uniformly controlled RY with every multiplexer control above the target.
-RANGES = {"complex": (2, 6), "real": (2, 6), "x": (0, 4), "ucry": (0, 64)}
+#: the uniformly controlled RY with every multiplexer control above the target (7 controls at 22
+#: qubits: 0.36-0.46x the numpy form's time on targets 1-5, 1.5x on target 0).
+RANGES = {"complex": (2, 6), "real": (2, 6), "x": (0, 4), "ucry": (1, 64)}
 
 _kernels = None  # (pairs, swap, ucry) once compiled, False when numba is missing
 

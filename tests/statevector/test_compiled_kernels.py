@@ -226,7 +226,8 @@ def test_compiled_ucry_matches_dense(everywhere, spy, n):
 
 
 def test_ucry_seven_controls_at_16_qubits_equals_the_numpy_form(monkeypatch, spy):
-    """The benchmark's gate under the default rule, on every target, against the numpy forms."""
+    """The benchmark's gate under the default rule, on every target, against the numpy forms (the
+    compiled loop on targets 1-8, where its multiplexer controls lie above it)."""
     rng = np.random.default_rng(16)
     n = 16
     for target in range(n):
@@ -236,11 +237,12 @@ def test_ucry_seven_controls_at_16_qubits_equals_the_numpy_form(monkeypatch, spy
         ref = psi.copy()
         before = spy.count("ucry")
         ap.apply_ucry(psi, n, angles, target, ucontrols)
-        assert spy.count("ucry") - before == (target + 7 < n)
+        assert spy.count("ucry") - before == (target + 7 < n and compiled.use_compiled("ucry", n, target))
         with monkeypatch.context() as mp:
             patch(mp, "ENABLED", False)
             ap.apply_ucry(ref, n, angles, target, ucontrols)
         np.testing.assert_allclose(psi, ref, atol=1e-12)
+    assert spy.count("ucry") == 8  # targets 1-8
 
 
 def test_overlapping_or_out_of_range_qubits_are_refused_as_on_numpy(everywhere, spy):
