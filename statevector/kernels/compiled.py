@@ -31,27 +31,35 @@ ENABLED = os.environ.get("QUANTFPFLOW_KERNELS", "").strip().lower() != "numpy"
 #: and LLVM, loading numba's cache; about 2 s more once after installation, to compile); see
 #: :func:`warm_up`.
 MIN_QUBITS = 10
-#: Up to this many qubits the compiled loop takes every target (at 10-14 qubits 0.3-0.7x the numpy
-#: forms' time at every target measured, 0.9-1.04x on targets 0-1 at 14) ...
+#: Up to this many qubits the compiled loop takes every target (at 10 qubits 0.3-0.7x the numpy
+#: forms' time at every target measured; at 14 0.2-0.94x, even (0.94-1.10x) on targets 0-1 for 1-qubit
+#: gates and on target 0 for ucry) ...
 ALL_TARGETS_MAX_QUBITS = 14
-#: ... above, per gate kind, only these targets (inclusive): at 18 and 22 qubits the numpy row form is
-#: faster on targets 0-1 (1.2-2.6x the compiled loop's speed) and the GEMM forms on targets >= 7 at 22.
-#: "x": X and its controlled forms (a swap); "real": real coefficients (on the float view); "ucry":
-#: the uniformly controlled RY with every multiplexer control above the target (7 controls at 22
-#: qubits: 0.36-0.46x the numpy form's time on targets 1-5, 1.5x on target 0).
-RANGES = {"complex": (2, 6), "real": (2, 6), "x": (0, 4), "ucry": (1, 64)}
+#: ... above, per gate kind, only these targets (inclusive). At 18 and 22 qubits numpy's row form is
+#: even or faster on targets 0-1 (the compiled loop 1.0-2.0x its time), and from targets 10-11 at 22
+#: qubits numpy's blocked GEMM forms are even or faster (the compiled loop 0.93-1.6x their time: its
+#: two streams lie 16 KB or more apart). "x": X and its controlled forms (a swap; from target 5 the two
+#: trade places between runs); "real": real coefficients (on the float view; even on target 6 at 22
+#: qubits, 0.85x at 18); "complex": a complex 2x2 (0.44-0.83x numpy on targets 2-9 at 22 qubits);
+#: "ucry": the uniformly controlled RY with every multiplexer control above the target (7 controls at
+#: 22 qubits: 0.23-0.5x the numpy form's time on targets 1-8 and n // 2, 1.5x on target 0).
+RANGES = {"complex": (2, 9), "real": (2, 6), "x": (0, 4), "ucry": (1, 64)}
 
-_kernels = None  # (pairs, swap, ucry) once compiled, False when numba is missing
+_kernels = None  # (pairs, pairs_complex, swap, ucry) once compiled, False when numba is missing
 
 
 def _build():
     from numba import njit  # optional dependency, imported on first use
 
-    @njit(cache=True, nogil=True)
+    # "contract": multiply-adds may be fused (FMA), nothing else of fastmath (no reassociation, NaN and
+    # inf kept); this is what lets LLVM vectorise the loops (1.3-1.5x faster on targets 1-5)
+    jit = njit(cache=True, nogil=True, fastmath={"contract"})
+
+    @jit
     def pairs(x, r, mask, val, u00, u01, u10, u11):  # pragma: no cover (compiled)
-        """(a, b) <- (u00 a + u01 b, u10 a + u11 b) for the pairs (x[j], x[j + r]) of every block
-        of 2r elements whose start ``b`` has ``b & mask == val``; x complex (r = 2^q) or the float
-        view with real coefficients (r = 2^(q+1), mask and val shifted left by one)."""
+        """(a, b) <- (u00 a + u01 b, u10 a + u11 b) for the pairs (x[j], x[j + r]) of every block of
+        2r floats of the float view whose start ``b`` has ``b & mask == val``: a real 2x2 (the run of
+        2^q amplitudes below the target is r = 2^(q+1) floats; mask and val shifted left by one)."""
         for b in range(0, x.size, 2 * r):
             if (b & mask) != val:
                 continue
@@ -61,7 +69,24 @@ def _build():
                 x[j] = u00 * a + u01 * c
                 x[j + r] = u10 * a + u11 * c
 
-    @njit(cache=True, nogil=True)
+    @jit
+    def pairs_complex(x, r, mask, val, ar, ai, br, bi, cr, ci, dr, di):  # pragma: no cover (compiled)
+        """The same for a complex 2x2 (a, b; c, d) on the float view, in real arithmetic on the
+        interleaved (re, im) pairs (numba's complex products are not vectorised)."""
+        for b in range(0, x.size, 2 * r):
+            if (b & mask) != val:
+                continue
+            for j in range(b, b + r, 2):
+                pr = x[j]
+                pi = x[j + 1]
+                qr = x[j + r]
+                qi = x[j + r + 1]
+                x[j] = ar * pr - ai * pi + br * qr - bi * qi
+                x[j + 1] = ar * pi + ai * pr + br * qi + bi * qr
+                x[j + r] = cr * pr - ci * pi + dr * qr - di * qi
+                x[j + r + 1] = cr * pi + ci * pr + dr * qi + di * qr
+
+    @jit
     def swap(x, r, mask, val):  # pragma: no cover (compiled)
         """Exchange x[j] and x[j + r] in every block of 2r elements passing the control test."""
         for b in range(0, x.size, 2 * r):
@@ -72,7 +97,7 @@ def _build():
                 x[j] = x[j + r]
                 x[j + r] = a
 
-    @njit(cache=True, nogil=True)
+    @jit
     def ucry(x, r, mask, val, shifts, cos, sin):  # pragma: no cover (compiled)
         """RY(angle i) on the pairs (x[j], x[j + r]) of each block of 2r floats of the float view, i
         read from the block's start at the bit positions ``shifts`` (every one above the target)."""
@@ -90,7 +115,7 @@ def _build():
                 x[j] = c * a - s * d
                 x[j + r] = s * a + c * d
 
-    return pairs, swap, ucry
+    return pairs, pairs_complex, swap, ucry
 
 
 def available() -> bool:
@@ -110,12 +135,13 @@ def warm_up() -> bool:
     gates use) rather than at the first gate that needs them; False when numba is missing."""
     if not available():
         return False
-    pairs, swap, ucry = _kernels
+    pairs, pairs_complex, swap, ucry = _kernels
     x = np.zeros(4, dtype=np.complex128)
-    pairs(x, 1, 0, 0, 1j, 0j, 0j, 1j)  # the signatures try_apply_* call: Python ints and complexes
-    pairs(x.view(np.float64), 2, 0, 0, 1.0, 0.0, 0.0, 1.0)
+    f = x.view(np.float64)
+    pairs(f, 2, 0, 0, 1.0, 0.0, 0.0, 1.0)  # the signatures try_apply_* call: Python ints and floats
+    pairs_complex(f, 2, 0, 0, *(0.0,) * 8)
     swap(x, 1, 0, 0)
-    ucry(x.view(np.float64), 2, 0, 0, np.array([2], dtype=np.int64), np.ones(2), np.zeros(2))
+    ucry(f, 2, 0, 0, np.array([2], dtype=np.int64), np.ones(2), np.zeros(2))
     return True
 
 
@@ -154,7 +180,7 @@ def try_apply_1q(psi, n, coeffs: tuple, qubit, controls, ctrl_state, kind: str) 
             and all(c > qubit for c in controls) and _distinct_in_range(n, (qubit, *controls))
             and available()):
         return False
-    pairs, swap, _ = _kernels
+    pairs, pairs_complex, swap, _ = _kernels
     mask, val = _mask(controls, ctrl_state)
     x = psi.reshape(-1)
     if kind == "x":
@@ -163,7 +189,8 @@ def try_apply_1q(psi, n, coeffs: tuple, qubit, controls, ctrl_state, kind: str) 
         u00, u01, u10, u11 = (float(c.real) for c in coeffs)
         pairs(x.view(np.float64), 2 << qubit, mask << 1, val << 1, u00, u01, u10, u11)
     else:
-        pairs(x, 1 << qubit, mask, val, *coeffs)
+        parts = [float(v) for c in coeffs for v in (c.real, c.imag)]
+        pairs_complex(x.view(np.float64), 2 << qubit, mask << 1, val << 1, *parts)
     return True
 
 
@@ -177,7 +204,7 @@ def try_apply_ucry(psi, n, angles: np.ndarray, target, ucontrols, controls, ctrl
         return False
     mask, val = _mask(controls, ctrl_state)
     shifts, cos, sin = _ucry_tables(np.asarray(angles, dtype=np.float64), tuple(ucontrols))
-    _kernels[2](psi.reshape(-1).view(np.float64), 2 << target, mask << 1, val << 1, shifts, cos, sin)
+    _kernels[3](psi.reshape(-1).view(np.float64), 2 << target, mask << 1, val << 1, shifts, cos, sin)
     return True
 
 

@@ -28,9 +28,8 @@ pytest.importorskip("numba")
 
 @pytest.fixture
 def spy(monkeypatch):
-    """Counts the compiled kernels' calls by name ("pairs", "swap", "ucry")."""
+    """Counts the compiled kernels' calls by name ("pairs", "pairs_complex", "swap", "ucry")."""
     assert compiled.available()
-    pairs, swap, ucry = compiled._kernels
     calls = []
 
     def counting(name, fn):
@@ -39,8 +38,9 @@ def spy(monkeypatch):
             return fn(*args)
         return wrapper
 
-    monkeypatch.setattr(compiled, "_kernels", (counting("pairs", pairs), counting("swap", swap),
-                                               counting("ucry", ucry)))
+    names = ("pairs", "pairs_complex", "swap", "ucry")
+    wrapped = tuple(counting(name, fn) for name, fn in zip(names, compiled._kernels))
+    monkeypatch.setattr(compiled, "_kernels", wrapped)
     return calls
 
 
@@ -73,7 +73,8 @@ def test_compiled_matches_dense_on_every_target(everywhere, spy, name, n):
                 ap.apply_1q(psi, n, m, q, cs, state)
                 np.testing.assert_allclose(psi, expected, atol=1e-12)
                 runs += 1
-    assert spy.count("swap" if name == "x" else "pairs") == runs  # every case ran compiled
+    kernel = {"x": "swap", "y": "pairs_complex", "u": "pairs_complex"}.get(name, "pairs")
+    assert spy.count(kernel) == runs  # every case ran compiled, in the kernel of its kind
 
 
 @pytest.mark.parametrize("n", [12, 16, 20])
@@ -191,7 +192,7 @@ def test_warm_up_compiles_every_signature_the_gates_use(monkeypatch):
     assert compiled.warm_up()
     kernels = compiled._kernels
     before = [len(k.signatures) for k in kernels]
-    assert before[0] >= 2 and before[1] >= 1 and before[2] >= 1  # complex and float-view pairs
+    assert min(before) >= 1
     rng = np.random.default_rng(3)
     for m in (MATRICES["h"], MATRICES["x"], random_unitary(rng)):
         psi = random_state(rng, 12)
