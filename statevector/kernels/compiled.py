@@ -17,12 +17,16 @@ machine) and releases the GIL.
 
 from __future__ import annotations
 
+import itertools
 import os
 
 import numpy as np
 
-__all__ = ["ENABLED", "RANGES", "MIN_QUBITS", "ALL_TARGETS_MAX_QUBITS", "available", "warm_up",
-           "use_compiled", "try_apply_1q", "try_apply_ucry"]
+from . import layout
+
+__all__ = ["ENABLED", "RANGES", "MIN_QUBITS", "ALL_TARGETS_MAX_QUBITS", "LOOP_THREADS",
+           "LOOP_THREADS_MIN_QUBITS", "LOOP_CHUNKS", "available", "warm_up", "use_compiled", "try_apply_1q",
+           "try_apply_ucry"]
 
 #: False: never use the compiled kernels (tests set it to compare the two paths).
 ENABLED = os.environ.get("QUANTFPFLOW_KERNELS", "").strip().lower() != "numpy"
@@ -45,6 +49,16 @@ ALL_TARGETS_MAX_QUBITS = 14
 #: 22 qubits: 0.23-0.5x the numpy form's time on targets 1-8 and n // 2, 1.5x on target 0).
 RANGES = {"complex": (2, 9), "real": (2, 6), "x": (0, 4), "ucry": (1, 64)}
 
+#: Threads the compiled loops split a state of at least LOOP_THREADS_MIN_QUBITS qubits over (the
+#: calling thread and LOOP_THREADS - 1 pool threads, taking ranges of blocks dynamically). Two by
+#: default where two cores are available: at 24 qubits one core's in-place loop is 1.2-1.8x the copy
+#: floor, two 0.6-1.0x (benchmarks/README.md, "Two threads at 23-24 qubits"); 1 turns it off.
+LOOP_THREADS = min(2, len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity")
+                   else os.cpu_count() or 1)
+LOOP_THREADS_MIN_QUBITS = 23
+#: Ranges of blocks a threaded call is cut into.
+LOOP_CHUNKS = 64
+
 _kernels = None  # (pairs, pairs_complex, swap, ucry) once compiled, False when numba is missing
 
 
@@ -56,27 +70,29 @@ def _build():
     jit = njit(cache=True, nogil=True, fastmath={"contract"})
 
     @jit
-    def pairs(x, r, mask, val, u00, u01, u10, u11):  # pragma: no cover (compiled)
+    def pairs(x, b0, b1, j0, j1, r, mask, val, u00, u01, u10, u11):  # pragma: no cover (compiled)
         """(a, b) <- (u00 a + u01 b, u10 a + u11 b) for the pairs (x[j], x[j + r]) of every block of
-        2r floats of the float view whose start ``b`` has ``b & mask == val``: a real 2x2 (the run of
-        2^q amplitudes below the target is r = 2^(q+1) floats; mask and val shifted left by one)."""
-        for b in range(0, x.size, 2 * r):
+        2r floats of the float view in x[b0:b1] whose start ``b`` has ``b & mask == val``, the pairs
+        j - b in [j0, j1) of each: a real 2x2 (the run of 2^q amplitudes below the target is r =
+        2^(q+1) floats; mask and val shifted left by one). b0 and b1 are multiples of 2r, j0 and j1
+        of 2 (:func:`_run` splits the state into such ranges)."""
+        for b in range(b0, b1, 2 * r):
             if (b & mask) != val:
                 continue
-            for j in range(b, b + r):
+            for j in range(b + j0, b + j1):
                 a = x[j]
                 c = x[j + r]
                 x[j] = u00 * a + u01 * c
                 x[j + r] = u10 * a + u11 * c
 
     @jit
-    def pairs_complex(x, r, mask, val, ar, ai, br, bi, cr, ci, dr, di):  # pragma: no cover (compiled)
+    def pairs_complex(x, b0, b1, j0, j1, r, mask, val, ar, ai, br, bi, cr, ci, dr, di):  # pragma: no cover
         """The same for a complex 2x2 (a, b; c, d) on the float view, in real arithmetic on the
         interleaved (re, im) pairs (numba's complex products are not vectorised)."""
-        for b in range(0, x.size, 2 * r):
+        for b in range(b0, b1, 2 * r):
             if (b & mask) != val:
                 continue
-            for j in range(b, b + r, 2):
+            for j in range(b + j0, b + j1, 2):
                 pr = x[j]
                 pi = x[j + 1]
                 qr = x[j + r]
@@ -87,21 +103,22 @@ def _build():
                 x[j + r + 1] = cr * pi + ci * pr + dr * qi + di * qr
 
     @jit
-    def swap(x, r, mask, val):  # pragma: no cover (compiled)
-        """Exchange x[j] and x[j + r] in every block of 2r elements passing the control test."""
-        for b in range(0, x.size, 2 * r):
+    def swap(x, b0, b1, j0, j1, r, mask, val):  # pragma: no cover (compiled)
+        """Exchange x[j] and x[j + r] in every block of 2r elements of x[b0:b1] passing the control
+        test."""
+        for b in range(b0, b1, 2 * r):
             if (b & mask) != val:
                 continue
-            for j in range(b, b + r):
+            for j in range(b + j0, b + j1):
                 a = x[j]
                 x[j] = x[j + r]
                 x[j + r] = a
 
     @jit
-    def ucry(x, r, mask, val, shifts, cos, sin):  # pragma: no cover (compiled)
-        """RY(angle i) on the pairs (x[j], x[j + r]) of each block of 2r floats of the float view, i
-        read from the block's start at the bit positions ``shifts`` (every one above the target)."""
-        for b in range(0, x.size, 2 * r):
+    def ucry(x, b0, b1, j0, j1, r, mask, val, shifts, cos, sin):  # pragma: no cover (compiled)
+        """RY(angle i) on the pairs (x[j], x[j + r]) of each block of 2r floats of x[b0:b1] (the float
+        view), i read from the block's start at the bit positions ``shifts`` (each above the target)."""
+        for b in range(b0, b1, 2 * r):
             if (b & mask) != val:
                 continue
             i = 0
@@ -109,7 +126,7 @@ def _build():
                 i |= ((b >> shifts[k]) & 1) << k
             c = cos[i]
             s = sin[i]
-            for j in range(b, b + r):
+            for j in range(b + j0, b + j1):
                 a = x[j]
                 d = x[j + r]
                 x[j] = c * a - s * d
@@ -138,11 +155,41 @@ def warm_up() -> bool:
     pairs, pairs_complex, swap, ucry = _kernels
     x = np.zeros(4, dtype=np.complex128)
     f = x.view(np.float64)
-    pairs(f, 2, 0, 0, 1.0, 0.0, 0.0, 1.0)  # the signatures try_apply_* call: Python ints and floats
-    pairs_complex(f, 2, 0, 0, *(0.0,) * 8)
-    swap(x, 1, 0, 0)
-    ucry(f, 2, 0, 0, np.array([2], dtype=np.int64), np.ones(2), np.zeros(2))
+    pairs(f, 0, 8, 0, 2, 2, 0, 0, 1.0, 0.0, 0.0, 1.0)  # the signatures try_apply_* call: ints, floats
+    pairs_complex(f, 0, 8, 0, 2, 2, 0, 0, *(0.0,) * 8)
+    swap(x, 0, 4, 0, 1, 1, 0, 0)
+    ucry(f, 0, 8, 0, 2, 2, 0, 0, np.array([2], dtype=np.int64), np.ones(2), np.zeros(2))
     return True
+
+
+def _run(kernel, x, n, r, *args) -> None:
+    """``kernel`` over the whole of x, on :data:`LOOP_THREADS` threads for states of at least
+    :data:`LOOP_THREADS_MIN_QUBITS` qubits: x is cut into :data:`LOOP_CHUNKS` ranges (of whole blocks
+    of 2r elements, or, when there are fewer blocks than that, of the pair offsets inside every block)
+    and each thread takes the next free range until none is left, so a thread slowed by a busy core
+    simply does fewer of them (the calling thread works too; the kernels release the GIL)."""
+    threads = LOOP_THREADS if n >= LOOP_THREADS_MIN_QUBITS else 1
+    span = 2 * r
+    blocks = x.size // span
+    if threads <= 1:
+        kernel(x, 0, x.size, 0, r, r, *args)
+        return
+    if blocks >= LOOP_CHUNKS:
+        edges = [(i * blocks // LOOP_CHUNKS) * span for i in range(LOOP_CHUNKS + 1)]
+        ranges = [(edges[i], edges[i + 1], 0, r) for i in range(LOOP_CHUNKS)]
+    else:  # few long blocks (a high target): split the offsets, 2-aligned (complex pairs as floats)
+        cuts = sorted({(i * (r // 2) // LOOP_CHUNKS) * 2 for i in range(LOOP_CHUNKS + 1)} | {r})
+        ranges = [(0, x.size, a, b) for a, b in zip(cuts, cuts[1:]) if b > a]
+    taken = itertools.count()  # next(...) is atomic under the GIL
+
+    def work() -> None:
+        while (i := next(taken)) < len(ranges):
+            kernel(x, *ranges[i], r, *args)
+
+    futures = [layout.pool(threads - 1).submit(work) for _ in range(threads - 1)]
+    work()
+    for f in futures:
+        f.result()
 
 
 def _distinct_in_range(n, qubits) -> bool:
@@ -161,10 +208,11 @@ def _mask(controls, ctrl_state) -> tuple[int, int]:
 
 def use_compiled(kind: str, n: int, qubit: int) -> bool:
     """Whether a 2x2 of ``kind`` on ``qubit`` of an n-qubit state goes through the compiled loop (when
-    numba is installed and every control lies above the target): the measured rule above."""
+    numba is installed and every control lies above the target): the measured rule above; on two or
+    more threads (states of :data:`LOOP_THREADS_MIN_QUBITS` qubits and more) every target."""
     if not ENABLED or n < MIN_QUBITS:
         return False
-    if n <= ALL_TARGETS_MAX_QUBITS:
+    if n <= ALL_TARGETS_MAX_QUBITS or (LOOP_THREADS > 1 and n >= LOOP_THREADS_MIN_QUBITS):
         return True
     lo, hi = RANGES[kind]
     return lo <= qubit <= hi
@@ -184,13 +232,13 @@ def try_apply_1q(psi, n, coeffs: tuple, qubit, controls, ctrl_state, kind: str) 
     mask, val = _mask(controls, ctrl_state)
     x = psi.reshape(-1)
     if kind == "x":
-        swap(x, 1 << qubit, mask, val)
+        _run(swap, x, n, 1 << qubit, mask, val)
     elif kind == "real":
         u00, u01, u10, u11 = (float(c.real) for c in coeffs)
-        pairs(x.view(np.float64), 2 << qubit, mask << 1, val << 1, u00, u01, u10, u11)
+        _run(pairs, x.view(np.float64), n, 2 << qubit, mask << 1, val << 1, u00, u01, u10, u11)
     else:
         parts = [float(v) for c in coeffs for v in (c.real, c.imag)]
-        pairs_complex(x.view(np.float64), 2 << qubit, mask << 1, val << 1, *parts)
+        _run(pairs_complex, x.view(np.float64), n, 2 << qubit, mask << 1, val << 1, *parts)
     return True
 
 
@@ -204,7 +252,8 @@ def try_apply_ucry(psi, n, angles: np.ndarray, target, ucontrols, controls, ctrl
         return False
     mask, val = _mask(controls, ctrl_state)
     shifts, cos, sin = _ucry_tables(np.asarray(angles, dtype=np.float64), tuple(ucontrols))
-    _kernels[3](psi.reshape(-1).view(np.float64), 2 << target, mask << 1, val << 1, shifts, cos, sin)
+    x = psi.reshape(-1).view(np.float64)
+    _run(_kernels[3], x, n, 2 << target, mask << 1, val << 1, shifts, cos, sin)
     return True
 
 

@@ -60,7 +60,7 @@ def apply_matrix(psi, n, matrix, qubits, controls=(), ctrl_state=0) -> None:
     if THREADS > 1 and n >= PARALLEL_MIN_QUBITS and len(blocks) >= 2 * THREADS:
         step = -(-len(blocks) // THREADS)
         parts = [blocks[i:i + step] for i in range(0, len(blocks), step)]
-        list(_pool().map(lambda part: _matrix_blocks(v, u, k, part, psi.dtype), parts))
+        list(layout.pool(THREADS).map(lambda part: _matrix_blocks(v, u, k, part, psi.dtype), parts))
     else:
         _matrix_blocks(v, u, k, blocks, psi.dtype)
 
@@ -78,19 +78,6 @@ def _matrix_blocks(v, u, k, blocks, dtype) -> None:
             continue  # U 0 = 0: a large matrix costs far more than this one pass over the block
         np.matmul(u, b1.reshape(dim, -1), out=b2.reshape(dim, -1))
         np.copyto(xb, b2)
-
-
-_pools: dict = {}
-
-
-def _pool():
-    """A thread pool of :data:`THREADS` workers, made once per size (numpy releases the GIL in
-    copies and matrix products, so the blocks of one state run on several cores)."""
-    if THREADS not in _pools:
-        from concurrent.futures import ThreadPoolExecutor
-
-        _pools[THREADS] = ThreadPoolExecutor(THREADS, thread_name_prefix="statevector")
-    return _pools[THREADS]
 
 
 def apply_dense(psi, n, matrix, qubits, controls=(), ctrl_state=0) -> None:

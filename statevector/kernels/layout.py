@@ -16,12 +16,23 @@ from typing import NamedTuple
 
 import numpy as np
 
-__all__ = ["BLOCK", "scratch", "Cut", "split_shape", "cut", "chunks", "control_slice"]
+__all__ = ["BLOCK", "scratch", "pool", "Cut", "split_shape", "cut", "chunks", "control_slice"]
 
 #: Complex elements of one half-block processed at a time (keeps the temporaries in L2 cache).
 BLOCK = 1 << 14
 
 _scratch = threading.local()
+_pools: dict = {}
+
+
+def pool(threads: int):
+    """A thread pool of ``threads`` workers, made once per size (numpy's copies and products and the
+    compiled kernels release the GIL, so the blocks of one state run on several cores)."""
+    if threads not in _pools:
+        from concurrent.futures import ThreadPoolExecutor
+
+        _pools[threads] = ThreadPoolExecutor(threads, thread_name_prefix="statevector")
+    return _pools[threads]
 
 
 def scratch(slot: int, shape: tuple[int, ...], dtype) -> np.ndarray:

@@ -5,6 +5,8 @@ missing, switched off, a control below the target, a non-complex128 state)."""
 
 import subprocess
 import sys
+import threading
+import time
 
 import numpy as np
 import pytest
@@ -113,6 +115,10 @@ def test_the_rule_that_picks_the_compiled_loop(monkeypatch):
         assert not rule(kind, n, hi + 1) and not rule(kind, n, n - 1)
         if lo > 0:
             assert not rule(kind, n, lo - 1)
+    for threads, expected in ((2, True), (1, False)):  # two threads at 23+ qubits: every target
+        patch(monkeypatch, "LOOP_THREADS", threads)
+        assert rule("complex", compiled.LOOP_THREADS_MIN_QUBITS, 0) is expected
+        assert rule("real", compiled.LOOP_THREADS_MIN_QUBITS + 1, 23) is expected
     patch(monkeypatch, "ENABLED", False)
     assert not rule("complex", 12, 3)
 
@@ -256,3 +262,64 @@ def test_overlapping_or_out_of_range_qubits_are_refused_as_on_numpy(everywhere, 
         with pytest.raises(ValueError, match="distinct qubits"):
             call()
     assert spy == []
+
+
+@pytest.mark.parametrize(("threads", "chunks"), [(2, 64), (3, 5), (2, 1)])
+def test_threaded_ranges_match_dense(monkeypatch, everywhere, threads, chunks):
+    """The threaded split (every range of blocks exactly once, dynamically taken) against dense
+    matrices: 1-qubit gates, X and ucry, with controls above (skipped blocks unevenly spread)."""
+    patch(monkeypatch, "LOOP_THREADS", threads)
+    patch(monkeypatch, "LOOP_THREADS_MIN_QUBITS", 0)
+    patch(monkeypatch, "LOOP_CHUNKS", chunks)
+    seen = set()
+    real_run = compiled._run
+
+    def kernel_threads(kernel, x, n, r, *args):
+        first = []
+
+        def recording(*a):
+            seen.add(threading.current_thread().name)
+            if threading.current_thread() is threading.main_thread() and not first:
+                first.append(1)
+                time.sleep(0.005)  # the pool thread gets ranges while the calling one is held up
+            return kernel(*a)
+        return real_run(recording, x, n, r, *args)
+
+    monkeypatch.setattr(compiled, "_run", kernel_threads)
+    rng = np.random.default_rng(threads * 10 + chunks)
+    n = 9
+    for q in (0, 2, 5, 7, 8):  # 7, 8: fewer blocks than ranges, so the offsets inside them are split
+        for cs in [(), (n - 1,), (q + 1, n - 1)]:
+            if q in cs or len(set(cs)) < len(cs):
+                continue
+            for name in ("h", "x", "u"):
+                m = random_unitary(rng) if name == "u" else MATRICES[name]
+                state = (1 << len(cs)) - 1
+                psi = random_state(rng, n)
+                expected = controlled(n, [{q: m}], cs, state, psi)
+                ap.apply_1q(psi, n, m, q, cs, state)
+                np.testing.assert_allclose(psi, expected, atol=1e-12, err_msg=f"{name} q={q} cs={cs}")
+        if q + 3 < n:
+            ucontrols = [q + 1, q + 3]
+            angles = rng.uniform(-np.pi, np.pi, 4)
+            psi = random_state(rng, n)
+            expected = ucry_reference(n, angles, q, ucontrols, (), 0, psi)
+            ap.apply_ucry(psi, n, angles, q, ucontrols)
+            np.testing.assert_allclose(psi, expected, atol=1e-12)
+    if chunks > 1:
+        assert len(seen) > 1, seen  # a pool thread took ranges as well as the calling one
+
+
+def test_below_the_parallel_size_one_thread_runs(monkeypatch, spy):
+    patch(monkeypatch, "LOOP_THREADS", 2)
+    names = set()
+    real = compiled._kernels[0]
+
+    def recording(*a):
+        names.add(threading.current_thread().name)
+        return real(*a)
+
+    monkeypatch.setattr(compiled, "_kernels", (recording, *compiled._kernels[1:]))
+    psi = random_state(np.random.default_rng(0), 12)
+    ap.apply_1q(psi, 12, MATRICES["h"], 3)
+    assert names == {threading.current_thread().name}
