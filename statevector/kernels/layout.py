@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import functools
 import itertools
+import os
 import threading
 from typing import NamedTuple
 
@@ -26,13 +27,16 @@ _pools: dict = {}
 
 
 def pool(threads: int):
-    """A thread pool of ``threads`` workers, made once per size (numpy's copies and products and the
-    compiled kernels release the GIL, so the blocks of one state run on several cores)."""
-    if threads not in _pools:
+    """A thread pool of ``threads`` workers, made once per size and process (numpy's copies and
+    products and the compiled kernels release the GIL, so the blocks of one state run on several
+    cores). A forked child gets its own: the parent's worker threads do not exist there, and work
+    submitted to the parent's pool would wait forever."""
+    key = (threads, os.getpid())
+    if key not in _pools:
         from concurrent.futures import ThreadPoolExecutor
 
-        _pools[threads] = ThreadPoolExecutor(threads, thread_name_prefix="statevector")
-    return _pools[threads]
+        _pools[key] = ThreadPoolExecutor(threads, thread_name_prefix="statevector")
+    return _pools[key]
 
 
 def scratch(slot: int, shape: tuple[int, ...], dtype) -> np.ndarray:

@@ -323,3 +323,37 @@ def test_below_the_parallel_size_one_thread_runs(monkeypatch, spy):
     psi = random_state(np.random.default_rng(0), 12)
     ap.apply_1q(psi, 12, MATRICES["h"], 3)
     assert names == {threading.current_thread().name}
+
+
+@pytest.mark.skipif(not hasattr(__import__("os"), "fork"), reason="needs os.fork")
+def test_a_forked_child_gets_its_own_pool(monkeypatch, everywhere):
+    """A pool made before a fork has no worker threads in the child: the child must not wait on it."""
+    import os
+
+    from statevector.kernels import layout
+
+    patch(monkeypatch, "LOOP_THREADS", 2)
+    patch(monkeypatch, "LOOP_THREADS_MIN_QUBITS", 0)
+    rng = np.random.default_rng(4)
+    psi = random_state(rng, 9)
+    ap.apply_1q(psi, 9, MATRICES["h"], 2)  # the parent's pool exists now
+    parent_pool = layout.pool(1)
+    expected = controlled(9, [{2: MATRICES["h"]}], (), 0, psi)
+    r, w = os.pipe()
+    pid = os.fork()
+    if pid == 0:  # pragma: no cover (the child)
+        ok = False
+        try:
+            ap.apply_1q(psi, 9, MATRICES["h"], 2)
+            ok = bool(np.allclose(psi, expected, atol=1e-12)) and layout.pool(1) is not parent_pool
+        finally:
+            os.write(w, b"1" if ok else b"0")
+            os._exit(0)
+    os.close(w)
+    import select
+
+    ready, _, _ = select.select([r], [], [], 30)
+    if not ready:  # the child hangs: stop it, then fail
+        os.kill(pid, 9)
+    os.waitpid(pid, 0)
+    assert ready and os.read(r, 1) == b"1"
