@@ -40,14 +40,15 @@ MIN_QUBITS = 10
 #: gates and on target 0 for ucry) ...
 ALL_TARGETS_MAX_QUBITS = 14
 #: ... above, per gate kind, only these targets (inclusive). At 18 and 22 qubits numpy's row form is
-#: even or faster on targets 0-1 (the compiled loop 1.0-2.0x its time), and from targets 10-11 at 22
+#: even or faster for complex 2x2s on targets 0-1 (the compiled loop 0.9-1.5x its time; real ones
+#: 0.65-1.07x with the unrolled target-0 kernel), and from targets 10-11 at 22
 #: qubits numpy's blocked GEMM forms are even or faster (the compiled loop 0.93-1.6x their time: its
 #: two streams lie 16 KB or more apart). "x": X and its controlled forms (a swap; from target 5 the two
 #: trade places between runs); "real": real coefficients (on the float view; even on target 6 at 22
 #: qubits, 0.85x at 18); "complex": a complex 2x2 (0.44-0.83x numpy on targets 2-9 at 22 qubits);
 #: "ucry": the uniformly controlled RY with every multiplexer control above the target (7 controls at
 #: 22 qubits: 0.23-0.5x the numpy form's time on targets 1-8 and n // 2, 1.5x on target 0).
-RANGES = {"complex": (2, 9), "real": (2, 6), "x": (0, 4), "ucry": (1, 64)}
+RANGES = {"complex": (2, 9), "real": (0, 6), "x": (0, 4), "ucry": (1, 64)}
 
 #: Threads the compiled loops split a state of at least LOOP_THREADS_MIN_QUBITS qubits over (the
 #: calling thread and LOOP_THREADS - 1 pool threads, taking ranges of blocks dynamically). Two by
@@ -59,7 +60,9 @@ LOOP_THREADS_MIN_QUBITS = 23
 #: Ranges of blocks a threaded call is cut into.
 LOOP_CHUNKS = 64
 
-_kernels = None  # (pairs, pairs_complex, swap, ucry) once compiled, False when numba is missing
+#: (pairs, pairs_complex, swap, ucry, pairs_q0, pairs_complex_q0, pairs_complex_q1) once compiled, False
+#: when numba is missing
+_kernels = None
 
 
 def _build():
@@ -103,6 +106,55 @@ def _build():
                 x[j + r + 1] = cr * pi + ci * pr + dr * qi + di * qr
 
     @jit
+    def pairs_q0(x, b0, b1, j0, j1, r, mask, val, u00, u01, u10, u11):  # pragma: no cover (compiled)
+        """:func:`pairs` on target 0 (r = 2), unrolled: LLVM does not vectorise a 2-trip inner loop
+        (1.9x the copy floor at 22 qubits against 0.95x unrolled). j0, j1 and r are unused: a
+        threaded call splits so many blocks by block."""
+        for b in range(b0, b1, 4):
+            if (b & mask) != val:
+                continue
+            a = x[b]
+            c = x[b + 2]
+            x[b] = u00 * a + u01 * c
+            x[b + 2] = u10 * a + u11 * c
+            a = x[b + 1]
+            c = x[b + 3]
+            x[b + 1] = u00 * a + u01 * c
+            x[b + 3] = u10 * a + u11 * c
+
+    @jit
+    def pairs_complex_q0(x, b0, b1, j0, j1, r, mask, val, ar, ai, br, bi, cr, ci, dr, di):  # pragma: no cover
+        """:func:`pairs_complex` on target 0 (r = 2), unrolled (2.1x the copy floor at 22 qubits against
+        1.35x)."""
+        for b in range(b0, b1, 4):
+            if (b & mask) != val:
+                continue
+            pr = x[b]
+            pi = x[b + 1]
+            qr = x[b + 2]
+            qi = x[b + 3]
+            x[b] = ar * pr - ai * pi + br * qr - bi * qi
+            x[b + 1] = ar * pi + ai * pr + br * qi + bi * qr
+            x[b + 2] = cr * pr - ci * pi + dr * qr - di * qi
+            x[b + 3] = cr * pi + ci * pr + dr * qi + di * qr
+
+    @jit
+    def pairs_complex_q1(x, b0, b1, j0, j1, r, mask, val, ar, ai, br, bi, cr, ci, dr, di):  # pragma: no cover
+        """:func:`pairs_complex` on target 1 (r = 4), unrolled."""
+        for b in range(b0, b1, 8):
+            if (b & mask) != val:
+                continue
+            for j in (b, b + 2):
+                pr = x[j]
+                pi = x[j + 1]
+                qr = x[j + 4]
+                qi = x[j + 5]
+                x[j] = ar * pr - ai * pi + br * qr - bi * qi
+                x[j + 1] = ar * pi + ai * pr + br * qi + bi * qr
+                x[j + 4] = cr * pr - ci * pi + dr * qr - di * qi
+                x[j + 5] = cr * pi + ci * pr + dr * qi + di * qr
+
+    @jit
     def swap(x, b0, b1, j0, j1, r, mask, val):  # pragma: no cover (compiled)
         """Exchange x[j] and x[j + r] in every block of 2r elements of x[b0:b1] passing the control
         test."""
@@ -132,7 +184,7 @@ def _build():
                 x[j] = c * a - s * d
                 x[j + r] = s * a + c * d
 
-    return pairs, pairs_complex, swap, ucry
+    return pairs, pairs_complex, swap, ucry, pairs_q0, pairs_complex_q0, pairs_complex_q1
 
 
 def available() -> bool:
@@ -152,11 +204,13 @@ def warm_up() -> bool:
     gates use) rather than at the first gate that needs them; False when numba is missing."""
     if not available():
         return False
-    pairs, pairs_complex, swap, ucry = _kernels
+    pairs, pairs_complex, swap, ucry, pairs_q0, pairs_complex_q0, pairs_complex_q1 = _kernels
     x = np.zeros(4, dtype=np.complex128)
     f = x.view(np.float64)
-    pairs(f, 0, 8, 0, 2, 2, 0, 0, 1.0, 0.0, 0.0, 1.0)  # the signatures try_apply_* call: ints, floats
-    pairs_complex(f, 0, 8, 0, 2, 2, 0, 0, *(0.0,) * 8)
+    for kernel in (pairs, pairs_q0):  # the signatures try_apply_* call: ints, floats
+        kernel(f, 0, 8, 0, 2, 2, 0, 0, 1.0, 0.0, 0.0, 1.0)
+    for kernel in (pairs_complex, pairs_complex_q0, pairs_complex_q1):
+        kernel(f, 0, 8, 0, 2, 2, 0, 0, *(0.0,) * 8)
     swap(x, 0, 4, 0, 1, 1, 0, 0)
     ucry(f, 0, 8, 0, 2, 2, 0, 0, np.array([2], dtype=np.int64), np.ones(2), np.zeros(2))
     return True
@@ -174,9 +228,10 @@ def _run(kernel, x, n, r, *args) -> None:
     if threads <= 1:
         kernel(x, 0, x.size, 0, r, r, *args)
         return
-    if blocks >= LOOP_CHUNKS:
-        edges = [(i * blocks // LOOP_CHUNKS) * span for i in range(LOOP_CHUNKS + 1)]
-        ranges = [(edges[i], edges[i + 1], 0, r) for i in range(LOOP_CHUNKS)]
+    if blocks >= LOOP_CHUNKS or r <= 4:  # (the kernels unrolled for r <= 4 take whole blocks only)
+        chunks = min(LOOP_CHUNKS, blocks)
+        edges = [(i * blocks // chunks) * span for i in range(chunks + 1)]
+        ranges = [(edges[i], edges[i + 1], 0, r) for i in range(chunks)]
     else:  # few long blocks (a high target): split the offsets, 2-aligned (complex pairs as floats)
         cuts = sorted({(i * (r // 2) // LOOP_CHUNKS) * 2 for i in range(LOOP_CHUNKS + 1)} | {r})
         ranges = [(0, x.size, a, b) for a, b in zip(cuts, cuts[1:]) if b > a]
@@ -228,17 +283,20 @@ def try_apply_1q(psi, n, coeffs: tuple, qubit, controls, ctrl_state, kind: str) 
             and all(c > qubit for c in controls) and _distinct_in_range(n, (qubit, *controls))
             and available()):
         return False
-    pairs, pairs_complex, swap, _ = _kernels
+    pairs, pairs_complex, swap, _, pairs_q0, pairs_complex_q0, pairs_complex_q1 = _kernels
     mask, val = _mask(controls, ctrl_state)
     x = psi.reshape(-1)
     if kind == "x":
         _run(swap, x, n, 1 << qubit, mask, val)
     elif kind == "real":
         u00, u01, u10, u11 = (float(c.real) for c in coeffs)
-        _run(pairs, x.view(np.float64), n, 2 << qubit, mask << 1, val << 1, u00, u01, u10, u11)
+        kernel = pairs_q0 if qubit == 0 and n >= MIN_QUBITS else pairs
+        _run(kernel, x.view(np.float64), n, 2 << qubit, mask << 1, val << 1, u00, u01, u10, u11)
     else:
         parts = [float(v) for c in coeffs for v in (c.real, c.imag)]
-        _run(pairs_complex, x.view(np.float64), n, 2 << qubit, mask << 1, val << 1, *parts)
+        kernel = {0: pairs_complex_q0, 1: pairs_complex_q1}.get(qubit, pairs_complex) if n >= MIN_QUBITS \
+            else pairs_complex
+        _run(kernel, x.view(np.float64), n, 2 << qubit, mask << 1, val << 1, *parts)
     return True
 
 

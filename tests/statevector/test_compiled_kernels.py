@@ -40,7 +40,7 @@ def spy(monkeypatch):
             return fn(*args)
         return wrapper
 
-    names = ("pairs", "pairs_complex", "swap", "ucry")
+    names = ("pairs", "pairs_complex", "swap", "ucry", "pairs_q0", "pairs_complex_q0", "pairs_complex_q1")
     wrapped = tuple(counting(name, fn) for name, fn in zip(names, compiled._kernels))
     monkeypatch.setattr(compiled, "_kernels", wrapped)
     return calls
@@ -357,3 +357,25 @@ def test_a_forked_child_gets_its_own_pool(monkeypatch, everywhere):
         os.kill(pid, 9)
     os.waitpid(pid, 0)
     assert ready and os.read(r, 1) == b"1"
+
+
+@pytest.mark.parametrize("threads", [1, 2])
+def test_unrolled_low_target_kernels_match_dense(monkeypatch, everywhere, spy, threads):
+    """The kernels unrolled for targets 0 (real and complex) and 1 (complex), taken from MIN_QUBITS
+    qubits, against dense matrices, with controls above and on one and two threads."""
+    patch(monkeypatch, "LOOP_THREADS", threads)
+    patch(monkeypatch, "LOOP_THREADS_MIN_QUBITS", 0)
+    rng = np.random.default_rng(threads)
+    n = compiled.MIN_QUBITS
+    for q in (0, 1):
+        for cs in [(), (q + 1,), (q + 2, n - 1)]:
+            for name in ("h", "ry", "u", "y"):
+                m = random_unitary(rng) if name == "u" else MATRICES[name]
+                state = int(rng.integers(0, 1 << len(cs))) if cs else 0
+                psi = random_state(rng, n)
+                expected = controlled(n, [{q: m}], cs, state, psi)
+                ap.apply_1q(psi, n, m, q, cs, state)
+                np.testing.assert_allclose(psi, expected, atol=1e-12, err_msg=f"{name} q={q} cs={cs}")
+    calls = 6 * (1 if threads == 1 else compiled.LOOP_CHUNKS)  # per kernel: 2 gates x 3 control sets
+    assert spy.count("pairs_q0") == calls and spy.count("pairs_complex_q0") == calls
+    assert spy.count("pairs_complex_q1") == calls and spy.count("pairs") == calls  # real on q1: generic
