@@ -72,6 +72,19 @@ def _build():
     # inf kept); this is what lets LLVM vectorise the loops (1.3-1.5x faster on targets 1-5)
     jit = njit(cache=True, nogil=True, fastmath={"contract"})
 
+    @njit(inline="always", fastmath={"contract"})
+    def cpair(x, j, k, ar, ai, br, bi, cr, ci, dr, di):  # pragma: no cover (compiled)
+        """(x[j], x[k]) <- (a x[j] + b x[k], c x[j] + d x[k]) for complex amplitudes stored as
+        (re, im) float pairs at j and k (inlined into the loops below)."""
+        pr = x[j]
+        pi = x[j + 1]
+        qr = x[k]
+        qi = x[k + 1]
+        x[j] = ar * pr - ai * pi + br * qr - bi * qi
+        x[j + 1] = ar * pi + ai * pr + br * qi + bi * qr
+        x[k] = cr * pr - ci * pi + dr * qr - di * qi
+        x[k + 1] = cr * pi + ci * pr + dr * qi + di * qr
+
     @jit
     def pairs(x, b0, b1, j0, j1, r, mask, val, u00, u01, u10, u11):  # pragma: no cover (compiled)
         """(a, b) <- (u00 a + u01 b, u10 a + u11 b) for the pairs (x[j], x[j + r]) of every block of
@@ -96,14 +109,7 @@ def _build():
             if (b & mask) != val:
                 continue
             for j in range(b + j0, b + j1, 2):
-                pr = x[j]
-                pi = x[j + 1]
-                qr = x[j + r]
-                qi = x[j + r + 1]
-                x[j] = ar * pr - ai * pi + br * qr - bi * qi
-                x[j + 1] = ar * pi + ai * pr + br * qi + bi * qr
-                x[j + r] = cr * pr - ci * pi + dr * qr - di * qi
-                x[j + r + 1] = cr * pi + ci * pr + dr * qi + di * qr
+                cpair(x, j, j + r, ar, ai, br, bi, cr, ci, dr, di)
 
     @jit
     def pairs_q0(x, b0, b1, j0, j1, r, mask, val, u00, u01, u10, u11):  # pragma: no cover (compiled)
@@ -129,14 +135,7 @@ def _build():
         for b in range(b0, b1, 4):
             if (b & mask) != val:
                 continue
-            pr = x[b]
-            pi = x[b + 1]
-            qr = x[b + 2]
-            qi = x[b + 3]
-            x[b] = ar * pr - ai * pi + br * qr - bi * qi
-            x[b + 1] = ar * pi + ai * pr + br * qi + bi * qr
-            x[b + 2] = cr * pr - ci * pi + dr * qr - di * qi
-            x[b + 3] = cr * pi + ci * pr + dr * qi + di * qr
+            cpair(x, b, b + 2, ar, ai, br, bi, cr, ci, dr, di)
 
     @jit
     def pairs_complex_q1(x, b0, b1, j0, j1, r, mask, val, ar, ai, br, bi, cr, ci, dr, di):  # pragma: no cover
@@ -144,15 +143,8 @@ def _build():
         for b in range(b0, b1, 8):
             if (b & mask) != val:
                 continue
-            for j in (b, b + 2):
-                pr = x[j]
-                pi = x[j + 1]
-                qr = x[j + 4]
-                qi = x[j + 5]
-                x[j] = ar * pr - ai * pi + br * qr - bi * qi
-                x[j + 1] = ar * pi + ai * pr + br * qi + bi * qr
-                x[j + 4] = cr * pr - ci * pi + dr * qr - di * qi
-                x[j + 5] = cr * pi + ci * pr + dr * qi + di * qr
+            cpair(x, b, b + 4, ar, ai, br, bi, cr, ci, dr, di)
+            cpair(x, b + 2, b + 6, ar, ai, br, bi, cr, ci, dr, di)
 
     @jit
     def swap(x, b0, b1, j0, j1, r, mask, val):  # pragma: no cover (compiled)
