@@ -1,18 +1,19 @@
-"""Compiled single-pass kernels (numba, optional) for a 2x2 matrix on a low target.
+"""Compiled single-pass kernels (numba, optional) for a 2x2 matrix (and the multiplexed RY).
 
 On a target q with a short run of 2^q amplitudes below it, every numpy form is a sequence of whole
 passes over the state (a GEMM per block with a 2^(q+1)-wide matrix, or element-wise products through
-scratch), 1.3-2.2x the copy floor at 22 qubits for q = 1-5. The loop every compiled simulator runs
+scratch), 1.3-2.9x the copy floor at 22 qubits for q = 1-5. The loop every compiled simulator runs
 (Aer, qulacs, qsim) reads each pair of amplitudes once and writes it once: one pass. This module holds
 that loop, compiled by numba when numba is installed (``pip install quantfpflow[fast]``); without
 numba, or with ``QUANTFPFLOW_KERNELS=numpy`` in the environment, or :data:`ENABLED` set to False, the
 numpy kernels run, and they stay the reference every compiled kernel is tested against
 (tests/statevector/test_compiled_kernels.py).
 
-Which (gate kind, state size, target) goes here was measured against the numpy forms on one core
-(``python3 benchmarks/bench_compiled.py --low``; benchmarks/README.md, "Compiled kernels on low
-targets"): :data:`RANGES`. Every kernel runs on one thread (no thread pool, so no collapse on a shared
-machine) and releases the GIL.
+Which (gate kind, state size, target) goes here was measured against the numpy forms
+(``python3 benchmarks/bench_low_targets.py``; benchmarks/README.md, "Compiled kernels on low
+targets"): :func:`use_compiled`. The kernels release the GIL; below :data:`LOOP_THREADS_MIN_QUBITS`
+qubits they run on the calling thread only, from there on :data:`LOOP_THREADS` threads take ranges of
+the state dynamically (no numba threading layer, whose pools collapsed on a shared machine).
 """
 
 from __future__ import annotations
@@ -39,16 +40,17 @@ MIN_QUBITS = 10
 #: forms' time at every target measured; at 14 0.2-0.94x, even (0.94-1.10x) on targets 0-1 for 1-qubit
 #: gates and on target 0 for ucry) ...
 ALL_TARGETS_MAX_QUBITS = 14
-#: ... above, per gate kind, only these targets (inclusive). At 18 and 22 qubits numpy's row form is
-#: even or faster for complex 2x2s on targets 0-1 (the compiled loop 0.9-1.5x its time; real ones
-#: 0.65-1.07x with the unrolled target-0 kernel), and from targets 10-11 at 22
+#: ... above, per gate kind, only these targets. At 18 and 22 qubits numpy's row form is even or
+#: faster for complex 2x2s on targets 0-1 (the compiled loop 0.9-1.5x its time) and for real ones on
+#: target 1 (0.93-1.07x; on target 0 the unrolled loop takes 0.65-0.89x), and from targets 10-11 at 22
 #: qubits numpy's blocked GEMM forms are even or faster (the compiled loop 0.93-1.6x their time: its
 #: two streams lie 16 KB or more apart). "x": X and its controlled forms (a swap; from target 5 the two
 #: trade places between runs); "real": real coefficients (on the float view; even on target 6 at 22
 #: qubits, 0.85x at 18); "complex": a complex 2x2 (0.44-0.83x numpy on targets 2-9 at 22 qubits);
 #: "ucry": the uniformly controlled RY with every multiplexer control above the target (7 controls at
 #: 22 qubits: 0.23-0.5x the numpy form's time on targets 1-8 and n // 2, 1.5x on target 0).
-RANGES = {"complex": (2, 9), "real": (0, 6), "x": (0, 4), "ucry": (1, 64)}
+RANGES = {"complex": frozenset(range(2, 10)), "real": frozenset({0, 2, 3, 4, 5, 6}),
+          "x": frozenset(range(0, 5)), "ucry": frozenset(range(1, 64))}
 
 #: Threads the compiled loops split a state of at least LOOP_THREADS_MIN_QUBITS qubits over (the
 #: calling thread and LOOP_THREADS - 1 pool threads, taking ranges of blocks dynamically). Two by
@@ -261,8 +263,7 @@ def use_compiled(kind: str, n: int, qubit: int) -> bool:
         return False
     if n <= ALL_TARGETS_MAX_QUBITS or (LOOP_THREADS > 1 and n >= LOOP_THREADS_MIN_QUBITS):
         return True
-    lo, hi = RANGES[kind]
-    return lo <= qubit <= hi
+    return qubit in RANGES[kind]
 
 
 def try_apply_1q(psi, n, coeffs: tuple, qubit, controls, ctrl_state, kind: str) -> bool:

@@ -109,12 +109,11 @@ def test_the_rule_that_picks_the_compiled_loop(monkeypatch):
     assert not rule("complex", compiled.MIN_QUBITS - 1, 3)  # small states stay on numpy
     for kind in ("complex", "real", "x"):
         assert rule(kind, compiled.MIN_QUBITS, 0) and rule(kind, compiled.ALL_TARGETS_MAX_QUBITS, 13)
-        lo, hi = compiled.RANGES[kind]
+        targets = compiled.RANGES[kind]
         n = compiled.ALL_TARGETS_MAX_QUBITS + 8
-        assert rule(kind, n, lo) and rule(kind, n, hi)
-        assert not rule(kind, n, hi + 1) and not rule(kind, n, n - 1)
-        if lo > 0:
-            assert not rule(kind, n, lo - 1)
+        assert all(rule(kind, n, q) is (q in targets) for q in range(n))
+        assert not rule(kind, n, max(targets) + 1) and not rule(kind, n, n - 1)
+    assert rule("real", 22, 0) and not rule("real", 22, 1) and not rule("complex", 22, 0)
     for threads, expected in ((2, True), (1, False)):  # two threads at 23+ qubits: every target
         patch(monkeypatch, "LOOP_THREADS", threads)
         assert rule("complex", compiled.LOOP_THREADS_MIN_QUBITS, 0) is expected
