@@ -42,14 +42,15 @@ MIN_QUBITS = 10
 ALL_TARGETS_MAX_QUBITS = 14
 #: ... above, per gate kind, only these targets. At 18 and 22 qubits numpy's row form is even or
 #: faster for complex 2x2s on targets 0-1 (the compiled loop 0.9-1.5x its time) and for real ones on
-#: target 1 (0.93-1.07x; on target 0 the unrolled loop takes 0.65-0.89x), and from targets 10-11 at 22
-#: qubits numpy's blocked GEMM forms are even or faster (the compiled loop 0.93-1.6x their time: its
-#: two streams lie 16 KB or more apart). "x": X and its controlled forms (a swap; from target 5 the two
-#: trade places between runs); "real": real coefficients (on the float view; even on target 6 at 22
-#: qubits, 0.85x at 18); "complex": a complex 2x2 (0.44-0.83x numpy on targets 2-9 at 22 qubits);
-#: "ucry": the uniformly controlled RY with every multiplexer control above the target (7 controls at
-#: 22 qubits: 0.23-0.5x the numpy form's time on targets 1-8 and n // 2, 1.5x on target 0).
-RANGES = {"complex": frozenset(range(2, 10)), "real": frozenset({0, 2, 3, 4, 5, 6}),
+#: target 1 (0.93-1.07x; on target 0 the unrolled loop takes 0.65-0.89x); from targets 7-10 at 22
+#: qubits numpy's GEMM forms are even or faster for real 2x2s (the real loop 0.93-1.6x their time: its
+#: two streams lie 16 KB or more apart). "x": X and its controlled forms (a swap; from target 5 the
+#: two trade places between runs); "real": real coefficients (on the float view; even on target 6 at
+#: 22 qubits, 0.85x at 18); "complex": a complex 2x2 (the planar loop 0.5-0.87x numpy's time on every
+#: target from 2 at 18 and 22 qubits); "ucry": the uniformly controlled RY with every multiplexer
+#: control above the target (7 controls at 22 qubits: 0.23-0.5x the numpy form's time on targets 1-8
+#: and n // 2, 1.5x on target 0).
+RANGES = {"complex": frozenset(range(2, 64)), "real": frozenset({0, 2, 3, 4, 5, 6}),
           "x": frozenset(range(0, 5)), "ucry": frozenset(range(1, 64))}
 
 #: Threads the compiled loops split a state of at least LOOP_THREADS_MIN_QUBITS qubits over (the
@@ -105,13 +106,26 @@ def _build():
 
     @jit
     def pairs_complex(x, b0, b1, j0, j1, r, mask, val, ar, ai, br, bi, cr, ci, dr, di):  # pragma: no cover
-        """The same for a complex 2x2 (a, b; c, d) on the float view, in real arithmetic on the
-        interleaved (re, im) pairs (numba's complex products are not vectorised)."""
+        """The same for a complex 2x2 (a, b; c, d) on the float view, in real arithmetic (numba's
+        complex products are not vectorised) on the real and imaginary parts of each half-block seen
+        as four strided views (on high targets 0.85-1.1x the copy floor at 22 qubits, where indexing
+        the interleaved pairs directly took 1.5-2.1x: LLVM vectorises the four separate streams)."""
         for b in range(b0, b1, 2 * r):
             if (b & mask) != val:
                 continue
-            for j in range(b + j0, b + j1, 2):
-                cpair(x, j, j + r, ar, ai, br, bi, cr, ci, dr, di)
+            are = x[b + j0:b + j1:2]
+            aim = x[b + j0 + 1:b + j1:2]
+            cre = x[b + r + j0:b + r + j1:2]
+            cim = x[b + r + j0 + 1:b + r + j1:2]
+            for k in range(are.size):
+                pr = are[k]
+                pi = aim[k]
+                qr = cre[k]
+                qi = cim[k]
+                are[k] = ar * pr - ai * pi + br * qr - bi * qi
+                aim[k] = ar * pi + ai * pr + br * qi + bi * qr
+                cre[k] = cr * pr - ci * pi + dr * qr - di * qi
+                cim[k] = cr * pi + ci * pr + dr * qi + di * qr
 
     @jit
     def pairs_q0(x, b0, b1, j0, j1, r, mask, val, u00, u01, u10, u11):  # pragma: no cover (compiled)

@@ -112,8 +112,8 @@ def test_the_rule_that_picks_the_compiled_loop(monkeypatch):
         targets = compiled.RANGES[kind]
         n = compiled.ALL_TARGETS_MAX_QUBITS + 8
         assert all(rule(kind, n, q) is (q in targets) for q in range(n))
-        assert not rule(kind, n, max(targets) + 1) and not rule(kind, n, n - 1)
-    assert rule("real", 22, 0) and not rule("real", 22, 1) and not rule("complex", 22, 0)
+    assert rule("real", 22, 0) and not rule("real", 22, 1) and not rule("real", 22, 21)
+    assert not rule("complex", 22, 0) and not rule("complex", 22, 1) and rule("complex", 22, 21)
     for threads, expected in ((2, True), (1, False)):  # two threads at 23+ qubits: every target
         patch(monkeypatch, "LOOP_THREADS", threads)
         assert rule("complex", compiled.LOOP_THREADS_MIN_QUBITS, 0) is expected
