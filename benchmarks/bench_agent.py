@@ -22,8 +22,8 @@ Everything goes through the library's own objects, the code path users run: a ``
   process's CPU time, from construction on. ``--quick`` runs 50 episodes instead and extrapolates
   (labelled so): construction + the first episode once, the other 49 episodes' time x 399 / 49.
 
-BLAS pools are limited to one thread (threadpoolctl) and torch to one (SB3Agent), so every figure is a
-one-core figure. Usage::
+numpy's OpenBLAS pool is limited to one thread (``statevector.blas.blas_threads``, as in the other
+benchmarks) and torch to one (SB3Agent), so every figure is a one-core figure. Usage::
 
     python3 benchmarks/bench_agent.py [--quick] [--json] [--rounds 3] [--episodes 10] [--sb3-episodes 3]
 
@@ -43,13 +43,13 @@ from datetime import datetime, timezone
 from importlib import metadata
 
 import numpy as np
-from threadpoolctl import threadpool_info, threadpool_limits
 
 from agent.common.bonus import BACKEND_NAMES, BonusConfig
 from agent.common.env import make_env
 from agent.config import RunConfig, TrainConfig
 from agent.quantfpflow.config import QuantFPFlowConfig
 from agent.runner import make_agent
+from statevector.blas import blas_info, blas_threads
 
 PAPER_EPISODES = 400
 QUICK_FULL_EPISODES = 50
@@ -72,7 +72,7 @@ def machine_info() -> dict:
             versions[pkg] = "not installed"
     return {"cpu": cpu, "cores": os.cpu_count(), "usable_cores": len(os.sched_getaffinity(0)),
             "date": datetime.now(timezone.utc).isoformat(timespec="seconds"), "versions": versions,
-            "blas": [{"api": p["internal_api"], "threads": p["num_threads"]} for p in threadpool_info()]}
+            "blas": blas_info()}
 
 
 def _load() -> list[float]:
@@ -168,12 +168,12 @@ def main() -> None:
     def say(text: str = "") -> None:
         print(text, file=out_stream, flush=True)
 
-    with threadpool_limits(limits=1):
+    with blas_threads(1):
         info = machine_info()
         load_start = _load()
         say(f"# {info['cpu']}, {info['cores']} cores ({info['usable_cores']} usable), {info['date']}")
         say("# " + ", ".join(f"{k} {v}" for k, v in info["versions"].items())
-            + f"; BLAS threads {[p['threads'] for p in info['blas']]}")
+            + f"; OpenBLAS threads {info['blas']['threads']}")
         say(f"# load average at start (1/5/15 min): {load_start}")
 
         per_round: dict[str, list[dict]] = {_label(*r): [] for r in AGENT_ROWS}
