@@ -20,13 +20,21 @@ __all__ = ["figure_numbers", "run_table", "write_outputs"]
 
 
 def run_table(runs) -> list[dict]:
-    """Per run directory: key, agent, start, the seeds config.json plans and the seeds that ended (the
-    only ones any figure or claim reads), as report.md's "Runs" section shows them."""
+    """Per run directory: key, agent, start, the seeds config.json plans, the seeds that ended (the only
+    ones any figure or claim reads) and their training time (the sum of their episodes' wall_time, None
+    where the rows have no wall_time), as report.md's "Runs" section shows them."""
     return [
         {"key": r.key, "agent": r.agent, "start": r.start, "planned": list(r.planned or r.seeds),
-         "finished": list(r.seeds)}
+         "finished": list(r.seeds), "train_seconds": _train_seconds(r)}
         for r in runs
     ]
+
+
+def _train_seconds(run) -> float | None:
+    times = [t for t in run.column("wall_time") if t.size]
+    if not run.seeds:
+        return 0.0
+    return round(float(sum(t.sum() for t in times)), 1) if len(times) == len(run.seeds) else None
 
 
 def figure_numbers(out, runs) -> dict[str, dict]:

@@ -384,9 +384,12 @@ def run_pipeline(
         "git_commit": git_commit(),
         "started": time.strftime("%Y-%m-%d %H:%M:%S %Z"),
         "first_started": old_meta.get("first_started") or time.strftime("%Y-%m-%d %H:%M:%S %Z"),
-        # the earlier invocations stay on record while this one runs (it may be killed before the end)
-        "invocations": old_meta.get("invocations", []),
     }
+    # this invocation goes on record as it starts ("seconds": None until it ends), so one that is killed
+    # (a long training run usually is, and resumed later) still names its command, commit and machine
+    invocation = {"started": meta["started"], "seconds": None, "command": meta["command"],
+                  "git_commit": meta["git_commit"], "machine": meta["machine"]}
+    meta["invocations"] = [*old_meta.get("invocations", []), invocation]
     write_json(meta_path, meta)
     compute = [
         ("fp", stage_fp, [out / "data" / "fp_distributions.json"]),
@@ -417,15 +420,7 @@ def run_pipeline(
     stages.mark("outputs", time.perf_counter() - t0)
     seconds = time.perf_counter() - t_start
     meta["seconds_this_invocation"] = round(seconds, 1)
-    meta["invocations"] = [
-        *old_meta.get("invocations", []),
-        {
-            "started": meta["started"],
-            "seconds": round(seconds, 1),
-            "command": meta["command"],
-            "git_commit": meta["git_commit"],
-        },
-    ]
+    meta["invocations"][-1] = {**invocation, "seconds": round(seconds, 1)}
     write_json(meta_path, meta)
     write_report(out, rows, sc, meta)
     return {"claims": rows, "seconds": seconds}

@@ -51,6 +51,46 @@ def _runs_line(runs: list[dict], partial: list[dict]) -> str:
             "them (section Runs)")
 
 
+def _stopped(inv: dict) -> str:
+    """The seconds cell of an invocation that did not end (killed, or recovered without its time)."""
+    return inv.get("note") or "did not end (stopped, or running as this report was rendered)"
+
+
+def _invocations_line(invocations: list[dict]) -> str:
+    if not invocations:
+        return "none on record"
+    stopped = sum(1 for i in invocations if i.get("seconds") is None)
+    machines = Counter((i.get("machine") or {}).get("cpu", "not recorded") for i in invocations)
+    return (f"{len(invocations)} on record, {stopped} of them did not end (stopped, or running as this "
+            "report was rendered; a stopped invocation's ended seeds are kept and the next one resumes the "
+            "rest); machines: "
+            + ", ".join(f"{cpu} ({n})" for cpu, n in machines.items()) + " (section Invocations)")
+
+
+def _invocation_lines(invocations: list[dict]) -> list[str]:
+    if not invocations:
+        return []
+    lines = ["", "## Invocations", "", "Every invocation that trained or computed into this directory, in "
+             "order; a run's seeds may come from several of them (and from different machines).", "",
+             "| started | command | commit | machine | seconds |", "|---|---|---|---|---|"]
+    for i in invocations:
+        commit = str(i.get("git_commit") or "not recorded")
+        commit = commit[:10] + (" (uncommitted changes)" if "uncommitted" in commit else "")
+        m = i.get("machine") or {}
+        machine = f"{m['cpu']}, {m.get('cores', '?')} cores" if m.get("cpu") else "not recorded"
+        seconds = _stopped(i) if i.get("seconds") is None else f"{i['seconds']}"
+        lines.append(f"| {i.get('started')} | `{_cell(i.get('command'))}` | {commit} | {_cell(machine)} | "
+                     f"{_cell(seconds)} |")
+    return lines
+
+
+def _wall_time(meta: dict) -> str:
+    seconds = meta.get("seconds_this_invocation", meta.get("seconds_this_invocation_before_outputs"))
+    if seconds is None:
+        return "not recorded: it was stopped before it ended (its ended seeds are kept)"
+    return f"{seconds} s (stages skipped on a re-run take no time; per-stage seconds below)"
+
+
 def _rendered_line(rendered: dict | None) -> list[str]:
     if not rendered:
         return []
@@ -89,18 +129,15 @@ def write_report(out, rows, scale, meta: dict) -> Path:
         f"Random {scale.random_seeds} x {scale.episodes}; SAC and DDPG {scale.sb3_seeds} x "
         f"{scale.sb3_episodes}; starts {', '.join(scale.starts)}; "
         f"200 steps per episode. The paper: 400 episodes of 200 steps.",
-        f"- **Machine:** {m.get('cpu', '?')}, {m.get('cores', '?')} cores, Python {m.get('python', '?')} "
-        f"({m.get('platform', '?')}); jobs {meta.get('jobs')}",
+        f"- **Machine (this invocation):** {m.get('cpu', '?')}, {m.get('cores', '?')} cores, Python "
+        f"{m.get('python', '?')} ({m.get('platform', '?')}); jobs {meta.get('jobs')}",
         f"- **Date:** {time.strftime('%Y-%m-%d %H:%M:%S %Z')} (this output directory first started "
         f"{meta.get('first_started')})",
         f"- **Git commit:** {meta.get('git_commit')}",
         f"- **Command:** `{meta.get('command')}`",
         *_rendered_line(meta.get("report_rendered")),
-        f"- **Wall time of this invocation:** "
-        f"{meta.get('seconds_this_invocation', meta.get('seconds_this_invocation_before_outputs', '?'))} s "
-        "(stages skipped on a re-run take no time; per-stage seconds below)",
-        "- **Invocations into this directory:** "
-        + ("; ".join(f"{i['started']}: {i['seconds']} s" for i in meta.get("invocations", [])) or "this one"),
+        f"- **Wall time of this invocation:** {_wall_time(meta)}",
+        f"- **Invocations into this directory:** {_invocations_line(meta.get('invocations', []))}",
         f"- **Runs:** {_runs_line(runs, partial)}",
         f"- **Verdicts:** {counts.get('holds', 0)} hold, {counts.get('does not hold', 0)} do not hold, "
         f"{counts.get('inconclusive', 0)} inconclusive, {counts.get('cannot be measured', 0)} cannot be "
@@ -156,12 +193,19 @@ def write_report(out, rows, scale, meta: dict) -> Path:
         mark = "" if (out / f"{name}.png").exists() else " (missing)"
         lines.append(f"- `{name}.png`{mark}: {text} Data: `data/fig_{name}.json`.")
     lines += _sweep_lines(read_json(out / "data" / "alpha_sweep.json"))
-    lines += ["", "## Runs", "", "| run | agent | start | seeds ended / planned |", "|---|---|---|---|"]
+    lines += ["", "## Runs", "", "Training time: the sum of the ended seeds' episode wall times "
+              "(episodes.csv), whichever invocations trained them.", "",
+              "| run | agent | start | seeds ended / planned | training time (h) |", "|---|---|---|---|---|"]
     lines += [f"| `{r['key']}` | {r['agent']} | {r['start']} | {len(r['finished'])} / {len(r['planned'])}"
               + (f" ({', '.join(map(str, r['finished']))})" if len(r["finished"]) < len(r["planned"]) else "")
-              + " |" for r in runs]
-    lines += ["", "## Stages (seconds)", ""]
-    for name, st in meta.get("stages", {}).items():
+              + (f" | {r['train_seconds'] / 3600:.2f} |" if r.get("train_seconds") is not None else " | - |")
+              for r in runs]
+    lines += _invocation_lines(meta.get("invocations", []))
+    lines += ["", "## Stages (seconds)", "", "Each stage's time when it last ran to its end (stages.json); a "
+              "training stage stopped part-way keeps its earlier figure (the Runs table has every run's "
+              "training time).", ""]
+    stages = read_json(out / "stages.json") or meta.get("stages", {})
+    for name, st in stages.items():
         extra = ""
         if name == "train" and st.get("runs"):
             extra = "; " + ", ".join(f"{k} {v}" for k, v in st["runs"].items())

@@ -361,7 +361,22 @@ def test_micro_end_to_end_pipeline_and_rerun_skips(tmp_path, monkeypatch):
     with pytest.raises(KeyboardInterrupt):
         run_pipeline(out, "tiny", jobs=1, progress=False, command="killed")
     meta = json.loads((out / "run_meta.json").read_text())
-    assert meta["command"] == "killed" and [i["command"] for i in meta["invocations"]] == ["test", "test"]
+    # ... and itself, from its start: command, commit and machine, with no seconds (it did not end)
+    assert meta["command"] == "killed"
+    assert [i["command"] for i in meta["invocations"]] == ["test", "test", "killed"]
+    assert [i["seconds"] is None for i in meta["invocations"]] == [False, False, True]
+    assert meta["invocations"][-1]["machine"] == meta["machine"]
+    run_pipeline(out, "tiny", jobs=1, progress=False, command="after", report_only=True)
+    report = (out / "report.md").read_text()
+    assert "3 on record, 1 of them did not end" in report
+    assert "| `killed` |" in report and "| did not end (stopped, or running as this report was rendered) |" in report
+    # every run's training time is its ended seeds' episode wall times, whichever invocation ran them
+    table = {r["key"]: r for r in json.loads((out / "data" / "runs.json").read_text())}
+    with open(out / "runs" / "sac-deceptive" / "episodes.csv", newline="") as f:
+        sac = list(csv.DictReader(f))
+    assert table["sac-deceptive"]["train_seconds"] == pytest.approx(sum(float(r["wall_time"]) for r in sac),
+                                                                    abs=0.1)
+    assert table["sac-origin"]["finished"] == [] and table["sac-origin"]["train_seconds"] == 0.0
 
 
 def test_table1_trains_four_agents_and_writes_markdown(tmp_path, monkeypatch):
