@@ -87,7 +87,7 @@ def _invocation_lines(invocations: list[dict]) -> list[str]:
 def _wall_time(meta: dict) -> str:
     seconds = meta.get("seconds_this_invocation", meta.get("seconds_this_invocation_before_outputs"))
     if seconds is None:
-        return "not recorded: it was stopped before it ended (its ended seeds are kept)"
+        return "not recorded: it had not ended (stopped, or still running as this report was rendered)"
     return f"{seconds} s (stages skipped on a re-run take no time; per-stage seconds below)"
 
 
