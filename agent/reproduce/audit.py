@@ -61,7 +61,8 @@ AUDIT: tuple[tuple[str, str], ...] = (
     (
         "docs/annealed.md's KL = inf for Algorithm 1 is a rounding artefact of the V - min V shift.",
         "Changed in docs/annealed.md and qfp_circuits.physics.annealed (outside this package): a literal "
-        "transcription gives 55 nats. The report's Algorithm 1 rows use total variation, which is finite.",
+        "transcription gives 54-55 nats (rounding residues: the figure moves with the CPU). The report's "
+        "Algorithm 1 rows use total variation, which is finite.",
     ),
     (
         "SAC and DDPG had 3 seeds; 3-5 runs give unreliable interval estimates (Agarwal et al., 2021).",

@@ -42,10 +42,10 @@ def annealed_qae(values, beta: float, n_anneal: int = 6, n_grover: int = 5,
     normalisation and keeps ``exp(-beta V / 2)`` from overflowing. It changes only rounding: where an
     inversion ``2 mean(a) - a`` lands at zero in exact arithmetic, the shifted vector clips to exactly 0
     and the unshifted one (``shift=False``, the literal transcription) may keep a residue ~1e-34, so
-    KL(exact || Algorithm 1) is inf with the shift and ~55 nats without it on the paper's problem
-    (TV identical); neither is a property of the algorithm beyond "no mass in the wells".
-    Raises ``FloatingPointError`` if clipping leaves an
-    all-zero vector (the normalisation would divide by zero); for a non-negative, non-zero ``a``
+    KL(exact || Algorithm 1) is inf with the shift and 54-55 nats without it on the paper's problem
+    (the residues' last bits, so the figure moves with the CPU's exp; TV identical); neither is a
+    property of the algorithm beyond "no mass in the wells". Raises ``FloatingPointError`` if clipping
+    leaves an all-zero vector (the normalisation would divide by zero); for a non-negative, non-zero ``a``
     this cannot happen in exact arithmetic (it would need every ``a_i >= 2 mean(a)``), so the
     check guards only against floating-point surprises.
     """

@@ -369,7 +369,8 @@ def test_micro_end_to_end_pipeline_and_rerun_skips(tmp_path, monkeypatch):
     run_pipeline(out, "tiny", jobs=1, progress=False, command="after", report_only=True)
     report = (out / "report.md").read_text()
     assert "3 on record, 1 of them did not end" in report
-    assert "| `killed` |" in report and "| did not end (stopped, or running as this report was rendered) |" in report
+    assert "| `killed` |" in report
+    assert "| did not end (stopped, or running as this report was rendered) |" in report
     # every run's training time is its ended seeds' episode wall times, whichever invocation ran them
     table = {r["key"]: r for r in json.loads((out / "data" / "runs.json").read_text())}
     with open(out / "runs" / "sac-deceptive" / "episodes.csv", newline="") as f:

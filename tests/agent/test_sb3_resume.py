@@ -18,6 +18,7 @@ from agent.common import checkpoint
 from agent.common.env import make_env
 from agent.common.rundir import read_episodes
 from agent.config import RunConfig, TrainConfig
+from agent.reproduce.provenance import machine_info
 from agent.training import train
 from tests.agent.configs import train_config
 from tests.agent.test_training import _rows, sigkill_and_resume
@@ -90,7 +91,12 @@ def test_committed_quick_rows_are_reproduced(tmp_path, name):
     """The committed quick-scale runs were written by the single model.learn call: their first two
     episodes (paper settings, SB3 defaults: one learn boundary crossed, where DDPG's OU noise is reset
     once more) come out of today's code unchanged. (sac: the tiny-net test above; both agents' whole
-    12-episode quick seeds were checked once the same way.)"""
+    12-episode quick seeds were checked once the same way.)
+
+    Bit for bit on the CPU model that wrote them (run_meta.json's machine); on another, torch's kernels
+    take other SIMD paths (measured: an AMD EPYC without AVX-512 against the Intel Xeon that wrote them
+    gives returns 0.3 % apart in episode 0, 4e-6 in episode 1, the same visitation), so there the rows
+    must agree to 2 % and the visitation counts to 5 % of the steps."""
     src = COMMITTED.parents[1] / "quick" / "runs" / f"{name}-origin"
     old = json.loads((src / "config.json").read_text())
     config, _ = TrainConfig.from_record(old)
@@ -100,7 +106,23 @@ def test_committed_quick_rows_are_reproduced(tmp_path, name):
         r.pop("wall_time")
     header, *vis = (src / "visitation.csv").read_text().splitlines()
     vis = [line for line in vis if line.startswith("0,")][:2]
-    assert _rows(tmp_path) == (committed, "\n".join([header, *vis]) + "\n")
+    want = (committed, "\n".join([header, *vis]) + "\n")
+    got = _rows(tmp_path)
+    writer = json.loads((COMMITTED.parents[1] / "quick" / "run_meta.json").read_text())["machine"]["cpu"]
+    if machine_info()["cpu"] == writer:
+        assert got == want
+        return
+    assert [r.keys() for r in got[0]] == [r.keys() for r in want[0]]
+    for g, w in zip(got[0], want[0], strict=True):
+        for key in ("seed", "episode", "steps"):
+            assert g[key] == w[key]
+        assert {k: float(v) for k, v in g.items()} == pytest.approx({k: float(v) for k, v in w.items()},
+                                                                     rel=0.02, abs=1e-9)
+    got_vis = np.loadtxt(got[1].splitlines()[1:], delimiter=",", ndmin=2)
+    want_vis = np.loadtxt(vis, delimiter=",", ndmin=2)
+    assert got[1].splitlines()[0] == header and got_vis.shape == want_vis.shape
+    steps = float(committed[0]["steps"])
+    assert np.all(np.abs(got_vis[:, 2:] - want_vis[:, 2:]).sum(axis=1) <= 0.05 * steps)
 
 
 def _agent(name, seed=3):

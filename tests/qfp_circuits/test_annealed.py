@@ -107,13 +107,18 @@ def test_divergences():
 
 def test_kl_inf_of_the_paper_setting_is_a_rounding_outcome_of_the_shift():
     """The V - min V shift changes only rounding: exact zeros in the wells with it, ~1e-34 residues
-    and KL(exact || Alg. 1) ~ 55 nats without it; TV and the reverse KL are the same."""
+    and KL(exact || Alg. 1) of tens of nats without it (55.0 on one CPU, 54.0 on another: numpy's exp
+    dispatches to different SIMD code, and the residues are its last bits); TV and the reverse KL are
+    the same."""
     p = FPProblem.paper()
     shifted = annealed_qae(p.values, 1 / p.D)
     literal = annealed_qae(p.values, 1 / p.D, shift=False)
     exact = p.masses_exact
     assert kl_divergence(exact, shifted) == np.inf
-    assert kl_divergence(exact, literal) == pytest.approx(55.0, abs=0.05)
+    zeros = shifted == 0
+    assert zeros.any() and np.all((literal[zeros] > 0) & (literal[zeros] < 1e-30))
+    assert exact[zeros].sum() > 0.5  # the wells: most of rho*'s mass
+    assert 40 < kl_divergence(exact, literal) < 70
     assert total_variation(shifted, exact) == pytest.approx(total_variation(literal, exact), abs=1e-12)
     assert kl_divergence(shifted, exact) == pytest.approx(kl_divergence(literal, exact), rel=1e-9)
     with pytest.raises(ValueError, match="overflows"):
