@@ -287,15 +287,18 @@ def _train_one(
 
     path = Path(out) / "runs" / run.key
     t0 = time.perf_counter()
-    # jobs go with Ray only: local parallelism is over runs (stage_train's process pool)
-    train(run.config, run.run_config(path, progress, jobs if ray_address is not None else 1, ray_address))
+    # jobs > 1 trains this run's seeds side by side (local processes, or Ray tasks); stage_train asks
+    # for it with Ray, or when this is the only run left, and otherwise runs the runs side by side
+    train(run.config, run.run_config(path, progress, jobs, ray_address))
     return run.key, time.perf_counter() - t0
 
 
 def stage_train(
     out: Path, scale: Scale, jobs: int, ray_address: str | None, progress: bool, stages: _Stages
 ) -> None:
-    """Every TrainRun; finished runs are skipped, unfinished ones resumed."""
+    """Every TrainRun; finished runs are skipped, unfinished ones resumed. Local parallelism is over runs
+    (a process pool of ``jobs`` workers, each run's seeds in turn); a single run left to train gets the
+    ``jobs`` workers for its seeds instead, as does every run with Ray."""
     runs = sorted(train_runs(scale), key=lambda r: -r.cost * r.episodes * len(r.seeds))
     todo = [r for r in runs if not _run_complete(out / "runs" / r.key, r)]
     bar = tqdm(total=len(runs), initial=len(runs) - len(todo), desc="train", unit="run", disable=not progress)
@@ -303,7 +306,7 @@ def stage_train(
     try:
         if jobs <= 1 or ray_address is not None or len(todo) <= 1:
             for r in todo:
-                key, sec = _train_one(r, str(out), progress, ray_address, jobs)
+                key, sec = _train_one(r, str(out), progress, ray_address, min(jobs, len(r.seeds)))
                 times[key] = round(sec, 2)
                 bar.update(1)
                 bar.set_postfix(last=key)

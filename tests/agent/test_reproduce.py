@@ -442,3 +442,24 @@ def test_alpha_sweep_reads_every_alpha_on_the_sweep_seeds():
     table = "\n".join(_sweep_lines(data))
     assert "| 0.1 | `sac-fp-alpha0.1-deceptive` | 2 / 3 (0, 1) | 0.100, 0.200 | 10.0, 110.0 |" in table
     assert _sweep_lines({}) == []
+
+
+def test_the_only_run_left_to_train_gets_the_workers_for_its_seeds(tmp_path, monkeypatch):
+    """stage_train runs runs side by side; when one run is left, its seeds go side by side instead (a
+    run of 2 seeds left on a 2-job invocation would otherwise keep one core idle for a whole seed)."""
+    from agent import training
+    from agent.reproduce import pipeline
+
+    seen = []
+    monkeypatch.setattr(training, "train", lambda config, run: seen.append((Path(run.out).name, run.jobs)))
+    run = next(r for r in pipeline.train_runs(SCALES["tiny"]) if r.config.agent == "sac")
+    many = dataclasses.replace(run, seeds=(0, 1, 2))
+    monkeypatch.setattr(pipeline, "train_runs", lambda scale: [many])
+    pipeline.stage_train(tmp_path, SCALES["tiny"], 2, None, False, pipeline._Stages(tmp_path))
+    assert seen == [(run.key, 2)]
+    pipeline.stage_train(tmp_path, SCALES["tiny"], 1, None, False, pipeline._Stages(tmp_path))
+    assert seen[-1] == (run.key, 1)
+    # one seed: one worker
+    monkeypatch.setattr(pipeline, "train_runs", lambda scale: [dataclasses.replace(run, seeds=(4,))])
+    pipeline.stage_train(tmp_path, SCALES["tiny"], 2, None, False, pipeline._Stages(tmp_path))
+    assert seen[-1] == (run.key, 1)
