@@ -246,16 +246,18 @@ def test_old_format_checkpoint_restarts_its_seed(tmp_path, monkeypatch):
         assert _rows(part) == _rows(tmp_path / "full")
 
 
-def test_resuming_a_copy_of_a_committed_sac_run_keeps_its_config_and_finished_seeds(tmp_path, monkeypatch):
-    """The committed full-scale SAC run resumes with the same config.json record, keeps its finished
+@pytest.mark.parametrize("key", ["sac-origin", "ddpg-origin"])
+def test_resuming_a_copy_of_a_committed_sb3_run_keeps_config_and_finished_seeds(tmp_path, monkeypatch, key):
+    """A committed full-scale SB3 run resumes with the same config.json record, keeps its finished
     seeds, and restarts its unfinished ones from scratch: a running seed's checkpoint holds either
     agent_state null (as the old code wrote it) or arrays in an .npz that is not committed (a clean
     clone lacks it; the copy here drops it, as the training of this checkout may be writing one).
-    Training is replaced by a recorder: no seed is trained here."""
+    A run whose seeds have all ended trains nothing. Training is replaced by a recorder: no seed is
+    trained here."""
     import agent.training as training
 
-    src = COMMITTED / "sac-origin"
-    out = tmp_path / "sac-origin"
+    src = COMMITTED / key
+    out = tmp_path / key
     shutil.copytree(src, out, ignore=shutil.ignore_patterns("*.npz", "*.npz.tmp"))  # as in a clean clone
     old = json.loads((out / "config.json").read_text())
     cks = {int(p.stem.split("_")[1]): json.loads(p.read_text()) for p in (out / "checkpoints").glob("*.json")}
@@ -275,14 +277,22 @@ def test_resuming_a_copy_of_a_committed_sac_run_keeps_its_config_and_finished_se
 
     monkeypatch.setattr(training, "train_seed", recorder)
     config, run = TrainConfig.from_record(old)
+    complete = len(finished) == len(old["seeds"])
     with warnings.catch_warnings():  # a running seed whose arrays are missing restarts, with a warning
         warnings.filterwarnings("ignore", r".*\.npz is missing; seed \d+ restarts", RuntimeWarning)
-        with pytest.raises(Recorded):
+        if complete:
             train(config, dataclasses.replace(run, out=out, resume=True, progress=False))
+        else:
+            with pytest.raises(Recorded):
+                train(config, dataclasses.replace(run, out=out, resume=True, progress=False))
     new = json.loads((out / "config.json").read_text())
     new.pop("versions")
     assert new == {k: v for k, v in old.items() if k != "versions"}
-    assert tasks[0].seed == next(s for s in old["seeds"] if s not in finished) and tasks[0].checkpoint is None
+    if complete:
+        assert tasks == []
+    else:
+        first = next(s for s in old["seeds"] if s not in finished)
+        assert tasks[0].seed == first and tasks[0].checkpoint is None
     rows = read_episodes(out / "episodes.csv")
     per_seed = {s: sum(r["seed"] == str(s) for r in rows) for s in old["seeds"]}
     assert per_seed == {s: (cks[s]["episodes_done"] if s in finished else 0) for s in old["seeds"]}
