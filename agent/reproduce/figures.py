@@ -49,6 +49,13 @@ def _color(label: str) -> str:
     return LABEL_COLORS.get(label, "black")
 
 
+def _bar_label(label: str) -> str:
+    """A run label short enough to sit under one of up to a dozen bars: 'SAC + FP bonus (alpha 2)'
+    becomes 'SAC+FP\n(alpha 2)', 'QuantFPFlow (circuit)' 'QFP\n(circuit)'."""
+    short = label.replace("QuantFPFlow", "QFP").replace("SAC + FP bonus", "SAC+FP")
+    return short.replace(" (", "\n(")
+
+
 def _save(fig, path) -> Path:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -146,7 +153,7 @@ def fig_learning(data: dict, path) -> Path:
                 fontsize=6,
             )
         ax.set_xticks(
-            np.arange(len(labels)), [k.replace("QuantFPFlow ", "QFP\n") for k in labels], fontsize=7
+            np.arange(len(labels)), [_bar_label(k) for k in labels], fontsize=7 if len(labels) <= 8 else 6
         )
         ax.axhline(0, color="k", lw=0.5)
         ax.set(

@@ -106,3 +106,12 @@ def test_only_the_output_stage_imports_the_figures_module():
             assert "matplotlib" in names
         elif path.name != "outputs.py":
             assert "agent.reproduce.figures" not in names and "matplotlib" not in names, path.name
+
+
+def test_bar_labels_of_the_final_return_panel_are_short_and_keep_what_tells_runs_apart():
+    from agent.reproduce.figures import _bar_label
+
+    assert _bar_label("QuantFPFlow (circuit)") == "QFP\n(circuit)"
+    assert _bar_label("SAC + FP bonus (alpha 0.1)") == "SAC+FP\n(alpha 0.1)"
+    assert _bar_label("SAC + FP bonus") == "SAC+FP"
+    assert _bar_label("DDPG") == "DDPG"
