@@ -246,20 +246,27 @@ def test_old_format_checkpoint_restarts_its_seed(tmp_path, monkeypatch):
         assert _rows(part) == _rows(tmp_path / "full")
 
 
+@pytest.mark.parametrize("in_flight", [False, True], ids=["as-committed", "last-seed-in-flight"])
 @pytest.mark.parametrize("key", ["sac-origin", "ddpg-origin"])
-def test_resuming_a_copy_of_a_committed_sb3_run_keeps_config_and_finished_seeds(tmp_path, monkeypatch, key):
+def test_resuming_a_copy_of_a_committed_sb3_run_keeps_config_and_finished_seeds(tmp_path, monkeypatch, key,
+                                                                                  in_flight):
     """A committed full-scale SB3 run resumes with the same config.json record, keeps its finished
     seeds, and restarts its unfinished ones from scratch: a running seed's checkpoint holds either
     agent_state null (as the old code wrote it) or arrays in an .npz that is not committed (a clean
     clone lacks it; the copy here drops it, as the training of this checkout may be writing one).
-    A run whose seeds have all ended trains nothing. Training is replaced by a recorder: no seed is
-    trained here."""
+    A run whose seeds have all ended trains nothing. The committed runs are complete, so the
+    in-flight case turns the copy's last seed back into a running one (agent_state null, its rows
+    kept), as a stop mid-seed leaves it. Training is replaced by a recorder: no seed is trained here."""
     import agent.training as training
 
     src = COMMITTED / key
     out = tmp_path / key
     shutil.copytree(src, out, ignore=shutil.ignore_patterns("*.npz", "*.npz.tmp"))  # as in a clean clone
     old = json.loads((out / "config.json").read_text())
+    if in_flight:
+        ck_path = out / "checkpoints" / f"seed_{old['seeds'][-1]}.json"
+        ck = json.loads(ck_path.read_text())
+        ck_path.write_text(json.dumps({**ck, "status": "running", "agent_state": None}))
     cks = {int(p.stem.split("_")[1]): json.loads(p.read_text()) for p in (out / "checkpoints").glob("*.json")}
     finished = [s for s in old["seeds"] if cks.get(s, {}).get("status") == "finished"]
     assert finished and all(cks[s]["agent_state"] is None for s in finished)
