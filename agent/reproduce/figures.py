@@ -51,7 +51,7 @@ def _color(label: str) -> str:
 
 def _bar_label(label: str) -> str:
     """A run label short enough to sit under one of up to a dozen bars: 'SAC + FP bonus (alpha 2)'
-    becomes 'SAC+FP\n(alpha 2)', 'QuantFPFlow (circuit)' 'QFP\n(circuit)'."""
+    becomes 'SAC+FP' over '(alpha 2)', 'QuantFPFlow (circuit)' 'QFP' over '(circuit)'."""
     short = label.replace("QuantFPFlow", "QFP").replace("SAC + FP bonus", "SAC+FP")
     return short.replace(" (", "\n(")
 
