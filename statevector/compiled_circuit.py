@@ -118,6 +118,132 @@ def _build():
     pairs, pairs_complex, swap, _, pairs_q0, pairs_complex_q0, pairs_complex_q1 = _compiled._kernels
     jit = njit(cache=True, nogil=True, fastmath={"contract"})
 
+    @njit(inline="always")
+    def bit_positions(special, pos):  # pragma: no cover
+        """The set bits of ``special`` into pos[0..], ascending; their number."""
+        nspec = 0
+        for q in range(63):
+            if (special >> q) & 1:
+                pos[nspec] = q
+                nspec += 1
+        return nspec
+
+    @njit(inline="always")
+    def insert_zeros(i, pos, nspec):  # pragma: no cover
+        """i with a 0 bit inserted at each of the ascending positions pos[:nspec]: the counter i runs
+        over the indices whose bits at those positions are 0."""
+        for j in range(nspec):
+            q = pos[j]
+            i = ((i >> q) << (q + 1)) | (i & ((1 << q) - 1))
+        return i
+
+    @jit
+    def diagonal_k(psi, size, k, qs, cm, cv, d, pos):  # pragma: no cover
+        """diag(d) on the k qubits qs (gate-local index bit j = qubit qs[j]) of psi[:size] under the
+        controls (cm, cv): per run start (the bits of the qubits and controls cleared), each of the 2^k
+        runs of 2^m contiguous amplitudes (m the lowest of those bits) scaled by its factor, one
+        factor of exactly 1 skipped (was a bit gather per amplitude)."""
+        special = cm
+        for j in range(k):
+            special |= 1 << qs[j]
+        nspec = bit_positions(special, pos)
+        m = pos[0]
+        run = 1 << m
+        dim = 1 << k
+        offs = np.empty(dim, dtype=np.int64)
+        for v in range(dim):
+            idx = cv
+            for j in range(k):
+                if (v >> j) & 1:
+                    idx |= 1 << qs[j]
+            offs[v] = idx
+        for o in range(size >> (nspec + m)):
+            i0 = insert_zeros(o << m, pos, nspec)
+            for v in range(dim):
+                f = d[v]
+                if f == 1:
+                    continue
+                seg = psi[i0 | offs[v]:(i0 | offs[v]) + run]
+                for t in range(run):
+                    seg[t] *= f
+
+    @jit
+    def swap_qubits(psi, size, m0, m1, cm, cv, pos):  # pragma: no cover
+        """Exchange the amplitudes of |..1..0..> and |..0..1..> on the bits m0, m1 of psi[:size] under the
+        controls (cm, cv), a run of contiguous amplitudes at a time (as :func:`satisfied`)."""
+        nspec = bit_positions(cm | m0 | m1, pos)
+        m = pos[0]
+        run = 1 << m
+        for o in range(size >> (nspec + m)):
+            i0 = insert_zeros(o << m, pos, nspec) | cv
+            a = psi[i0 | m0:(i0 | m0) + run]
+            b = psi[i0 | m1:(i0 | m1) + run]
+            for t in range(run):
+                x = a[t]
+                a[t] = b[t]
+                b[t] = x
+
+    @jit
+    def diagonal_blocks(psi, size, r, hi, vhi, u00, u11):  # pragma: no cover
+        """diag(u00, u11) on the target of run r in the blocks of psi[:size] whose start passes the
+        control test ``b & hi == vhi``; a factor of exactly 1 (p, cp, cz, t, s, z: u00) leaves its half
+        untouched. Target 0 without controls runs over strided views (a 1-trip loop per block is not
+        vectorised), every other target over the halves of each block as slices."""
+        if r == 1 and hi == 0:
+            if u00 != 1:
+                lo = psi[0:size:2]
+                for k in range(lo.size):
+                    lo[k] *= u00
+            if u11 != 1:
+                up = psi[1:size:2]
+                for k in range(up.size):
+                    up[k] *= u11
+            return
+        for b in range(0, size, 2 * r):
+            if (b & hi) != vhi:
+                continue
+            if u00 != 1:
+                lo = psi[b:b + r]
+                for k in range(r):
+                    lo[k] *= u00
+            if u11 != 1:
+                up = psi[b + r:b + 2 * r]
+                for k in range(r):
+                    up[k] *= u11
+
+    @jit
+    def satisfied(psi, size, c, r, cm, cv, u00, u01, u10, u11, pos):  # pragma: no cover
+        """A 2x2 of code c (X, DIAG1, REAL1 or CPLX1) on the target of run r under the controls
+        (mask cm, value cv; one at least below the target) on psi[:size], visiting the
+        control-satisfied pairs only: 2^(m) contiguous amplitudes at a time, m the lowest control (the
+        bits below it are free), each run's start made by inserting the control and target bits (cv)
+        into a counter; a diagonal factor of exactly 1 leaves its half untouched."""
+        nspec = bit_positions(cm | r, pos)
+        m = pos[0]
+        run = 1 << m
+        for o in range(size >> (nspec + m)):
+            i0 = insert_zeros(o << m, pos, nspec) | cv
+            lo = psi[i0:i0 + run]
+            up = psi[i0 + r:i0 + r + run]
+            if c == X:
+                for k in range(run):
+                    p = lo[k]
+                    lo[k] = up[k]
+                    up[k] = p
+            elif c == DIAG1:
+                if u00 != 1:
+                    for k in range(run):
+                        lo[k] *= u00
+                if u11 != 1:
+                    for k in range(run):
+                        up[k] *= u11
+            else:
+                for k in range(run):
+                    p = lo[k]
+                    q1 = up[k]
+                    lo[k] = u00 * p + u01 * q1
+                    up[k] = u10 * p + u11 * q1
+
     @jit
     def apply_gates(psi, code, nq, qubits, mask, value, offset, slot, coeffs, width, mats,
                     scratch):  # pragma: no cover
@@ -161,41 +287,14 @@ def _build():
                 lo = cm & (r - 1)  # ... below it: tested per amplitude
                 vhi = cv & hi
                 if lo != 0:  # a control below the target: visit the control-satisfied pairs only
-                    special = cm | r
-                    nspec = 0
-                    for q in range(63):
-                        if (special >> q) & 1:
-                            pos[nspec] = q
-                            nspec += 1
-                    for i in range(size >> nspec):
-                        i0 = i
-                        for j in range(nspec):
-                            q = pos[j]
-                            i0 = ((i0 >> q) << (q + 1)) | (i0 & ((1 << q) - 1))
-                        i0 |= cv
-                        i1 = i0 | r
-                        p = psi[i0]
-                        q1 = psi[i1]
-                        if c == X:
-                            psi[i0] = q1
-                            psi[i1] = p
-                        elif c == DIAG1:
-                            psi[i0] = u00 * p
-                            psi[i1] = u11 * q1
-                        else:
-                            psi[i0] = u00 * p + u01 * q1
-                            psi[i1] = u10 * p + u11 * q1
+                    satisfied(psi, size, c, r, cm, cv, u00, u01, u10, u11, pos)
                     continue
                 # every control above the target (lo == 0): the single-pass loops of
                 # statevector.kernels.compiled on the float view, the control tested per block
                 if c == X:
                     swap(psi, 0, size, 0, r, r, hi, vhi)
                 elif c == DIAG1:
-                    for b in range(0, size, 2 * r):
-                        if (b & hi) == vhi:
-                            for i in range(b, b + r):
-                                psi[i] *= u00
-                                psi[i + r] *= u11
+                    diagonal_blocks(psi, size, r, hi, vhi, u00, u11)
                 elif c == REAL1:
                     a = (u00.real, u01.real, u10.real, u11.real)
                     if t == 0:
@@ -215,22 +314,9 @@ def _build():
                         pairs_complex(x, 0, 2 * size, 0, 2 * r, 2 * r, hi << 1, vhi << 1, ar, ai, br, bi, cr,
                                       ci, dr, di)
             elif c == SWAP:
-                m0 = 1 << qubits[g, 0]
-                m1 = 1 << qubits[g, 1]
-                for i in range(size):
-                    if (i & m0) != 0 and (i & m1) == 0 and (i & cm) == cv:
-                        j = i ^ m0 ^ m1
-                        a = psi[i]
-                        psi[i] = psi[j]
-                        psi[j] = a
+                swap_qubits(psi, size, 1 << qubits[g, 0], 1 << qubits[g, 1], cm, cv, pos)
             elif c == DIAG:
-                k = nq[g]
-                for i in range(size):
-                    if (i & cm) == cv:
-                        sub = 0
-                        for j in range(k):
-                            sub |= ((i >> qubits[g, j]) & 1) << j
-                        psi[i] *= coeffs[off + sub]
+                diagonal_k(psi, size, nq[g], qubits[g], cm, cv, coeffs[off:off + (1 << nq[g])], pos)
             elif c == UCRY:  # qubits: target, then the multiplexer controls (control j = bit j of i)
                 k = nq[g]
                 r = 1 << qubits[g, 0]

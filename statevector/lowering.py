@@ -263,12 +263,14 @@ def circuit_entries(cache: dict, circuit) -> dict | None:
     return entries
 
 
-def program_for(circuit, n: int, mapping=None, fusion: bool = False) -> Program | None:
-    """:func:`lower` of ``circuit.data`` (first fused by :func:`statevector.fusion.fuse` if ``fusion``),
-    cached on ``circuit`` while its instruction list holds the same instruction objects (a snapshot,
-    compared item by item: identical objects compare at once), so a circuit run many times is lowered
-    once. A refusal is cached too (None)."""
-    key = (n, None if mapping is None else tuple(mapping), fusion)
+def program_for(circuit, n: int, mapping=None, fusion: bool = False,
+                fusion_max_qubits: int | None = None) -> Program | None:
+    """:func:`lower` of ``circuit.data`` (first fused by :func:`statevector.fusion.fuse` if ``fusion``,
+    its dense groups on at most ``fusion_max_qubits`` qubits: None for fuse's own choice), cached on
+    ``circuit`` while its instruction list holds the same instruction objects (a snapshot, compared
+    item by item: identical objects compare at once), so a circuit run many times is lowered once. A
+    refusal is cached too (None)."""
+    key = (n, None if mapping is None else tuple(mapping), fusion, fusion_max_qubits if fusion else None)
     snapshot = tuple(circuit.data)
     entries = circuit_entries(_cache, circuit)  # None: lowered every time
     if entries is not None:
@@ -279,7 +281,7 @@ def program_for(circuit, n: int, mapping=None, fusion: bool = False) -> Program 
             return hit[1]
     data = snapshot
     if fusion:
-        data = fuse(snapshot, circuit.num_qubits)
+        data = fuse(snapshot, circuit.num_qubits, max_qubits=fusion_max_qubits)
     prog = lower(data, n, mapping)
     if entries is not None:
         entries[key] = (snapshot, prog, None if prog is not None else refusal())

@@ -129,15 +129,31 @@ def _build():
         2r floats of the float view in x[b0:b1] whose start ``b`` has ``b & mask == val``, the pairs
         j - b in [j0, j1) of each: a real 2x2 (the run of 2^q amplitudes below the target is r =
         2^(q+1) floats; mask and val shifted left by one). b0 and b1 are multiples of 2r, j0 and j1
-        of 2 (:func:`_run` splits the state into such ranges)."""
+        of 2 (:func:`_run` splits the state into such ranges).
+
+        The two halves of a block are read as two slices: indexing ``x[j]`` and ``x[j + r]`` of one
+        array kept LLVM from vectorising the loop (2.5-3x the time on targets 2-15 at 16 qubits); on
+        target 1 (r = 4, a 4-trip loop) the block is unrolled."""
+        if r == 4 and j0 == 0 and j1 == 4:
+            for b in range(b0, b1, 8):
+                if (b & mask) != val:
+                    continue
+                for o in range(4):
+                    a = x[b + o]
+                    c = x[b + 4 + o]
+                    x[b + o] = u00 * a + u01 * c
+                    x[b + 4 + o] = u10 * a + u11 * c
+            return
         for b in range(b0, b1, 2 * r):
             if (b & mask) != val:
                 continue
-            for j in range(b + j0, b + j1):
-                a = x[j]
-                c = x[j + r]
-                x[j] = u00 * a + u01 * c
-                x[j + r] = u10 * a + u11 * c
+            lo = x[b + j0:b + j1]
+            hi = x[b + r + j0:b + r + j1]
+            for k in range(lo.size):
+                a = lo[k]
+                c = hi[k]
+                lo[k] = u00 * a + u01 * c
+                hi[k] = u10 * a + u11 * c
 
     @jit
     def pairs_complex(x, b0, b1, j0, j1, r, mask, val, ar, ai, br, bi, cr, ci, dr, di):  # pragma: no cover
@@ -200,14 +216,25 @@ def _build():
     @jit
     def swap(x, b0, b1, j0, j1, r, mask, val):  # pragma: no cover (compiled)
         """Exchange x[j] and x[j + r] in every block of 2r elements of x[b0:b1] passing the control
-        test."""
+        test (the two halves as slices, as in :func:`pairs`; on target 0 without controls the even and
+        odd elements as two strided views, a 1-trip loop per block not being vectorised)."""
+        if r == 1 and mask == 0:
+            lo = x[b0:b1:2]
+            hi = x[b0 + 1:b1:2]
+            for k in range(lo.size):
+                a = lo[k]
+                lo[k] = hi[k]
+                hi[k] = a
+            return
         for b in range(b0, b1, 2 * r):
             if (b & mask) != val:
                 continue
-            for j in range(b + j0, b + j1):
-                a = x[j]
-                x[j] = x[j + r]
-                x[j + r] = a
+            lo = x[b + j0:b + j1]
+            hi = x[b + r + j0:b + r + j1]
+            for k in range(lo.size):
+                a = lo[k]
+                lo[k] = hi[k]
+                hi[k] = a
 
     @jit
     def ucry(x, b0, b1, j0, j1, r, mask, val, shifts, cos, sin):  # pragma: no cover (compiled)
@@ -221,11 +248,13 @@ def _build():
                 i |= ((b >> shifts[k]) & 1) << k
             c = cos[i]
             s = sin[i]
-            for j in range(b + j0, b + j1):
-                a = x[j]
-                d = x[j + r]
-                x[j] = c * a - s * d
-                x[j + r] = s * a + c * d
+            lo = x[b + j0:b + j1]
+            hi = x[b + r + j0:b + r + j1]
+            for k in range(lo.size):
+                a = lo[k]
+                d = hi[k]
+                lo[k] = c * a - s * d
+                hi[k] = s * a + c * d
 
     return pairs, pairs_complex, swap, ucry, pairs_q0, pairs_complex_q0, pairs_complex_q1
 

@@ -281,3 +281,65 @@ def test_the_prefix_of_a_state_zero_above_it():
     zero[0] = 1
     out = run(ghz, zero, compiled=True)
     assert abs(out[0] - 2 ** -0.5) < 1e-12 and abs(out[-1] - 2 ** -0.5) < 1e-12
+
+
+def _structured_gates(rng, n, count):
+    """Controlled 1-qubit gates with controls below the target (the lowest control anywhere from qubit
+    0 up), swaps and k-qubit diagonals under controls, and diagonal factors of exactly 1 (cz, cp, t, z,
+    a diagonal with ones): the loops that visit control-satisfied runs and skip factors of one."""
+    from statevector.gates import DiagonalGate
+
+    qc = QuantumCircuit(n)
+    for _ in range(count):
+        kind = rng.integers(7)
+        qs = [int(q) for q in rng.permutation(n)[:4]]
+        if kind == 0:
+            qc.mcx(qs[1:3], qs[0], ctrl_state=int(rng.integers(4)))
+        elif kind == 1:
+            qc.cz(qs[0], qs[1])
+        elif kind == 2:
+            qc.cp(float(rng.uniform(-3, 3)), qs[0], qs[1])
+        elif kind == 3:
+            qc.crx(float(rng.uniform(-3, 3)), qs[0], qs[1])
+        elif kind == 4:
+            qc.cswap(qs[0], qs[1], qs[2])
+            qc.swap(qs[2], qs[3])
+        elif kind == 5:
+            d = np.exp(1j * rng.uniform(-3, 3, 8))
+            d[rng.integers(8)] = 1.0
+            qc.append(DiagonalGate(d), qs[:3])
+            qc.append(DiagonalGate(d[:4]).control(1, ctrl_state=int(rng.integers(2))), qs[:3])
+        else:
+            q = qs[0]
+            qc.h(q)
+            qc.t(q)
+            qc.z(qs[1])
+            qc.x(qs[2])
+    return qc
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_control_satisfied_runs_and_factors_of_one_match_the_numpy_and_dense_paths(seed):
+    rng = np.random.default_rng(40 + seed)
+    n = 9
+    qc = _structured_gates(rng, n, 80)
+    psi = random_state(rng, n)
+    got = run(qc, psi, compiled=True, fusion=False)
+    np.testing.assert_allclose(got, run(qc, psi, compiled=False, fusion=False), atol=1e-10)
+    np.testing.assert_allclose(got, run(qc, psi, method="dense"), atol=1e-10)
+    zero = np.zeros(1 << n, dtype=complex)
+    zero[0] = 1  # the prefix: the runs on the first 2^low amplitudes while the state is zero above them
+    np.testing.assert_allclose(run(qc, zero, compiled=True, fusion=False),
+                               run(qc, zero, compiled=False, fusion=False), atol=1e-10)
+
+
+def test_light_fusion_lowers_and_matches():
+    rng = np.random.default_rng(12)
+    n = 8
+    qc = _structured_gates(rng, n, 60)
+    qc.compose(random_circuit(rng, n, 100, max_unitary_qubits=2), inplace=True)
+    psi = random_state(rng, n)
+    prog = lowering.program_for(qc, n, None, True, 1)
+    assert prog is not None and prog.num_gates < len(list(qc.data))  # something merged
+    light = cc.run_program(prog, psi.copy())
+    np.testing.assert_allclose(light, run(qc, psi, compiled=False, fusion=False), atol=1e-10)
