@@ -332,7 +332,9 @@ class PlanCosts(NamedTuple):
     fused: float  #: as :func:`fuse` would emit them (its kept plan, or the gates where it drops the plan)
     calls: float  #: the part of ``unfused`` that is the kernels' per-call overhead (:data:`CALL_US` a gate)
     dense: float  #: the part of ``unfused`` that is the kernel time of gates of kind "other" (dense k-qubit)
-    controlled_diagonal: float  #: ... of diagonal gates with a control below the target (cz, cp, ...)
+    light: float  #: as ``fuse(..., max_qubits=1)`` would emit them (runs on one qubit and diagonals merged)
+    light_calls: float  #: the part of ``light`` that is per-call overhead (:data:`CALL_US` an emitted gate)
+    complex_1q: float  #: the part of ``unfused`` that is uncontrolled 1-qubit gates with complex entries
 
 
 def plan_costs(data, num_qubits: int) -> PlanCosts:
@@ -340,21 +342,23 @@ def plan_costs(data, num_qubits: int) -> PlanCosts:
     insts = [_classify(inst, num_qubits) for inst in inline(data)]
     fusable = [item for item in insts if item[1] == _FUSE]
     unfused = sum(item[4] for item in insts)
-    fused = unfused
+    fused = light = unfused
+    light_calls = CALL_US * len(fusable)
     if len(fusable) >= 2:
         fused = _best_plan(insts, num_qubits, None, MAX_DIAGONAL_QUBITS)[1]
         if fused > (1.0 - MIN_GAIN) * unfused:
             fused = unfused
+        items, cost = _plan(insts, num_qubits, 1, MAX_DIAGONAL_QUBITS)
+        if cost <= (1.0 - MIN_GAIN) * unfused:
+            light = cost
+            merged = sum(len(it.insts) - 1 for it in items if isinstance(it, _Group)
+                         and len(it.insts) > 1 and _emitted_cost(it, num_qubits) < it.cost)
+            light_calls = CALL_US * (len(fusable) - merged)
     infos = [_FUSION[type(item[0].operation)](item[0].operation) for item in fusable]
     dense = sum(item[4] - CALL_US for item, info in zip(fusable, infos) if info.kind == "other")
-    diagonal = sum(item[4] - CALL_US for item, info in zip(fusable, infos)
-                   if info.diagonal and info.controls and _control_below(item[0].qubits, info.controls))
-    return PlanCosts(unfused, fused, CALL_US * len(fusable), dense, diagonal)
-
-
-def _control_below(qubits, controls: int) -> bool:
-    """A controlled gate's qubits (its ``controls`` controls first): some control lies below every target."""
-    return min(qubits[:controls]) < min(qubits[controls:])
+    complex_1q = sum(item[4] - CALL_US for item, info in zip(fusable, infos)
+                     if info.one_qubit is not None and not info.diagonal and np.any(info.one_qubit.imag != 0))
+    return PlanCosts(unfused, fused, CALL_US * len(fusable), dense, light, light_calls, complex_1q)
 
 
 _BARRIER, _KEEP, _FUSE = 0, 1, 2

@@ -73,29 +73,35 @@ FUSION_MIN_GATES_PER_QUBIT = 2
 
 #: Above the compiled program's own default (:data:`statevector.compiled_circuit.MAX_QUBITS` qubits) and
 #: up to this many, ``run_circuit(compiled=None, fusion=None)`` runs a circuit through the compiled
-#: program unfused where :func:`_compiled_pays` says so, else on the numpy kernels (fused by default).
-#: Not above: from :data:`statevector.kernels.compiled.LOOP_THREADS_MIN_QUBITS` on the numpy path's
-#: 1-qubit loops use two threads, the compiled program one.
+#: program with its own light fusion (:data:`COMPILED_FUSION_MAX_QUBITS`) where :func:`_compiled_pays`
+#: says so, else on the numpy kernels (fused by default). Not above: from
+#: :data:`statevector.kernels.compiled.LOOP_THREADS_MIN_QUBITS` on the numpy path's 1-qubit loops use
+#: two threads, the compiled program one.
 COMPILED_MAX_QUBITS = 22
-#: ... where the compiled program's estimate (the unfused gates' kernel time, no per-call overhead) is
+#: ... fusing there only runs of 1-qubit gates on one qubit (dense groups of this many qubits) and runs of
+#: diagonals (one pass each in the compiled loop): a dense multi-qubit group it would apply amplitude by
+#: amplitude through a gather. On the MQT Bench files at 16 and 20 qubits this light plan took 0.4-1.0x
+#: the CPU time of the compiled program unfused (grover 16 0.45, the QFT family 0.4-0.6; ghz 20, which
+#: has no run to merge, 1.15: noise).
+COMPILED_FUSION_MAX_QUBITS = 1
+#: ... where the compiled program's estimate (the light plan's kernel time, no per-call overhead) is
 #: below this multiple of the numpy path's (the fused plan's, or the gates unfused where fusion is off or
-#: dropped). Read from the MQT Bench files at 16 qubits (benchmarks/README.md, "Generated benchmark
-#: circuits"): the compiled program unfused measured 0.5-0.9x the numpy path's time where this ratio was
-#: at most 1.2 (ghz, graphstate, cdkm adder, qnn, vqe ansatze: few gates to merge) and 1.2-2.3x where it
-#: was 1.3 or more (qft, qpe, ae, qaoa, adders and multipliers, whose controlled phases merge).
-COMPILED_GAIN = 1.25
+#: dropped). Read from the MQT Bench files at 16 and 20 qubits (benchmarks/README.md, "Generated
+#: benchmark circuits"), once the compiled loops visited only the control-satisfied runs: the light plan
+#: measured 0.2-1.0x the numpy path's CPU time on the 39 of 46 files whose estimates were 0.77-1.83 with
+#: the weights below; the estimates of 1.96-4.94 were ae 16 and 20 (measured 1.2-1.3x), bmw_quark_copula
+#: (2.1-4.1x), multiplier 16 (1.03x), modular_adder 16 and vqe_su2 16 (0.9x, 0.7x: two gains left).
+COMPILED_GAIN = 1.9
 #: ... with the dense multi-qubit gates (cost kind "other") weighed this much more in the compiled
 #: program's estimate: it applies them amplitude by amplitude through a gather, the numpy kernels through
 #: BLAS (bmw_quark_copula, 180 two-qubit unitaries: the compiled program unfused 1.2x the numpy kernels
 #: unfused at 16 qubits and 1.27x at 20).
 COMPILED_DENSE_WEIGHT = 2.0
-#: ... and the diagonal gates with a control below the target (cz, cp, ...) this much more: the numpy
-#: kernels scale the control-satisfied slice (a quarter of the state for cz), the compiled program then
-#: visits its pairs through a per-pair index loop (the hardware-efficient ry rz + cz(q, q + 1) brickwork of
-#: bench_circuits.py at 20 qubits: compiled 0.71 s, numpy fused 0.46 s of CPU). A rough rule: it also
-#: sends graphstate 16 and 20 (cz on random pairs) to the numpy kernels, where the compiled program took
-#: 0.73x their CPU time at 20 qubits (9.5 against 13.0 ms).
-COMPILED_DIAGONAL_WEIGHT = 3.0
+#: ... and the uncontrolled 1-qubit gates with complex entries (u, u2, sx, ...) this much more: the compiled
+#: loop's complex 2x2 took 2.5-3.5x its real one at 16 qubits (83-99 against 21-39 us a gate), where the
+#: numpy path merges them into dense groups (ae: 1.2-1.3x slower on the compiled program at 16 and 20
+#: qubits without this weight).
+COMPILED_COMPLEX_WEIGHT = 2.0
 
 #: The eigen route's guard: max |offdiag(T)| of U's complex Schur form T and max |V D V^dagger - U|.
 EIGEN_TOL = 1e-12
@@ -321,7 +327,7 @@ def run_circuit(circuit, psi: np.ndarray, method: str = "fast", qubits=None, fus
     :func:`~statevector.compiled_circuit.fusion_pays` unless forced; a circuit it does not lower runs
     on the numpy kernels below (with ``compiled=True``: a ValueError naming what it does not lower).
     Above that size and up to :data:`COMPILED_MAX_QUBITS` qubits, with both ``compiled`` and ``fusion``
-    left to it, the compiled program runs unfused where :func:`_compiled_pays` estimates it cheaper
+    left to it, the compiled program runs (light fusion) where :func:`_compiled_pays` estimates it cheaper
     than the numpy kernels. What a circuit's run needs (fusion plan, power runs, mapped qubits, that
     decision) is made once per circuit and kept while its instructions stay the same (:func:`_plan_for`).
     BLAS is held to one thread meanwhile (:mod:`statevector.blas`) for states of at least
@@ -338,7 +344,7 @@ def run_circuit(circuit, psi: np.ndarray, method: str = "fast", qubits=None, fus
             circuit, psi, n, qubits, fusion, compiled):
         return psi
     if method == "fast" and compiled is None and fusion is None and _compiled_pays(circuit, n, qubits) \
-            and _run_compiled(circuit, psi, n, qubits, False, None):
+            and _run_compiled(circuit, psi, n, qubits, True, None, COMPILED_FUSION_MAX_QUBITS):
         return psi
     mapping = list(range(circuit.num_qubits)) if qubits is None else list(qubits)
     plan = _plan_for(circuit, mapping, method, fusion, n)
@@ -408,7 +414,8 @@ def _plan_for(circuit, mapping, method, fusion, n) -> _Plan:
 
 
 def _compiled_pays(circuit, n, qubits) -> bool:
-    """Whether the compiled program unfused is estimated cheaper than the numpy kernels on this circuit
+    """Whether the compiled program with its light fusion (:data:`COMPILED_FUSION_MAX_QUBITS`) is
+    estimated cheaper than the numpy kernels on this circuit
     (:data:`COMPILED_GAIN`), for states of more than ``compiled_circuit.MAX_QUBITS`` and at most
     :data:`COMPILED_MAX_QUBITS` qubits; decided once per circuit and kept with its plans (never for an
     object without weak references, which the numpy kernels run as before)."""
@@ -424,8 +431,8 @@ def _compiled_pays(circuit, n, qubits) -> bool:
         return hit[1]
     costs = plan_costs(snapshot, circuit.num_qubits)
     numpy_cost = costs.fused if _fusion_default(snapshot, n) else costs.unfused
-    compiled_cost = costs.unfused - costs.calls + (COMPILED_DENSE_WEIGHT - 1.0) * costs.dense \
-        + (COMPILED_DIAGONAL_WEIGHT - 1.0) * costs.controlled_diagonal
+    compiled_cost = costs.light - costs.light_calls + (COMPILED_DENSE_WEIGHT - 1.0) * costs.dense \
+        + (COMPILED_COMPLEX_WEIGHT - 1.0) * costs.complex_1q
     pays = compiled_cost < COMPILED_GAIN * numpy_cost
     entries[key] = (snapshot, pays)
     return pays
@@ -438,12 +445,14 @@ def _fusion_default(snapshot, n) -> bool:
         sum(flat_size(inst.operation) for inst in snapshot) > FUSION_MIN_GATES_PER_QUBIT * n
 
 
-def _run_compiled(circuit, psi, n, qubits, fusion, compiled) -> bool:
-    """``circuit`` on psi through its compiled program; False (nothing done) where it does not lower."""
+def _run_compiled(circuit, psi, n, qubits, fusion, compiled, fusion_max_qubits=None) -> bool:
+    """``circuit`` on psi through its compiled program (fused with dense groups of at most
+    ``fusion_max_qubits`` qubits where fused; None: fuse's own choice); False (nothing done) where it
+    does not lower."""
     if psi.dtype == np.complex128 and psi.flags.c_contiguous:
         if fusion is None:
             fusion = compiled_circuit.fusion_pays(n)
-        prog = lowering.program_for(circuit, n, qubits, fusion)
+        prog = lowering.program_for(circuit, n, qubits, fusion, fusion_max_qubits)
         if prog is not None:
             compiled_circuit.run_program(prog, psi)
             return True

@@ -164,7 +164,8 @@ def _ghz(n) -> QuantumCircuit:
 
 
 def _phases(n) -> QuantumCircuit:
-    """A QFT-like run of controlled phases: they merge into few diagonals, so fusion pays."""
+    """A QFT-like run of controlled phases: they merge into few diagonals, so fusion pays, on the
+    numpy kernels and in the compiled program's light plan alike (one pass per diagonal there)."""
     qc = QuantumCircuit(n)
     for q in range(n):
         qc.h(q)
@@ -187,7 +188,7 @@ def _dense_pairs(n) -> QuantumCircuit:
     return qc
 
 
-@pytest.mark.parametrize(("make", "compiled"), [(_ghz, True), (_phases, False), (_dense_pairs, False)])
+@pytest.mark.parametrize(("make", "compiled"), [(_ghz, True), (_phases, True), (_dense_pairs, False)])
 def test_above_the_compiled_default_the_cheaper_path_runs(monkeypatch, make, compiled):
     import statevector.compiled_circuit as cc
 
@@ -220,19 +221,25 @@ def test_the_compiled_choice_stays_within_its_sizes(monkeypatch):
     assert costs == []
 
 
-def test_plan_costs_names_the_dense_and_the_controlled_diagonal_parts():
-    from statevector.fusion import CALL_US, gate_cost, plan_costs
+def test_plan_costs_names_the_dense_part_and_the_light_plan():
+    from statevector.fusion import CALL_US, dense_cost, gate_cost, plan_costs
 
     n = 16
     qc = QuantumCircuit(n)
     qc.h(0)
-    qc.cz(0, 1)  # control below the target
-    qc.cz(3, 2)  # control above: not counted
+    qc.t(0)
+    qc.h(0)  # a run on one qubit: one gate in the light plan
+    qc.cz(0, 1)
+    qc.cz(3, 2)
     qc.unitary(np.eye(4), [4, 5])
+    qc.u(0.3, 0.2, 0.1, 6)  # complex entries
+    qc.ry(0.3, 7)  # real ones: not counted
     costs = plan_costs(qc.data, n)
     kernels = [gate_cost(inst.operation, n) - CALL_US for inst in qc.data]
-    assert costs.unfused == pytest.approx(sum(kernels) + 4 * CALL_US)
-    assert costs.calls == pytest.approx(4 * CALL_US)
-    assert costs.controlled_diagonal == pytest.approx(kernels[1])
-    assert costs.dense == pytest.approx(kernels[3])
+    assert costs.unfused == pytest.approx(sum(kernels) + 8 * CALL_US)
+    assert costs.calls == pytest.approx(8 * CALL_US)
+    assert costs.dense == pytest.approx(kernels[5])
+    assert costs.complex_1q == pytest.approx(kernels[6])
+    assert costs.light == pytest.approx(costs.unfused - sum(kernels[:3]) - 3 * CALL_US + dense_cost(1, n))
+    assert costs.light_calls == pytest.approx(6 * CALL_US)
     assert costs.fused <= costs.unfused
