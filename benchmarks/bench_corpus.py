@@ -278,6 +278,7 @@ def main(argv=None) -> int:
     from bench_circuits import machine
 
     header = machine()
+    load_start = os.getloadavg()
     files = corpus(args.sizes, args.only)
     rows = []
     for label, n, text in files:
@@ -298,10 +299,11 @@ def main(argv=None) -> int:
         rows.append(row)
         print(json.dumps({k: (round(v, 6) if isinstance(v, float) else v) for k, v in row.items()}),
               flush=True)
-    print_table(header, rows, args.threads)
+    summary = print_table(header, rows, args.threads)
     if args.json:
         with open(args.json, "w") as fh:
-            json.dump({"machine": header, "rows": rows}, fh, indent=1)
+            json.dump({"machine": header, "command": sys.argv, "load_start": load_start,
+                       "load_end": os.getloadavg(), "summary": summary, "rows": rows}, fh, indent=1)
     return 0
 
 
@@ -321,7 +323,9 @@ def ratio(r, t):
     return None if other is None or r[f"ours{t}"] is None else other / r[f"ours{t}"]
 
 
-def print_table(header, rows, threads) -> None:
+def print_table(header, rows, threads) -> dict:
+    """Print the table and its summary lines; return the summary (what the JSON keeps beside the rows)."""
+    summary: dict = {}
     print(f"\nMachine: {header}; load average now {os.getloadavg()[0]:.1f}\n")
     cols = " | ".join(f"ours {t}t (ms) | Aer {t}t | qulacs {t}t | best other / ours, {t}t" for t in threads)
     print(f"| circuit | gates | ours unfused 1t | {cols} | fusion / unfused |")
@@ -338,6 +342,10 @@ def print_table(header, rows, threads) -> None:
         ratios = [ratio(r, t) for r in sel]
         if ratios:
             worst = int(np.argmin(ratios))
+            losers = [[r["circuit"], x] for r, x in zip(sel, ratios) if x < 1]
+            summary[f"{t} threads"] = {"circuits": len(sel), "geomean": geomean(ratios),
+                                       "worst": [sel[worst]["circuit"], ratios[worst]],
+                                       "faster_elsewhere": losers}
             print(f"\n{t} thread(s), 16-24 qubits ({len(sel)} circuits): geometric mean of (faster of Aer "
                   f"and qulacs) / ours {geomean(ratios):.2f}; worst {ratios[worst]:.2f} "
                   f"({sel[worst]['circuit']}); circuits where one is faster: "
@@ -351,6 +359,8 @@ def print_table(header, rows, threads) -> None:
     slow = [(r["circuit"], round(r[f"ours{t0}"] / r[f"ours_nofusion{t0}"], 2)) for r in rows
             if r[f"ours{t0}"] is not None and r[f"ours{t0}"] > 1.05 * r[f"ours_nofusion{t0}"]]
     print(f"fusion more than 5 % slower than unfused: {slow or 'none'}")
+    summary.update({"disagreeing": bad, "lowest_fidelity": min(fids), "fusion_slower": slow})
+    return summary
 
 
 if __name__ == "__main__":
