@@ -163,6 +163,9 @@ def _build():
                 f = d[v]
                 if f == 1:
                     continue
+                if run == 1:  # (a slice per amplitude costs more than the amplitude)
+                    psi[i0 | offs[v]] *= f
+                    continue
                 seg = psi[i0 | offs[v]:(i0 | offs[v]) + run]
                 for t in range(run):
                     seg[t] *= f
@@ -170,7 +173,9 @@ def _build():
     @jit
     def swap_qubits(psi, size, m0, m1, cm, cv, pos):  # pragma: no cover
         """Exchange the amplitudes of |..1..0..> and |..0..1..> on the bits m0, m1 of psi[:size] under the
-        controls (cm, cv), a run of contiguous amplitudes at a time (as :func:`satisfied`)."""
+        controls (cm, cv), a run of contiguous amplitudes at a time (as :func:`satisfied`); none of the
+        bits is bit 0 (:func:`apply_gates` tests each amplitude then: 36-41 us at 16 qubits, the bit
+        insertion 50, this function's own copy of that loop 60)."""
         nspec = bit_positions(cm | m0 | m1, pos)
         m = pos[0]
         run = 1 << m
@@ -188,7 +193,8 @@ def _build():
         """diag(u00, u11) on the target of run r in the blocks of psi[:size] whose start passes the
         control test ``b & hi == vhi``; a factor of exactly 1 (p, cp, cz, t, s, z: u00) leaves its half
         untouched. Target 0 without controls runs over strided views (a 1-trip loop per block is not
-        vectorised), every other target over the halves of each block as slices."""
+        vectorised), targets 0-2 under controls indexed, higher ones over the halves of each block as
+        slices."""
         if r == 1 and hi == 0:
             if u00 != 1:
                 lo = psi[0:size:2]
@@ -198,6 +204,21 @@ def _build():
                 up = psi[1:size:2]
                 for k in range(up.size):
                     up[k] *= u11
+            return
+        if r < 8:  # short halves: indexed (a slice per half cost more than it saved: rz on target 1 1.7x)
+            for b in range(0, size, 2 * r):
+                if (b & hi) != vhi:
+                    continue
+                if u00 == 1:
+                    for i in range(b + r, b + 2 * r):
+                        psi[i] *= u11
+                elif u11 == 1:
+                    for i in range(b, b + r):
+                        psi[i] *= u00
+                else:
+                    for i in range(b, b + r):
+                        psi[i] *= u00
+                        psi[i + r] *= u11
             return
         for b in range(0, size, 2 * r):
             if (b & hi) != vhi:
@@ -221,6 +242,21 @@ def _build():
         nspec = bit_positions(cm | r, pos)
         m = pos[0]
         run = 1 << m
+        if run == 1:  # single pairs (a control on qubit 0): indexed, a slice per pair costs more than it
+            for o in range(size >> nspec):
+                i0 = insert_zeros(o, pos, nspec) | cv
+                p = psi[i0]
+                q1 = psi[i0 + r]
+                if c == X:
+                    psi[i0] = q1
+                    psi[i0 + r] = p
+                elif c == DIAG1:
+                    psi[i0] = u00 * p
+                    psi[i0 + r] = u11 * q1
+                else:
+                    psi[i0] = u00 * p + u01 * q1
+                    psi[i0 + r] = u10 * p + u11 * q1
+            return
         for o in range(size >> (nspec + m)):
             i0 = insert_zeros(o << m, pos, nspec) | cv
             lo = psi[i0:i0 + run]
@@ -314,7 +350,17 @@ def _build():
                         pairs_complex(x, 0, 2 * size, 0, 2 * r, 2 * r, hi << 1, vhi << 1, ar, ai, br, bi, cr,
                                       ci, dr, di)
             elif c == SWAP:
-                swap_qubits(psi, size, 1 << qubits[g, 0], 1 << qubits[g, 1], cm, cv, pos)
+                m0 = 1 << qubits[g, 0]
+                m1 = 1 << qubits[g, 1]
+                if ((cm | m0 | m1) & 1) == 0:
+                    swap_qubits(psi, size, m0, m1, cm, cv, pos)
+                    continue
+                for i in range(size):
+                    if (i & m0) != 0 and (i & m1) == 0 and (i & cm) == cv:
+                        j = i ^ m0 ^ m1
+                        a = psi[i]
+                        psi[i] = psi[j]
+                        psi[j] = a
             elif c == DIAG:
                 diagonal_k(psi, size, nq[g], qubits[g], cm, cv, coeffs[off:off + (1 << nq[g])], pos)
             elif c == UCRY:  # qubits: target, then the multiplexer controls (control j = bit j of i)

@@ -226,6 +226,15 @@ def _build():
                 lo[k] = hi[k]
                 hi[k] = a
             return
+        if r < 4:  # short halves: indexed (a slice per half costs more than the half)
+            for b in range(b0, b1, 2 * r):
+                if (b & mask) != val:
+                    continue
+                for j in range(b + j0, b + j1):
+                    a = x[j]
+                    x[j] = x[j + r]
+                    x[j + r] = a
+            return
         for b in range(b0, b1, 2 * r):
             if (b & mask) != val:
                 continue
