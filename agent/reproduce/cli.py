@@ -59,7 +59,8 @@ def _build(p: argparse.ArgumentParser) -> argparse.ArgumentParser:
         "--report-only",
         action="store_true",
         help="train and compute nothing: redraw figures, claims and report.md from what --out holds now "
-        "(the seeds that ended), e.g. while its runs are still training elsewhere",
+        "(the seeds that ended), e.g. while its runs are still training elsewhere; a figure whose "
+        "numbers and drawing code are unchanged keeps its PNG",
     )
     p.add_argument("--no-progress", action="store_true", help="no progress bars")
     return p

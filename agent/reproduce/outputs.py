@@ -1,6 +1,8 @@
 """The pipeline's last stage, recomputed on every run from the files: the numbers of every figure
-(:mod:`agent.reproduce.analysis`, stored as ``data/fig_<figure>.json``), the figures drawn from them, the
-claims measured from the same numbers and files, and the report."""
+(:mod:`agent.reproduce.analysis`, stored as ``data/fig_<figure>.json``), the figures drawn from them (a
+figure whose numbers, study files and drawing code are those its PNG was drawn from is not drawn again:
+:mod:`agent.reproduce.figure_keys`), the claims measured from the same numbers and files, and the
+report."""
 
 from __future__ import annotations
 
@@ -10,6 +12,7 @@ from tqdm.auto import tqdm
 
 from agent.reproduce import analysis as an
 from agent.reproduce import analysis_studies as st
+from agent.reproduce import figure_keys as fk
 from agent.reproduce.claims import write_claims
 from agent.reproduce.claims_all import measure_claims
 from agent.reproduce.data import load_runs
@@ -62,8 +65,10 @@ def figure_numbers(out, runs) -> dict[str, dict]:
     }
 
 
-def draw_figures(out, numbers: dict[str, dict], progress: bool = False) -> None:
-    """Every figure's PNG under ``out`` from ``numbers`` (matplotlib is imported only here)."""
+def draw_figures(out, numbers: dict[str, dict], progress: bool = False) -> list[str]:
+    """Every figure's PNG under ``out`` from ``numbers`` (matplotlib is imported only here), but for those
+    whose PNG was drawn under the key they have now (:mod:`agent.reproduce.figure_keys`: the same
+    numbers and study files, the same drawing code); returns the names of the figures drawn."""
     from agent.reproduce import figures as fg
 
     out = Path(out)
@@ -81,8 +86,20 @@ def draw_figures(out, numbers: dict[str, dict], progress: bool = False) -> None:
         "mode_collapse": lambda p, n: fg.fig_mode_collapse(n, p),
         "bonus": lambda p, n: fg.fig_bonus(n, p),
     }
+    reads = {"fp_distributions": [d / "fp_distributions.json"], "phase": [d / "phase.json"]}
+    keys, drawn = fk.read_keys(out), []
     for name in tqdm(fg.FIGURES, desc="figures", unit="fig", disable=not progress):
-        draw[name](out / f"{name}.png", numbers[name])
+        key = fk.figure_key(numbers[name], [p for p in reads.get(name, ()) if p.exists()])
+        png = out / f"{name}.png"
+        if keys.get(name) == key and png.exists():
+            continue
+        keys.pop(name, None)  # until the new PNG is written
+        fk.write_keys(out, keys)
+        draw[name](png, numbers[name])
+        keys[name] = key
+        fk.write_keys(out, keys)
+        drawn.append(name)
+    return drawn
 
 
 def write_outputs(out, scale, labels: dict[str, str], meta: dict, progress: bool = False) -> list:

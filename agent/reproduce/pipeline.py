@@ -1,6 +1,6 @@
 """The stages of ``qfpflow reproduce``; each writes its files under ``out`` as it goes and is skipped when
-its files are already there (training resumes via ``train(..., resume=True)``; figures, claims and the
-report are always recomputed from the files).
+its files are already there (training resumes via ``train(..., resume=True)``; claims and the report are
+always recomputed from the files, and every figure whose numbers or drawing code moved is redrawn).
 
 Layout of ``out``::
 
@@ -15,6 +15,7 @@ Layout of ``out``::
     data/qubit_ablation.csv     scaling.qubit_ablation rows
     data/scaling_time.csv       scaling.time_vs_dimension rows; data/scaling_exponents.json their fits
     data/fig_<figure>.json      the numbers each figure drew (derived from the files above)
+    data/figure_keys.json       the key each PNG was drawn under (agent.reproduce.figure_keys)
     <figure>.png, claims.json, claims.csv, report.md, stages.json (what ran, how long), run_meta.json
 """
 

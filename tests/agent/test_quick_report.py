@@ -50,6 +50,14 @@ def _episode_stamps(out: Path) -> dict[Path, int]:
     return {p: p.stat().st_mtime_ns for p in (out / "runs").glob("*/episodes.csv")}
 
 
+def _figure_files(out: Path) -> dict[str, tuple[int, bytes]]:
+    """Per figure: its PNG's modification time and its numbers' file (data/fig_<figure>.json)."""
+    from agent.reproduce import figures
+
+    return {n: ((out / f"{n}.png").stat().st_mtime_ns, (out / "data" / f"fig_{n}.json").read_bytes())
+            for n in figures.FIGURES}
+
+
 def _check_files_written(out: Path, res: dict) -> None:
     from agent.reproduce import figures
 
@@ -67,9 +75,10 @@ def _check_a_rerun_redoes_nothing(out: Path) -> None:
 
     stamp = (out / "complexity" / "complexity_summary.json").stat().st_mtime_ns
     episodes = (out / "runs" / "quantfpflow-corrected-circuit-origin" / "episodes.csv").read_text()
-    trained = _episode_stamps(out)
+    trained, drawn = _episode_stamps(out), _figure_files(out)
     run_pipeline(out, "quick", jobs=1, progress=False, command="test")
     assert _episode_stamps(out) == trained, "the rerun trained"
+    assert _figure_files(out) == drawn, "the rerun drew a figure whose numbers and code are unchanged"
     assert (out / "complexity" / "complexity_summary.json").stat().st_mtime_ns == stamp, "recomputed a stage"
     assert (out / "runs" / "quantfpflow-corrected-circuit-origin" / "episodes.csv").read_text() == episodes
     stages = json.loads((out / "stages.json").read_text())
@@ -101,8 +110,15 @@ def _check_a_killed_invocation_and_report_only(out: Path, empty: Path, monkeypat
     assert [i["command"] for i in meta["invocations"]] == ["test", "test", "killed"]
     assert [i["seconds"] is None for i in meta["invocations"]] == [False, False, True]
     assert meta["invocations"][-1]["machine"] == meta["machine"]
+    drawn = _figure_files(out)
     pipeline.run_pipeline(out, "quick", jobs=1, progress=False, command="after", report_only=True)
     assert _episode_stamps(out) == trained, "--report-only trained"
+    # the figures of trained agents lost sac-origin's seed, so they (and only they) are drawn again
+    now = _figure_files(out)
+    moved = {n for n in now if now[n][1] != drawn[n][1]}
+    assert {"learning", "mode_collapse"} <= moved
+    redrawn = {n for n in now if now[n][0] != drawn[n][0]}
+    assert redrawn == moved, "drawn again: exactly the figures whose numbers moved"
     report = (out / "report.md").read_text()
     assert "1 still training (sac-origin 0/1 seeds ended)" in report
     assert "Rendered again without training:** `after`" in report
