@@ -12,7 +12,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-__all__ = ["measure_peaks", "CAN_MEASURE_RSS"]
+__all__ = ["measure_peaks", "measure_peaks_at_sizes", "CAN_MEASURE_RSS"]
 
 ROOT = Path(__file__).resolve().parents[1]
 CAN_MEASURE_RSS = os.access("/proc/self/clear_refs", os.W_OK)
@@ -69,3 +69,12 @@ def measure_peaks(setup: str, cases: dict[str, tuple[str, str]], mode: str) -> d
                           capture_output=True, text=True, cwd=ROOT, env=env, timeout=300)
     assert done.returncode == 0, done.stderr
     return json.loads(done.stdout)
+
+
+def measure_peaks_at_sizes(setup: str, cases_at: dict[str, dict[str, tuple[str, str]]],
+                           mode: str) -> dict[str, dict[str, int]]:
+    """``measure_peaks`` of the cases of several sizes (size id -> cases) in one interpreter, the sizes in
+    order (one start-up and warm-up, ~5 CPU seconds, for them all): size id -> case -> peak bytes."""
+    flat = {f"{size}/{name}": case for size, cases in cases_at.items() for name, case in cases.items()}
+    peaks = measure_peaks(setup, flat, mode)
+    return {size: {name: peaks[f"{size}/{name}"] for name in cases} for size, cases in cases_at.items()}

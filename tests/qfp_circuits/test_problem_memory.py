@@ -7,13 +7,14 @@ import pytest
 import statevector.memory as mem
 from qfp_circuits.physics.expr import parse_potential
 from qfp_circuits.physics.problem import GRID_FIXED_BYTES, PAPER_POTENTIAL, FPProblem, grid_peak_bytes
-from tests.memory_probe import CAN_MEASURE_RSS, measure_peaks
+from tests.memory_probe import CAN_MEASURE_RSS, measure_peaks_at_sizes
 
 DEEP = "x"
 for _ in range(10):
     DEEP = f"(x+1)*(1+{DEEP})"  # holds 10 arrays of the grid's size at once while V runs
 PROBLEMS = {"paper": (PAPER_POTENTIAL, 1), "bowl2d": ("x1**2 + x2**2", 2), "deep": (DEEP, 1)}
-GRID_SIZES = [{"paper": 16, "bowl2d": 8, "deep": 16}, {"paper": 19, "bowl2d": 10, "deep": 19}]
+GRID_SIZES = {"small": {"paper": 16, "bowl2d": 8, "deep": 16},
+              "large": {"paper": 19, "bowl2d": 10, "deep": 19}}
 
 
 GRID_SETUP = "from qfp_circuits.physics.problem import FPProblem"
@@ -31,15 +32,18 @@ def grid_model(name, n):
 
 
 @pytest.mark.skipif(not CAN_MEASURE_RSS, reason="needs Linux's /proc/self/clear_refs")
-@pytest.mark.parametrize("sizes", GRID_SIZES, ids=["small", "large"])
 @pytest.mark.slow
-def test_grid_model_covers_the_measured_peak_and_is_not_loose(sizes):
-    cases = grid_cases(sizes)
-    traced, rss = measure_peaks(GRID_SETUP, cases, "traced"), measure_peaks(GRID_SETUP, cases, "rss")
-    for name, n in sizes.items():
-        model = grid_model(name, n)
-        assert traced[name] <= model and rss[name] <= model, (name, traced[name], rss[name], model)
-        assert model - GRID_FIXED_BYTES <= 1.15 * traced[name], (name, traced[name], model)  # not loose
+def test_grid_model_covers_the_measured_peak_and_is_not_loose():
+    """At both sizes, measured in one interpreter per measurement (the sizes in turn)."""
+    cases = {size: grid_cases(sizes) for size, sizes in GRID_SIZES.items()}
+    traced_at, rss_at = (measure_peaks_at_sizes(GRID_SETUP, cases, mode) for mode in ("traced", "rss"))
+    for size, sizes in GRID_SIZES.items():
+        traced, rss = traced_at[size], rss_at[size]
+        for name, n in sizes.items():
+            model = grid_model(name, n)
+            seen = (size, name, traced[name], rss[name], model)
+            assert traced[name] <= model and rss[name] <= model, seen
+            assert model - GRID_FIXED_BYTES <= 1.15 * traced[name], seen  # not loose
 
 
 def test_grid_refused_before_it_is_built(monkeypatch):

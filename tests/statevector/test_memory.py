@@ -12,7 +12,7 @@ from statevector import Operator, QuantumCircuit, QuantumRegister, Statevector
 from statevector.circuit import QUBIT_BOOKKEEPING_BYTES
 from statevector.operator import OPERATOR_PEAK_COPIES
 from statevector.state import KERNEL_OVERHEAD, PEAK_MODEL
-from tests.memory_probe import CAN_MEASURE_RSS, measure_peaks
+from tests.memory_probe import CAN_MEASURE_RSS, measure_peaks_at_sizes
 
 
 def _fake_proc(tmp_path, cgroup_lines, mounts, meminfo_kb=8 * 2**20):
@@ -191,10 +191,10 @@ CASES = {"from_label": ("'+' * {n}", "Statevector.from_label(args)"),
           "operator": ("worst_circuit({n})", "Operator(args)"),
           "circuit": ("QuantumCircuit({n})", "args.qubits")}
 #: Two sizes per path: qubits of the state (of the circuit for Operator; qubits listed for circuit).
-SIZES = [{"from_label": 17, "from_int": 17, "from_instruction": 17, "evolve": 17, "operator": 7,
-          "circuit": 100_000},
-         {"from_label": 20, "from_int": 20, "from_instruction": 20, "evolve": 20, "operator": 9,
-          "circuit": 400_000}]
+SIZES = {"small": {"from_label": 17, "from_int": 17, "from_instruction": 17, "evolve": 17, "operator": 7,
+                   "circuit": 100_000},
+         "large": {"from_label": 20, "from_int": 20, "from_instruction": 20, "evolve": 20, "operator": 9,
+                   "circuit": 400_000}}
 
 
 def state_cases(sizes):
@@ -212,16 +212,19 @@ def peak_model(path, n):
 
 
 @pytest.mark.skipif(not CAN_MEASURE_RSS, reason="needs Linux's /proc/self/clear_refs")
-@pytest.mark.parametrize("sizes", SIZES, ids=["small", "large"])
 @pytest.mark.slow
-def test_peak_model_covers_the_measured_peak_and_is_not_loose(sizes):
-    cases = state_cases(sizes)
-    traced, rss = measure_peaks(SETUP, cases, "traced"), measure_peaks(SETUP, cases, "rss")
-    for path, n in sizes.items():
-        model, fixed = peak_model(path, n)
-        # the model covers the peak seen by the allocator (tracemalloc) and by the kernel (peak RSS) ...
-        assert traced[path] <= model and rss[path] <= model, (path, n, traced[path], rss[path], model)
-        # ... and is no loose guess: without its fixed allowance it is within 15 % of the traced peak
-        # (circuit runs: within 2x, the model keeping one spare full-size temporary, see PEAK_MODEL)
-        slack = 2.0 if path in ("from_instruction", "evolve") else 1.15
-        assert model - fixed <= slack * traced[path], (path, n, traced[path], model)
+def test_peak_model_covers_the_measured_peak_and_is_not_loose():
+    """At both sizes, measured in one interpreter per measurement (the sizes in turn)."""
+    cases = {size: state_cases(sizes) for size, sizes in SIZES.items()}
+    traced_at, rss_at = (measure_peaks_at_sizes(SETUP, cases, mode) for mode in ("traced", "rss"))
+    for size, sizes in SIZES.items():
+        traced, rss = traced_at[size], rss_at[size]
+        for path, n in sizes.items():
+            model, fixed = peak_model(path, n)
+            # the model covers the peak seen by the allocator (tracemalloc) and by the kernel (peak RSS) ...
+            seen = (size, path, n, traced[path], rss[path], model)
+            assert traced[path] <= model and rss[path] <= model, seen
+            # ... and is no loose guess: without its fixed allowance it is within 15 % of the traced peak
+            # (circuit runs: within 2x, the model keeping one spare full-size temporary, see PEAK_MODEL)
+            slack = 2.0 if path in ("from_instruction", "evolve") else 1.15
+            assert model - fixed <= slack * traced[path], seen

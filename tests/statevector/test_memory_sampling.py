@@ -20,7 +20,7 @@ from qfp_circuits.estimators.classical import (
 from statevector import DensityMatrix, QuantumCircuit, Sampler, Statevector
 from statevector import peaks as pk
 from statevector.noise.shots import trajectory_samples
-from tests.memory_probe import CAN_MEASURE_RSS, measure_peaks
+from tests.memory_probe import CAN_MEASURE_RSS, measure_peaks_at_sizes
 
 SETUP = """
 import numpy as np
@@ -92,14 +92,14 @@ PATHS = {
                           lambda s: quasi_monte_carlo_peak(s, 2), QMC_OVERHEAD, 1.35),
 }
 #: Two sizes per path: qubits, shots (sample_memory, trajectory_shots) or samples (the estimators).
-SIZES = [{"probabilities": 17, "sample_counts": 14, "sample_memory": 1 << 16, "sampler": 14,
-          "sampler_mid": 14, "trajectories": 12, "trajectory_shots": 1 << 18, "density": 8,
-          "density_evolve": 8, "density_superop": 8,
-          "monte_carlo": 1 << 18, "quasi_monte_carlo": 1 << 16},
-         {"probabilities": 20, "sample_counts": 17, "sample_memory": 1 << 18, "sampler": 17,
-          "sampler_mid": 17, "trajectories": 14, "trajectory_shots": 1 << 20, "density": 9,
-          "density_evolve": 9, "density_superop": 9,
-          "monte_carlo": 1 << 20, "quasi_monte_carlo": 1 << 18}]
+SIZES = {"small": {"probabilities": 17, "sample_counts": 14, "sample_memory": 1 << 16, "sampler": 14,
+                   "sampler_mid": 14, "trajectories": 12, "trajectory_shots": 1 << 18, "density": 8,
+                   "density_evolve": 8, "density_superop": 8,
+                   "monte_carlo": 1 << 18, "quasi_monte_carlo": 1 << 16},
+         "large": {"probabilities": 20, "sample_counts": 17, "sample_memory": 1 << 18, "sampler": 17,
+                   "sampler_mid": 17, "trajectories": 14, "trajectory_shots": 1 << 20, "density": 9,
+                   "density_evolve": 9, "density_superop": 9,
+                   "monte_carlo": 1 << 20, "quasi_monte_carlo": 1 << 18}}
 
 
 def _trajectory_model(n):
@@ -122,15 +122,19 @@ def _noisy(n):
 
 @pytest.mark.slow
 @pytest.mark.skipif(not CAN_MEASURE_RSS, reason="needs Linux's /proc/self/clear_refs")
-@pytest.mark.parametrize("sizes", SIZES, ids=["small", "large"])
-def test_sampling_peak_models_cover_the_measured_peaks(sizes):
-    cases = {path: (PATHS[path][0].format(s=s), PATHS[path][1].format(s=s)) for path, s in sizes.items()}
-    traced, rss = measure_peaks(SETUP, cases, "traced"), measure_peaks(SETUP, cases, "rss")
-    for path, s in sizes.items():
-        _, _, model_of, fixed, slack = PATHS[path]
-        model = _trajectory_model(s) if path == "trajectories" else model_of(s)
-        assert traced[path] <= model and rss[path] <= model, (path, s, traced[path], rss[path], model)
-        assert model - fixed <= slack * traced[path], (path, s, traced[path], model)
+def test_sampling_peak_models_cover_the_measured_peaks():
+    """At both sizes, measured in one interpreter per measurement (the sizes in turn)."""
+    cases = {size: {path: (PATHS[path][0].format(s=s), PATHS[path][1].format(s=s))
+                    for path, s in sizes.items()} for size, sizes in SIZES.items()}
+    traced_at, rss_at = (measure_peaks_at_sizes(SETUP, cases, mode) for mode in ("traced", "rss"))
+    for size, sizes in SIZES.items():
+        traced, rss = traced_at[size], rss_at[size]
+        for path, s in sizes.items():
+            _, _, model_of, fixed, slack = PATHS[path]
+            model = _trajectory_model(s) if path == "trajectories" else model_of(s)
+            seen = (size, path, s, traced[path], rss[path], model)
+            assert traced[path] <= model and rss[path] <= model, seen
+            assert model - fixed <= slack * traced[path], seen
 
 
 def _tiny_limit(monkeypatch, nbytes=2 << 20):
