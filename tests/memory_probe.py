@@ -12,7 +12,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-__all__ = ["measure_peaks", "measure_peaks_at_sizes", "CAN_MEASURE_RSS"]
+__all__ = ["measure_peaks", "measured_at_sizes", "CAN_MEASURE_RSS"]
 
 ROOT = Path(__file__).resolve().parents[1]
 CAN_MEASURE_RSS = os.access("/proc/self/clear_refs", os.W_OK)
@@ -71,10 +71,11 @@ def measure_peaks(setup: str, cases: dict[str, tuple[str, str]], mode: str) -> d
     return json.loads(done.stdout)
 
 
-def measure_peaks_at_sizes(setup: str, cases_at: dict[str, dict[str, tuple[str, str]]],
-                           mode: str) -> dict[str, dict[str, int]]:
-    """``measure_peaks`` of the cases of several sizes (size id -> cases) in one interpreter, the sizes in
-    order (one start-up and warm-up, ~5 CPU seconds, for them all): size id -> case -> peak bytes."""
-    flat = {f"{size}/{name}": case for size, cases in cases_at.items() for name, case in cases.items()}
-    peaks = measure_peaks(setup, flat, mode)
-    return {size: {name: peaks[f"{size}/{name}"] for name in cases} for size, cases in cases_at.items()}
+def measured_at_sizes(setup: str, sizes: dict[str, dict[str, int]], cases_of) -> list[tuple]:
+    """(size id, case, its size, traced peak, RSS peak) of every case at every size (``sizes``: size id ->
+    case -> size; ``cases_of(size id's sizes)`` -> case -> (prep, expr)): the cases of all sizes run in one
+    interpreter per measurement, the sizes in order (one start-up and warm-up, ~5 CPU seconds, for all)."""
+    flat = {f"{sid}/{name}": case for sid, at in sizes.items() for name, case in cases_of(at).items()}
+    traced, rss = (measure_peaks(setup, flat, mode) for mode in ("traced", "rss"))
+    return [(sid, name, n, traced[f"{sid}/{name}"], rss[f"{sid}/{name}"])
+            for sid, at in sizes.items() for name, n in at.items()]

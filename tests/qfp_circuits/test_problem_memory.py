@@ -7,7 +7,7 @@ import pytest
 import statevector.memory as mem
 from qfp_circuits.physics.expr import parse_potential
 from qfp_circuits.physics.problem import GRID_FIXED_BYTES, PAPER_POTENTIAL, FPProblem, grid_peak_bytes
-from tests.memory_probe import CAN_MEASURE_RSS, measure_peaks_at_sizes
+from tests.memory_probe import CAN_MEASURE_RSS, measured_at_sizes
 
 DEEP = "x"
 for _ in range(10):
@@ -35,15 +35,10 @@ def grid_model(name, n):
 @pytest.mark.slow
 def test_grid_model_covers_the_measured_peak_and_is_not_loose():
     """At both sizes, measured in one interpreter per measurement (the sizes in turn)."""
-    cases = {size: grid_cases(sizes) for size, sizes in GRID_SIZES.items()}
-    traced_at, rss_at = (measure_peaks_at_sizes(GRID_SETUP, cases, mode) for mode in ("traced", "rss"))
-    for size, sizes in GRID_SIZES.items():
-        traced, rss = traced_at[size], rss_at[size]
-        for name, n in sizes.items():
-            model = grid_model(name, n)
-            seen = (size, name, traced[name], rss[name], model)
-            assert traced[name] <= model and rss[name] <= model, seen
-            assert model - GRID_FIXED_BYTES <= 1.15 * traced[name], seen  # not loose
+    for size, name, n, traced, rss in measured_at_sizes(GRID_SETUP, GRID_SIZES, grid_cases):
+        model = grid_model(name, n)
+        assert traced <= model and rss <= model, (size, name, traced, rss, model)
+        assert model - GRID_FIXED_BYTES <= 1.15 * traced, (size, name, traced, model)  # not loose
 
 
 def test_grid_refused_before_it_is_built(monkeypatch):

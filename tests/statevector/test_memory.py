@@ -12,7 +12,7 @@ from statevector import Operator, QuantumCircuit, QuantumRegister, Statevector
 from statevector.circuit import QUBIT_BOOKKEEPING_BYTES
 from statevector.operator import OPERATOR_PEAK_COPIES
 from statevector.state import KERNEL_OVERHEAD, PEAK_MODEL
-from tests.memory_probe import CAN_MEASURE_RSS, measure_peaks_at_sizes
+from tests.memory_probe import CAN_MEASURE_RSS, measured_at_sizes
 
 
 def _fake_proc(tmp_path, cgroup_lines, mounts, meminfo_kb=8 * 2**20):
@@ -215,16 +215,11 @@ def peak_model(path, n):
 @pytest.mark.slow
 def test_peak_model_covers_the_measured_peak_and_is_not_loose():
     """At both sizes, measured in one interpreter per measurement (the sizes in turn)."""
-    cases = {size: state_cases(sizes) for size, sizes in SIZES.items()}
-    traced_at, rss_at = (measure_peaks_at_sizes(SETUP, cases, mode) for mode in ("traced", "rss"))
-    for size, sizes in SIZES.items():
-        traced, rss = traced_at[size], rss_at[size]
-        for path, n in sizes.items():
-            model, fixed = peak_model(path, n)
-            # the model covers the peak seen by the allocator (tracemalloc) and by the kernel (peak RSS) ...
-            seen = (size, path, n, traced[path], rss[path], model)
-            assert traced[path] <= model and rss[path] <= model, seen
-            # ... and is no loose guess: without its fixed allowance it is within 15 % of the traced peak
-            # (circuit runs: within 2x, the model keeping one spare full-size temporary, see PEAK_MODEL)
-            slack = 2.0 if path in ("from_instruction", "evolve") else 1.15
-            assert model - fixed <= slack * traced[path], seen
+    for size, path, n, traced, rss in measured_at_sizes(SETUP, SIZES, state_cases):
+        model, fixed = peak_model(path, n)
+        # the model covers the peak seen by the allocator (tracemalloc) and by the kernel (peak RSS) ...
+        assert traced <= model and rss <= model, (size, path, n, traced, rss, model)
+        # ... and is no loose guess: without its fixed allowance it is within 15 % of the traced peak
+        # (circuit runs: within 2x, the model keeping one spare full-size temporary, see PEAK_MODEL)
+        slack = 2.0 if path in ("from_instruction", "evolve") else 1.15
+        assert model - fixed <= slack * traced, (size, path, n, traced, model)

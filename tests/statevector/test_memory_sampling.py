@@ -20,7 +20,7 @@ from qfp_circuits.estimators.classical import (
 from statevector import DensityMatrix, QuantumCircuit, Sampler, Statevector
 from statevector import peaks as pk
 from statevector.noise.shots import trajectory_samples
-from tests.memory_probe import CAN_MEASURE_RSS, measure_peaks_at_sizes
+from tests.memory_probe import CAN_MEASURE_RSS, measured_at_sizes
 
 SETUP = """
 import numpy as np
@@ -102,6 +102,10 @@ SIZES = {"small": {"probabilities": 17, "sample_counts": 14, "sample_memory": 1 
                    "monte_carlo": 1 << 20, "quasi_monte_carlo": 1 << 18}}
 
 
+def _cases(sizes):
+    return {path: (PATHS[path][0].format(s=s), PATHS[path][1].format(s=s)) for path, s in sizes.items()}
+
+
 def _trajectory_model(n):
     from statevector.noise.shots import trajectory_branch_copies
 
@@ -124,17 +128,11 @@ def _noisy(n):
 @pytest.mark.skipif(not CAN_MEASURE_RSS, reason="needs Linux's /proc/self/clear_refs")
 def test_sampling_peak_models_cover_the_measured_peaks():
     """At both sizes, measured in one interpreter per measurement (the sizes in turn)."""
-    cases = {size: {path: (PATHS[path][0].format(s=s), PATHS[path][1].format(s=s))
-                    for path, s in sizes.items()} for size, sizes in SIZES.items()}
-    traced_at, rss_at = (measure_peaks_at_sizes(SETUP, cases, mode) for mode in ("traced", "rss"))
-    for size, sizes in SIZES.items():
-        traced, rss = traced_at[size], rss_at[size]
-        for path, s in sizes.items():
-            _, _, model_of, fixed, slack = PATHS[path]
-            model = _trajectory_model(s) if path == "trajectories" else model_of(s)
-            seen = (size, path, s, traced[path], rss[path], model)
-            assert traced[path] <= model and rss[path] <= model, seen
-            assert model - fixed <= slack * traced[path], seen
+    for size, path, s, traced, rss in measured_at_sizes(SETUP, SIZES, _cases):
+        _, _, model_of, fixed, slack = PATHS[path]
+        model = _trajectory_model(s) if path == "trajectories" else model_of(s)
+        assert traced <= model and rss <= model, (size, path, s, traced, rss, model)
+        assert model - fixed <= slack * traced, (size, path, s, traced, model)
 
 
 def _tiny_limit(monkeypatch, nbytes=2 << 20):
