@@ -6,7 +6,9 @@ does), so the IQAE comparison takes the runs where that rule did not act."""
 
 import math
 
+import numpy as np
 import pytest
+from scipy.optimize import fmin
 
 pytest.importorskip("qiskit_algorithms")
 
@@ -92,15 +94,49 @@ def test_iqae_same_as_qiskit_on_the_same_shots(a):
     assert compared >= 3
 
 
+def qiskit_grid_points(powers) -> int:
+    """The grid of qiskit-algorithms' default MLAE minimiser: max(10^4, pi/2 10^3 2 max power) points."""
+    return max(10000, int(math.pi / 2 * 1000 * 2 * powers[-1]))
+
+
+def grid_then_fmin(points: int):
+    """qiskit-algorithms' default MLAE minimiser (scipy.optimize.brute: its objective on ``points`` points
+    of np.mgrid over the bounds, then fmin from the best) with the grid evaluated in one call of the
+    objective (qiskit's log-likelihood takes arrays) instead of one call per point: ~100x faster at
+    m = 6 (50,265 points), and the same minimum (test_the_one_call_grid_is_qiskits_default_minimiser)."""
+
+    def minimise(objective, bounds):
+        ((low, high),) = bounds
+        grid = np.mgrid[low:high:complex(points)]
+        return float(fmin(objective, grid[np.argmin(objective(grid))], disp=False)[0])
+
+    return minimise
+
+
+def _qiskit_mlae(powers, ones, minimizer=None):
+    sampler = ReplaySampler([(h, 100) for h in ones], 100)
+    return MaximumLikelihoodAmplitudeEstimation(list(powers), minimizer=minimizer, sampler=sampler)
+
+
+@pytest.mark.slow
+def test_the_one_call_grid_is_qiskits_default_minimiser():
+    est = MaximumLikelihoodQAE(6, shots=100, engine=AnalyticEngine())
+    ones = est.estimate(BernoulliProblem(0.27), 0).details["ones"]
+    default = _qiskit_mlae(est.powers, ones).estimate(_problem(0.27))
+    minimiser = grid_then_fmin(qiskit_grid_points(est.powers))
+    fast = _qiskit_mlae(est.powers, ones, minimiser).estimate(_problem(0.27))
+    assert fast.theta == default.theta and fast.estimation == default.estimation
+
+
 @pytest.mark.parametrize("a", [0.02, 0.27, 0.5, 0.93])
 @pytest.mark.parametrize("m", [3, 6])
 @pytest.mark.slow
 def test_mlae_same_as_qiskit_on_the_same_shots(a, m):
     est = MaximumLikelihoodQAE(m, shots=100, engine=AnalyticEngine())
+    minimiser = grid_then_fmin(qiskit_grid_points(est.powers))  # qiskit's default, one call per grid
     for seed in range(3):
         ours = est.estimate(BernoulliProblem(a), seed)
-        sampler = ReplaySampler([(h, 100) for h in ours.details["ones"]], 100)
-        ref = MaximumLikelihoodAmplitudeEstimation(list(est.powers), sampler=sampler).estimate(_problem(a))
+        ref = _qiskit_mlae(est.powers, ours.details["ones"], minimiser).estimate(_problem(a))
         # qiskit's default maximiser is scipy's brute grid finished by fmin (xtol 1e-4): the same
         # maximum to within that tolerance, and ours never at a lower likelihood
         theta, ones, shots = ours.details["theta"], ours.details["ones"], [100] * len(est.powers)
