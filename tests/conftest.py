@@ -1,5 +1,6 @@
-"""Test-session setup: the working tree's entry points (tests/source_dist.py) come first on sys.path, and
-the ``serial`` marker for tests that must not run beside each other under pytest-xdist."""
+"""Test-session setup: the working tree's entry points (tests/source_dist.py) come first on sys.path, the
+``serial`` marker for tests that must not run beside each other under pytest-xdist, and the ``long``
+marker for the tests that run first."""
 
 import atexit
 import fcntl
@@ -34,3 +35,10 @@ def _serial(request, tmp_path_factory):
             yield
         finally:
             fcntl.flock(fh, fcntl.LOCK_UN)
+
+
+def pytest_collection_modifyitems(config, items):
+    """Tests marked ``long`` run first (in collection order among themselves), so that under pytest-xdist
+    the longest start while every worker still has a queue, and the workers end together instead of one
+    running a long test alone at the end."""
+    items.sort(key=lambda item: item.get_closest_marker("long") is None)

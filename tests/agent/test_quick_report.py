@@ -137,6 +137,7 @@ def _check_a_killed_invocation_and_report_only(out: Path, empty: Path, monkeypat
         pipeline.run_pipeline(empty, "quick", progress=False, report_only=True)
 
 
+@pytest.mark.long
 @pytest.mark.slow
 def test_a_fresh_quick_run_gives_the_committed_verdicts(tmp_path, monkeypatch):
     """The whole quick reproduction (about 3 minutes on 2 idle cores), run once and read for four

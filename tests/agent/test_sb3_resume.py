@@ -346,6 +346,7 @@ def test_checkpoint_arrays_round_trip_and_refusals(tmp_path):
     assert json.loads(ck_path.read_text()) == {"status": "finished", "episodes_done": 1, "agent_state": plain}
 
 
+@pytest.mark.long
 @pytest.mark.slow
 @pytest.mark.parametrize("name", ["sac-fp"])
 def test_sigkill_at_random_moments_and_resume_equals_uninterrupted(tmp_path, name):

@@ -523,6 +523,7 @@ def sigkill_and_resume(tmp_path, agent_name, cfg, seeds, episodes, agent_kwargs=
     return out
 
 
+@pytest.mark.long
 @pytest.mark.slow
 def test_sigkill_at_random_moments_and_resume_equals_uninterrupted(tmp_path):
     """A real kill (SIGKILL of a training process at seeded random moments, no handler runs), resumed

@@ -32,6 +32,7 @@ def grid_model(name, n):
 
 
 @pytest.mark.skipif(not CAN_MEASURE_RSS, reason="needs Linux's /proc/self/clear_refs")
+@pytest.mark.long
 @pytest.mark.slow
 def test_grid_model_covers_the_measured_peak_and_is_not_loose():
     """At both sizes, measured in one interpreter per measurement (the sizes in turn)."""

@@ -124,6 +124,7 @@ def _noisy(n):
     return ns["noisy"](n)
 
 
+@pytest.mark.long
 @pytest.mark.slow
 @pytest.mark.skipif(not CAN_MEASURE_RSS, reason="needs Linux's /proc/self/clear_refs")
 def test_sampling_peak_models_cover_the_measured_peaks():
