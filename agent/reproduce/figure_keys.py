@@ -13,6 +13,7 @@ import functools
 import hashlib
 import importlib
 import json
+from importlib.metadata import version
 from pathlib import Path
 
 from agent.reproduce.io import read_json, write_json
@@ -67,10 +68,9 @@ def drawing_modules() -> tuple[str, ...]:
 
 @functools.cache
 def drawing_code_digest() -> str:
-    """SHA-256 of matplotlib's version and of the source of every module of ``drawing_modules()``."""
-    import matplotlib
-
-    h = hashlib.sha256(f"matplotlib {matplotlib.__version__}\n".encode())
+    """SHA-256 of matplotlib's version (its installed metadata: matplotlib itself is not imported here)
+    and of the source of every module of ``drawing_modules()``."""
+    h = hashlib.sha256(f"matplotlib {version('matplotlib')}\n".encode())
     for name in drawing_modules():
         h.update(f"{name}\n".encode())
         h.update(Path(importlib.import_module(name).__file__).read_bytes())
