@@ -72,21 +72,19 @@ def draw_figures(out, numbers: dict[str, dict], progress: bool = False) -> list[
     from agent.reproduce import figures as fg
 
     out = Path(out)
-    d = out / "data"
+    fp, phase = out / "data" / "fp_distributions.json", out / "data" / "phase.json"
+    reads = {"fp_distributions": [fp], "phase": [phase]}  # the study files drawn beside the numbers
     draw = {
         "landscape": lambda p, n: fg.fig_landscape(n, p),
         "learning": lambda p, n: fg.fig_learning(n, p),
         "exploration": lambda p, n: fg.fig_exploration(n, p),
-        "fp_distributions": lambda p, n: fg.fig_fp_distributions(
-            read_json(d / "fp_distributions.json"), n, p
-        ),
+        "fp_distributions": lambda p, n: fg.fig_fp_distributions(read_json(fp), n, p),
         "complexity": lambda p, n: fg.fig_complexity(n, p),
         "scaling": lambda p, n: fg.fig_scaling(n, p),
-        "phase": lambda p, n: fg.fig_phase(read_json(d / "phase.json"), n, p),
+        "phase": lambda p, n: fg.fig_phase(read_json(phase), n, p),
         "mode_collapse": lambda p, n: fg.fig_mode_collapse(n, p),
         "bonus": lambda p, n: fg.fig_bonus(n, p),
     }
-    reads = {"fp_distributions": [d / "fp_distributions.json"], "phase": [d / "phase.json"]}
     keys, drawn = fk.read_keys(out), []
     for name in tqdm(fg.FIGURES, desc="figures", unit="fig", disable=not progress):
         key = fk.figure_key(numbers[name], [p for p in reads.get(name, ()) if p.exists()])
