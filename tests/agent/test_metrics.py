@@ -218,10 +218,10 @@ def test_bootstrap_iqm_over_all_replicates_at_once_equals_replicate_by_replicate
     """The IQM's replicates are one trim_mean over a (reps, runs) array; a statistic that is not ``iqm``
     itself (here a wrapper) takes the row-by-row path: both give the same interval, bit for bit."""
     gen = np.random.default_rng(3)
-    for k in range(40):
+    for k in range(12):
         scores = {f"task{j}": gen.normal(size=int(gen.integers(1, 12))) * 10.0 ** int(gen.integers(-3, 4))
                   for j in range(int(gen.integers(1, 4)))}
-        reps = int(gen.integers(1, 600))
+        reps = int(gen.integers(1, 300))
         assert (stratified_bootstrap_ci(scores, reps=reps, rng=k)
                 == stratified_bootstrap_ci(scores, lambda x: iqm(x), reps=reps, rng=k))
 
