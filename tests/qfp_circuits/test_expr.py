@@ -50,11 +50,26 @@ def test_error_gives_column():
     assert validate_expression("x**2") is None
 
 
-def test_wrong_arity_and_deep_nesting():
+def test_wrong_arity():
     with pytest.raises(ValueError, match="minimum takes 2"):
         parse_potential("minimum(x)")
-    with pytest.raises(ValueError, match="nested too deeply"):
-        parse_potential("-" * 5_000 + "x")
+
+
+@pytest.mark.parametrize("recursion_limit", [1_000, 20_000])
+def test_deep_nesting_is_refused_whatever_the_recursion_limit(recursion_limit):
+    """Python's AST construction stops at a depth set by the recursion limit (which a library imported
+    earlier in the process may have raised): below it the parse fails ("nested too deeply to parse"),
+    above it our own depth limit refuses the tree; either way a ValueError naming the nesting and the
+    limit, never a RecursionError."""
+    import sys
+
+    before = sys.getrecursionlimit()
+    sys.setrecursionlimit(recursion_limit)
+    try:
+        with pytest.raises(ValueError, match=r"nested (too deeply to parse|deeper than 200 levels)"):
+            parse_potential("-" * 5_000 + "x")
+    finally:
+        sys.setrecursionlimit(before)
 
 
 def test_constants_and_functions():
