@@ -28,7 +28,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from . import compiled_circuit, lowering
+from . import compiled_circuit, first_touch, lowering
 from .apply_gate import apply_operation, flat_size, refuse_composite, standard_matrix
 from .blas import blas_threads
 from .fusion import fuse, plan_costs
@@ -340,6 +340,11 @@ def run_circuit(circuit, psi: np.ndarray, method: str = "fast", qubits=None, fus
     n = psi.size.bit_length() - 1
     if compiled is not None and method != "fast" and compiled_circuit.use_compiled(n, compiled):
         raise ValueError(f"compiled=True runs the 'fast' method only, not {method!r}")
+    if method == "fast" and (start := first_touch.start_for(circuit, n, qubits)) is not None \
+            and first_touch.can_start(psi):
+        run_circuit(start.phase, psi[:1 << len(start.touched)], fusion=fusion, compiled=compiled)
+        first_touch.place(psi, n, start.touched)
+        return run_circuit(start.rest, psi, qubits=qubits, fusion=fusion, compiled=compiled)
     if method == "fast" and compiled_circuit.use_compiled(n, compiled) and _run_compiled(
             circuit, psi, n, qubits, fusion, compiled):
         return psi
