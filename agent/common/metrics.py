@@ -18,6 +18,7 @@ the interquartile mean (IQM) with a stratified percentile-bootstrap confidence i
 from __future__ import annotations
 
 import dataclasses
+import inspect
 from collections.abc import Callable, Mapping
 
 import numpy as np
@@ -243,6 +244,18 @@ def iqm(x, axis=None) -> float | np.ndarray:
     return float(m) if np.ndim(m) == 0 else m
 
 
+def _over_rows(statistic, samples: np.ndarray) -> np.ndarray | None:
+    """``statistic`` of each row of ``samples`` in one call, where it takes numpy's ``axis=`` (iqm,
+    np.mean, np.median: the same numbers as row by row, the IQM ~200x faster); None where it does not."""
+    try:
+        if "axis" not in inspect.signature(statistic).parameters:
+            return None
+    except (TypeError, ValueError):  # no signature to read (some builtins)
+        return None
+    out = np.asarray(statistic(samples, axis=1), dtype=np.float64)
+    return out if out.shape == samples.shape[:1] else None
+
+
 def stratified_bootstrap_ci(
     scores: Mapping[str, np.ndarray] | np.ndarray,
     statistic: Callable[[np.ndarray], float] = iqm,
@@ -276,9 +289,8 @@ def stratified_bootstrap_ci(
     point = float(statistic(np.concatenate(groups)))
     # row r: replicate r, every task's resampled runs pooled (the tasks' draws in order, as above)
     samples = np.concatenate([g[gen.integers(0, g.size, size=(int(reps), g.size))] for g in groups], axis=1)
-    if statistic is iqm:  # one trim_mean over the rows: the same numbers as row by row, ~200x faster
-        boot = iqm(samples, axis=1)
-    else:
+    boot = _over_rows(statistic, samples)
+    if boot is None:
         boot = np.array([statistic(row) for row in samples])
     tail = 100 * (1 - confidence) / 2
     low, high = np.percentile(boot, [tail, 100 - tail])

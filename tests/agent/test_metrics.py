@@ -214,16 +214,18 @@ def test_bootstrap_one_task_is_plain_bootstrap():
     assert low <= point <= high
 
 
-def test_bootstrap_iqm_over_all_replicates_at_once_equals_replicate_by_replicate():
-    """The IQM's replicates are one trim_mean over a (reps, runs) array; a statistic that is not ``iqm``
-    itself (here a wrapper) takes the row-by-row path: both give the same interval, bit for bit."""
+@pytest.mark.parametrize("statistic", [iqm, np.mean, np.median])
+def test_bootstrap_over_all_replicates_at_once_equals_replicate_by_replicate(statistic):
+    """A statistic that takes ``axis=`` (the IQM, np.mean, np.median) computes its replicates in one
+    call over a (reps, runs) array; one that does not (here a wrapper) takes the row-by-row path: both
+    give the same interval, bit for bit."""
     gen = np.random.default_rng(3)
     for k in range(12):
         scores = {f"task{j}": gen.normal(size=int(gen.integers(1, 12))) * 10.0 ** int(gen.integers(-3, 4))
                   for j in range(int(gen.integers(1, 4)))}
         reps = int(gen.integers(1, 300))
-        assert (stratified_bootstrap_ci(scores, reps=reps, rng=k)
-                == stratified_bootstrap_ci(scores, lambda x: iqm(x), reps=reps, rng=k))
+        assert (stratified_bootstrap_ci(scores, statistic, reps=reps, rng=k)
+                == stratified_bootstrap_ci(scores, lambda x: statistic(x), reps=reps, rng=k))
 
 
 @pytest.mark.slow
