@@ -39,7 +39,6 @@ import argparse
 import json
 import math
 import os
-import pickle
 import subprocess
 import sys
 import tempfile
@@ -66,14 +65,22 @@ BENCHMARKS = {
 FIDELITY_MIN = 1 - 1e-9
 
 
-def corpus(sizes, only=None):
+def selected(only=None, exact=False) -> list[str]:
+    """The benchmark names ``--only`` picks: those containing one of its substrings, or (``exact``)
+    equal to one of its names; every name without it."""
+    if not only:
+        return list(BENCHMARKS)
+    return [name for name in BENCHMARKS if any((s == name) if exact else (s in name) for s in only)]
+
+
+def corpus(sizes, only=None, exact=False):
     """[(label, qubits, OpenQASM 2 text)] from MQT Bench (see the module docstring)."""
     from mqt.bench import BenchmarkLevel, get_benchmark
     from qiskit import qasm2
 
     out = []
     for name, allowed in BENCHMARKS.items():
-        if only and not any(s in name for s in only):
+        if name not in selected(only, exact):
             continue
         for n in sizes:
             if allowed is not None and n not in allowed:
@@ -96,18 +103,22 @@ def corpus(sizes, only=None):
 #: would still hold one.
 MIN_TOTAL_S = 0.5
 MAX_REPEATS = 40
+#: ... and long runs stop short of ``--repeats`` once they add up to this (one run at least): a 24-qubit
+#: state is 256 MB and its runs take 1-40 s, so ``--sizes 16 20 24 --repeats 3`` takes the best of 3 where
+#: a run is under 4 s and fewer above (the JSON keeps each time's count of runs: ``runs_*``).
+MAX_TOTAL_S = 8.0
 
 
 def best(fn, repeats):
-    """The least wall-clock time of ``repeats`` runs (more for short runs, see MIN_TOTAL_S) and the
-    last result."""
+    """The least wall-clock time of ``repeats`` runs (more for short runs, see MIN_TOTAL_S; fewer for long
+    ones, see MAX_TOTAL_S), the last result and the number of runs."""
     out, t, total, done = None, float("inf"), 0.0, 0
-    while done < repeats or (total < MIN_TOTAL_S and done < MAX_REPEATS):
+    while (done < repeats and total < MAX_TOTAL_S) or (total < MIN_TOTAL_S and done < MAX_REPEATS):
         t0 = time.perf_counter()
         out = fn()
         dt = time.perf_counter() - t0
         t, total, done = min(t, dt), total + dt, done + 1
-    return t, out
+    return t, out, done
 
 
 def time_ours(text, threads, repeats):
@@ -125,9 +136,9 @@ def time_ours(text, threads, repeats):
         return run_circuit(qc, psi, fusion=False)
 
     with max_parallel_threads(threads):
-        t_on, s_on = best(lambda: Statevector.from_instruction(qc).data, repeats)
-        t_off, s_off = best(off, repeats)
-    return load, t_on, t_off, s_on, s_off
+        on = best(lambda: Statevector.from_instruction(qc).data, repeats)
+        off = best(off, repeats)
+    return load, on, off
 
 
 # ---- Aer ----------------------------------------------------------------------------------------------
@@ -150,7 +161,8 @@ def time_aer(qc, threads, repeats):
 
 # ---- qulacs -------------------------------------------------------------------------------------------
 def qulacs_ops(qc):
-    """The Qiskit circuit as qulacs gate specs (name, qubits, payload), picklable: transpiled for Aer's
+    """The Qiskit circuit as qulacs gate specs (name, qubits, payload; :func:`_encode_ops` writes them as
+    JSON): transpiled for Aer's
     instruction set first (so mcx and mcphase stay whole), then mapped gate by gate."""
     from qiskit import transpile
     from qiskit.quantum_info import Operator
@@ -215,37 +227,79 @@ def _build_qulacs(n, ops):
     return c
 
 
-def qulacs_child(payload_path, out_path, repeats):
-    """Runs in a child process with OMP_NUM_THREADS set: every case."""
+def _encode_ops(ops) -> list:
+    """:func:`qulacs_ops`' specs as JSON values: a complex matrix as its real and imaginary parts."""
+    def mat(m):
+        m = np.asarray(m, dtype=complex)
+        return {"re": m.real.tolist(), "im": m.imag.tolist()}
+
+    out = []
+    for name, qs, payload in ops:
+        if name == "controlled":
+            payload = {"matrix": mat(payload[0]), "bits": [int(b) for b in payload[1]]}
+        elif name == "dense":
+            payload = mat(payload)
+        out.append([name, [int(q) for q in qs], payload])
+    return out
+
+
+def _decode_ops(data) -> list:
+    """The inverse of :func:`_encode_ops`."""
+    def mat(d):
+        return np.array(d["re"], dtype=float) + 1j * np.array(d["im"], dtype=float)
+
+    out = []
+    for name, qs, payload in data:
+        if name == "controlled":
+            payload = (mat(payload["matrix"]), payload["bits"])
+        elif name == "dense":
+            payload = mat(payload)
+        out.append((name, qs, payload))
+    return out
+
+
+def qulacs_child(payload_path, out_dir, repeats):
+    """Runs in a child process with OMP_NUM_THREADS set: every case of the JSON file ``payload_path``
+    (``[[qubits, ops], ...]``, :func:`_encode_ops`); writes ``times.json`` (``[best time, runs]`` in order)
+    and ``state<i>.npy`` (each final state) into ``out_dir``. No pickles: plain JSON and .npy arrays,
+    read back with ``allow_pickle=False``."""
     import qulacs
 
-    with open(payload_path, "rb") as fh:
-        cases = pickle.load(fh)
-    res = []
-    for n, ops in cases:
-        c = _build_qulacs(n, ops)
+    with open(payload_path) as fh:
+        cases = json.load(fh)
+    times = []
+    for i, (n, ops) in enumerate(cases):
+        c = _build_qulacs(n, _decode_ops(ops))
 
         def run(c=c, n=n):
             s = qulacs.QuantumState(n)
             c.update_quantum_state(s)
             return s.get_vector()
 
-        res.append(best(run, repeats))
-    with open(out_path, "wb") as fh:
-        pickle.dump(res, fh)
+        t, state, runs = best(run, repeats)
+        np.save(os.path.join(out_dir, f"state{i}.npy"), np.ascontiguousarray(state, dtype=complex),
+                allow_pickle=False)
+        del state
+        times.append([t, runs])
+    with open(os.path.join(out_dir, "times.json"), "w") as fh:
+        json.dump(times, fh)
 
 
 def run_qulacs(cases, threads, repeats):
+    """[(best time, final state, runs)] of qulacs on each (qubits, ops) case, in a child process with
+    ``OMP_NUM_THREADS=threads``."""
     with tempfile.TemporaryDirectory() as d:
-        inp, out = os.path.join(d, "in.pkl"), os.path.join(d, "out.pkl")
-        with open(inp, "wb") as fh:
-            pickle.dump(cases, fh)
+        inp = os.path.join(d, "in.json")
+        with open(inp, "w") as fh:
+            json.dump([[int(n), _encode_ops(ops)] for n, ops in cases], fh)
         env = dict(os.environ, OMP_NUM_THREADS=str(threads))
         code = (f"import sys; sys.path.insert(0, {ROOT!r}); sys.path.insert(0, {HERE!r}); "
-                f"import bench_corpus as b; b.qulacs_child({inp!r}, {out!r}, {repeats})")
+                f"import bench_corpus as b; b.qulacs_child({inp!r}, {d!r}, {repeats})")
         subprocess.run([sys.executable, "-c", code], env=env, check=True)
-        with open(out, "rb") as fh:
-            return pickle.load(fh)
+        with open(os.path.join(d, "times.json")) as fh:
+            times = json.load(fh)
+        return [(t, np.load(os.path.join(d, f"state{i}.npy"), allow_pickle=False), runs)
+                for i, (t, runs) in enumerate(times)]
 
 
 def fidelity(a, b) -> float:
@@ -256,46 +310,81 @@ def geomean(xs):
     return math.exp(float(np.mean(np.log(xs)))) if xs else float("nan")
 
 
+def warm_up_ours() -> None:
+    """Load (or compile) our numba kernels and the compiled program once, on a 12-qubit circuit, so that
+    the first row's single 24-qubit run does not pay it (Aer and qulacs are warmed up per file)."""
+    from statevector import qasm2
+    from statevector.kernels import compiled
+    from statevector.simulate import run_circuit
+
+    compiled.warm_up()
+    qc = qasm2.loads('OPENQASM 2.0; include "qelib1.inc"; qreg q[12]; h q; cx q[0], q[11]; rz(0.3) q[5]; '
+                     "u(0.1, 0.2, 0.3) q[7]; ccx q[0], q[1], q[2]; swap q[3], q[9];")
+    psi = np.zeros(1 << 12, dtype=complex)
+    psi[0] = 1
+    run_circuit(qc, psi, compiled=True)
+
+
+def read_rows(path) -> list:
+    """The rows of a run: its ``--json`` file, or its stdout (one JSON row a line)."""
+    with open(path) as fh:
+        text = fh.read()
+    try:
+        return json.loads(text)["rows"]
+    except (ValueError, KeyError, TypeError):
+        return [json.loads(line) for line in text.splitlines() if line.startswith("{")]
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--sizes", type=int, nargs="+", default=[12, 16, 20])
     ap.add_argument("--only", nargs="*", help="substrings of benchmark names to run")
+    ap.add_argument("--exact", action="store_true", help="--only names whole benchmark names (dj, not "
+                    "every name containing it: qft alone, not qftentangled or draper_qft_adder)")
     ap.add_argument("--threads", type=int, nargs="+", default=[1, 2])
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--json", help="write every row here")
-    ap.add_argument("--table", help="only print the table of the rows this run printed (its stdout, a file)")
+    ap.add_argument("--table", help="only print the table of a run's rows (its --json file or its stdout)")
     args = ap.parse_args(argv)
     if args.table:
-        with open(args.table) as fh:
-            rows = [json.loads(line) for line in fh if line.startswith("{")]
-        print_table("rows of " + os.path.basename(args.table), rows, args.threads)
+        print_table("rows of " + os.path.basename(args.table), read_rows(args.table), args.threads)
         return 0
     if args.repeats < 1:
         ap.error(f"--repeats must be >= 1, got {args.repeats}")
     if any(t < 1 for t in args.threads):
         ap.error(f"--threads must be >= 1, got {args.threads}")
+    if any(n < 2 for n in args.sizes):
+        ap.error(f"--sizes must be >= 2 qubits, got {args.sizes}")
+    unknown = [s for s in args.only or () if not selected([s], args.exact)]
+    if unknown:
+        ap.error(f"--only {' '.join(unknown)} names no benchmark{' exactly' if args.exact else ''}; the "
+                 f"benchmarks are {', '.join(BENCHMARKS)}")
     sys.path.insert(0, HERE)
     from bench_circuits import machine
 
     header = machine()
     load_start = os.getloadavg()
-    files = corpus(args.sizes, args.only)
+    files = corpus(args.sizes, args.only, args.exact)
+    warm_up_ours()
     rows = []
     for label, n, text in files:
         qc = qiskit_circuit(text)
         ops = qulacs_ops(qc)
         row = {"circuit": label, "qubits": n, "gates": len(qc.data)}
         for t in args.threads:
-            a, s_aer = time_aer(qc, t, args.repeats)
-            load, on, off, s_on, s_off = time_ours(text, t, args.repeats)
-            qt, s_q = run_qulacs([(n, ops)], t, args.repeats)[0]
+            a, s_aer, runs_aer = time_aer(qc, t, args.repeats)
+            load, (on, s_on, runs_on), (off, s_off, runs_off) = time_ours(text, t, args.repeats)
+            qt, s_q, runs_q = run_qulacs([(n, ops)], t, args.repeats)[0]
             # every state against ours unfused (the plain path): a time whose state disagrees is not one
             fids = {"aer": fidelity(s_off, s_aer), "qulacs": fidelity(s_off, s_q),
                     "ours": fidelity(s_off, s_on)}
+            del s_aer, s_on, s_off, s_q
             times = {"aer": a, "qulacs": qt, "ours": on}
             row.update({f"{who}{t}": (x if fids[who] >= FIDELITY_MIN else None) for who, x in times.items()})
             row.update({f"fid_{who}{t}": f for who, f in fids.items()})
             row.update({f"ours_nofusion{t}": off, "load": load})
+            runs = {"aer": runs_aer, "qulacs": runs_q, "ours": runs_on, "ours_nofusion": runs_off}
+            row.update({f"runs_{who}{t}": k for who, k in runs.items()})
         rows.append(row)
         print(json.dumps({k: (round(v, 6) if isinstance(v, float) else v) for k, v in row.items()}),
               flush=True)
