@@ -30,9 +30,12 @@ threshold and the fusion rule of :func:`fusion_pays` were measured with
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 
 from .kernels import compiled as _compiled
+from .kernels import layout
 from .lowering import (
     CPLX1,
     DIAG,
@@ -55,6 +58,15 @@ __all__ = ["MAX_QUBITS", "MAX_GATE_QUBITS", "MAX_DENSE_QUBITS", "Program", "lowe
 
 #: States of at most this many qubits go through the compiled program by default (``compiled=None``).
 MAX_QUBITS = 14
+#: From this many qubits on, :func:`run_program` splits the state over
+#: :data:`statevector.kernels.compiled.LOOP_THREADS` threads (``statevector.threads``; 1: the calling
+#: thread only), as the numpy path's 1-qubit loops do from
+#: :data:`~statevector.kernels.compiled.LOOP_THREADS_MIN_QUBITS`: chunks of the state with its top
+#: :data:`CHUNK_BITS` qubits fixed, taken by the threads dynamically. At 24 qubits (2 cores, load 8-9)
+#: two threads took 0.67-0.77x one thread's time on dj, wstate, qft, hhl and vqe_su2, with 1, 2 or 3 fixed
+#: qubits alike (within 5 %); 3 gives the threads 8 chunks to balance a busy core with.
+THREADS_MIN_QUBITS = 23
+CHUNK_BITS = 3
 
 
 # ---- when ------------------------------------------------------------------------------------------------
@@ -281,27 +293,107 @@ def _build():
                     up[k] = u10 * p + u11 * q1
 
     @jit
-    def apply_gates(psi, code, nq, qubits, mask, value, offset, slot, coeffs, width, mats,
-                    scratch):  # pragma: no cover
-        """Every gate of the program on psi in turn; ``mats``: ``(slots, 4)`` matrices of the parameter
-        slots for this state (``(0, 4)`` without slots). While the gates so far touch only the lowest
-        ``low`` qubits and psi is zero beyond its first 2^low amplitudes (as |0...0> is), they run on
-        that prefix alone (the prefix of :func:`statevector.simulate.run_circuit`, gate by gate)."""
+    def prefix_bits(psi):  # pragma: no cover
+        """The least w with psi zero beyond its first 2^w amplitudes."""
         top = psi.size - 1
         while top > 0 and psi[top] == 0:
             top -= 1
         low = 0
         while (1 << low) <= top:
             low += 1
+        return low
+
+    @njit(inline="always")
+    def scale(psi, size, cm, cv, f, pos):  # pragma: no cover
+        """psi[i] *= f on the indices i < size whose control bits read (cm, cv), a run at a time."""
+        if f == 1:
+            return
+        if cm == 0:
+            for i in range(size):
+                psi[i] *= f
+            return
+        nspec = bit_positions(cm, pos)
+        m = pos[0]
+        run = 1 << m
+        for o in range(size >> (nspec + m)):
+            i0 = insert_zeros(o << m, pos, nspec) | cv
+            for t in range(run):
+                psi[i0 + t] *= f
+
+    @jit
+    def diagonal_chunk(psi, size, k, qs, cm, cv, d, hb, bits, pos):  # pragma: no cover
+        """diag(d) on the k qubits qs of a chunk of ``bits`` qubits whose higher index bits are ``hb``:
+        the qubits at or above ``bits`` are fixed by hb, so the chunk sees the sub-diagonal of the
+        others (a scaling where none is left)."""
+        inside = True
+        for j in range(k):
+            if qs[j] >= bits:
+                inside = False
+        if inside:
+            diagonal_k(psi, size, k, qs, cm, cv, d, pos)
+            return
+        lq = np.empty(k, dtype=np.int64)
+        lj = np.empty(k, dtype=np.int64)
+        klow = 0
+        vhi = 0
+        for j in range(k):
+            q = qs[j]
+            if q >= bits:
+                if (hb >> q) & 1:
+                    vhi |= 1 << j
+            else:
+                lq[klow] = q
+                lj[klow] = j
+                klow += 1
+        if klow == 0:
+            scale(psi, size, cm, cv, d[vhi], pos)
+            return
+        d2 = np.empty(1 << klow, dtype=np.complex128)
+        for w in range(1 << klow):
+            v = vhi
+            for i in range(klow):
+                if (w >> i) & 1:
+                    v |= 1 << lj[i]
+            d2[w] = d[v]
+        diagonal_k(psi, size, klow, lq, cm, cv, d2, pos)
+
+    @jit
+    def apply_gates(psi, code, nq, qubits, mask, value, offset, slot, coeffs, width, mats,
+                    scratch, g0, g1, hb, low0):  # pragma: no cover
+        """The gates g0..g1-1 of the program on psi in turn; ``mats``: ``(slots, 4)`` matrices of the
+        parameter slots for this state (``(0, 4)`` without slots). While the gates so far touch only
+        the lowest ``low`` qubits and psi is zero beyond its first 2^low amplitudes (as |0...0> is),
+        they run on that prefix alone (the prefix of :func:`statevector.simulate.run_circuit`, gate by
+        gate); ``low0`` is that prefix at g0 (-1: read it from psi).
+
+        psi may be a *chunk* of a larger state (:func:`run_program` on several threads): its 2^bits
+        amplitudes whose index bits from ``bits`` on read ``hb``. A gate's controls among those bits are
+        then tested once against hb (the gate skipped, or run without them), and a diagonal on them
+        reads its factors from hb; every other gate of g0..g1-1 must act on qubits below ``bits``.
+        The whole state is the chunk with hb = 0."""
+        bits = 0
+        while (1 << bits) < psi.size:
+            bits += 1
+        lowm = psi.size - 1
+        low = low0 if low0 >= 0 else prefix_bits(psi)
         pos = np.empty(64, dtype=np.int64)
         x = psi.view(np.float64)
-        for g in range(code.size):
-            if width[g] > low:
-                low = width[g]
-            size = 1 << low
+        for g in range(g0, g1):
             c = code[g]
             cm = mask[g]
             cv = value[g]
+            hm = cm & ~lowm
+            if hm != 0:  # controls above the chunk: all satisfied, or the gate does nothing here
+                if (hb & hm) != (cv & hm):
+                    continue
+                cm &= lowm
+                cv &= lowm
+            w = width[g]
+            if w > bits:
+                w = bits
+            if w > low:
+                low = w
+            size = 1 << low
             off = offset[g]
             s = slot[g]
             if c <= CPLX1:
@@ -319,6 +411,9 @@ def _build():
                     u11 = coeffs[off + 3] if c != DIAG1 else coeffs[off + 1]
                 else:
                     u00 = u01 = u10 = u11 = 0j
+                if t >= bits:  # a diagonal on a qubit above the chunk (the only gate kind allowed there)
+                    scale(psi, size, cm, cv, u11 if (hb >> t) & 1 else u00, pos)
+                    continue
                 hi = cm & ~((2 * r) - 1)  # controls above the target: tested once per block
                 lo = cm & (r - 1)  # ... below it: tested per amplitude
                 vhi = cv & hi
@@ -362,7 +457,8 @@ def _build():
                         psi[i] = psi[j]
                         psi[j] = a
             elif c == DIAG:
-                diagonal_k(psi, size, nq[g], qubits[g], cm, cv, coeffs[off:off + (1 << nq[g])], pos)
+                diagonal_chunk(psi, size, nq[g], qubits[g], cm, cv, coeffs[off:off + (1 << nq[g])], hb, bits,
+                               pos)
             elif c == UCRY:  # qubits: target, then the multiplexer controls (control j = bit j of i)
                 k = nq[g]
                 r = 1 << qubits[g, 0]
@@ -409,7 +505,8 @@ def _build():
             psi = states[s]
             psi[:] = 0
             psi[0] = 1.0
-            apply_gates(psi, code, nq, qubits, mask, value, offset, slot, coeffs, width, mats[s], scratch)
+            apply_gates(psi, code, nq, qubits, mask, value, offset, slot, coeffs, width, mats[s], scratch, 0,
+                        code.size, 0, -1)
 
     @jit
     def terms(psi, xm, zm, out):  # pragma: no cover
@@ -445,10 +542,11 @@ def _build():
         for s in range(mats.shape[0]):
             psi[:] = 0
             psi[0] = 1.0
-            apply_gates(psi, code, nq, qubits, mask, value, offset, slot, coeffs, width, mats[s], scratch)
+            apply_gates(psi, code, nq, qubits, mask, value, offset, slot, coeffs, width, mats[s], scratch, 0,
+                        code.size, 0, -1)
             terms(psi, xm, zm, out[s])
 
-    return apply_gates, sweep, sweep_terms
+    return apply_gates, sweep, sweep_terms, prefix_bits
 
 
 def _args(prog: Program) -> tuple:
@@ -470,8 +568,64 @@ def run_program(prog: Program, psi: np.ndarray) -> np.ndarray:
     if psi.dtype != np.complex128 or not psi.flags.c_contiguous or psi.size != 1 << prog.num_qubits:
         raise ValueError(f"run_program needs a C-contiguous complex128 vector of 2^{prog.num_qubits} "
                          f"amplitudes, got {psi.dtype} of size {psi.size}")
-    _kernels()[0](psi.reshape(-1), *_args(prog), _NO_SLOTS, _scratch())
+    x = psi.reshape(-1)
+    threads = _compiled.LOOP_THREADS if prog.num_qubits >= THREADS_MIN_QUBITS else 1
+    if threads <= 1 or prog.num_gates == 0:
+        _kernels()[0](x, *_args(prog), _NO_SLOTS, _scratch(), 0, prog.num_gates, 0, -1)
+    else:
+        _run_chunked(prog, x, threads)
     return psi
+
+
+def segments(prog: Program, bits: int) -> list[tuple[int, int, bool]]:
+    """The program's gates as runs ``(g0, g1, chunked)``: a chunked run acts on qubits below ``bits`` only
+    (diagonals excepted: they act on any qubit), so each chunk of 2^bits contiguous amplitudes evolves on
+    its own through it; the other runs hold gates with a target at or above ``bits``."""
+    cols = np.arange(prog.qubits.shape[1])
+    top = np.where(cols < prog.nq[:, None], prog.qubits, -1).max(axis=1)
+    whole = (top >= bits) & (prog.code != DIAG1) & (prog.code != DIAG)
+    edges = [0, *(np.flatnonzero(np.diff(whole.astype(np.int8))) + 1).tolist(), prog.num_gates]
+    return [(a, b, not bool(whole[a])) for a, b in zip(edges, edges[1:])]
+
+
+def _run_chunked(prog: Program, x: np.ndarray, threads: int) -> None:
+    """The program on ``threads`` threads: each run of :func:`segments` that keeps to chunks of the state
+    (the top :data:`CHUNK_BITS` qubits fixed) has its chunks taken dynamically by the threads (the
+    calling one too; the compiled loop releases the GIL), so a thread slowed by a busy core does fewer;
+    the other runs go on the calling thread over the whole state. While the state is zero beyond its
+    first chunk (|0...0> at the start), only that chunk runs: the others stay zero."""
+    apply_gates, prefix_bits = _kernels()[0], _kernels()[3]
+    n = prog.num_qubits
+    k = min(CHUNK_BITS, n)
+    bits = n - k
+    args = _args(prog)
+    low = int(prefix_bits(x))
+    reach = np.maximum.accumulate(prog.width)  # the prefix after each gate: max(low, reach[g])
+    for g0, g1, chunked in segments(prog, bits):
+        if not chunked:
+            apply_gates(x, *args, _NO_SLOTS, _scratch(), g0, g1, 0, low)
+        elif low <= bits:  # every chunk but the first is zero and stays zero
+            apply_gates(x[:1 << bits], *args, _NO_SLOTS, _scratch(), g0, g1, 0, low)
+        else:
+            _chunks(apply_gates, x, args, g0, g1, bits, k, threads)
+        low = max(low, int(reach[g1 - 1]))
+
+
+def _chunks(apply_gates, x, args, g0, g1, bits, k, threads) -> None:
+    """The gates g0..g1-1 on each of the 2^k chunks of 2^bits amplitudes of x (each taken as full), on
+    ``threads`` threads."""
+    size = 1 << bits
+    taken = itertools.count()  # next(...) is atomic under the GIL
+
+    def work() -> None:
+        scratch = _scratch()
+        while (i := next(taken)) < 1 << k:
+            apply_gates(x[i * size:(i + 1) * size], *args, _NO_SLOTS, scratch, g0, g1, i * size, bits)
+
+    futures = [layout.pool(threads - 1).submit(work) for _ in range(threads - 1)]
+    work()
+    for f in futures:
+        f.result()
 
 
 def _check_mats(prog: Program, mats) -> np.ndarray:

@@ -1,6 +1,7 @@
 """How many threads the simulator's kernels may use: Aer's ``max_parallel_threads``, process-wide.
 
-The compiled loops (:mod:`statevector.kernels.compiled`) release the GIL and split a state of at least
+The compiled loops (:mod:`statevector.kernels.compiled`) and the compiled program
+(:func:`statevector.compiled_circuit.run_program`) release the GIL and split a state of at least
 :data:`~statevector.kernels.compiled.LOOP_THREADS_MIN_QUBITS` (23) qubits over this many threads; below
 that size, and in the numpy kernels, every gate runs on the calling thread (the threshold is the
 measured one of benchmarks/README.md, "Two threads at 23-24 qubits": at 22 qubits and below a second

@@ -343,3 +343,92 @@ def test_light_fusion_lowers_and_matches():
     assert prog is not None and prog.num_gates < len(list(qc.data))  # something merged
     light = cc.run_program(prog, psi.copy())
     np.testing.assert_allclose(light, run(qc, psi, compiled=False, fusion=False), atol=1e-10)
+
+
+# ---- the program on several threads: chunks of the state ------------------------------------------------
+def _threaded(monkeypatch, chunk_bits):
+    """The threaded split on small states (from 1 qubit on, the top ``chunk_bits`` qubits fixed per
+    chunk), and a record of the threads of each run that went through them."""
+    monkeypatch.setattr(cc, "THREADS_MIN_QUBITS", 1)
+    monkeypatch.setattr(cc, "CHUNK_BITS", chunk_bits)
+    chunked: list = []
+    real = cc._chunks
+    monkeypatch.setattr(cc, "_chunks", lambda *a: chunked.append(a[-1]) or real(*a))
+    return chunked
+
+
+@pytest.mark.parametrize("chunk_bits", [1, 2, 3])
+@pytest.mark.parametrize("n", [4, 6, 8])
+def test_two_threads_over_chunks_match_the_numpy_path_and_one_thread(monkeypatch, n, chunk_bits):
+    """Random circuits of every kind (controls above and below the chunk, diagonals on its fixed qubits,
+    gates on them, which run on the whole state): the state from two threads is the numpy path's and,
+    bit for bit, the one-thread program's; from |0...0> too (the first chunk alone while the rest is
+    zero)."""
+    from statevector.threads import max_parallel_threads
+
+    chunked = _threaded(monkeypatch, chunk_bits)
+    rng = np.random.default_rng(500 + 10 * n + chunk_bits)
+    for _ in range(3):
+        qc = random_circuit(rng, n, 80, max_unitary_qubits=min(n - chunk_bits, 4))
+        qc.compose(_structured_gates(rng, n, 30), inplace=True)
+        zero = np.zeros(1 << n, dtype=complex)
+        zero[0] = 1
+        for psi in (random_state(rng, n), zero):
+            reference = run(qc, psi, compiled=False, fusion=False)
+            with max_parallel_threads(1):
+                one = run(qc, psi, compiled=True, fusion=False)
+            with max_parallel_threads(2):
+                two = run(qc, psi, compiled=True, fusion=False)
+            np.testing.assert_allclose(two, reference, atol=1e-10)
+            np.testing.assert_array_equal(two, one)
+    assert chunked and set(chunked) == {2}  # the chunks ran, on two threads
+
+
+def test_one_thread_never_splits_the_state(monkeypatch):
+    from statevector.threads import max_parallel_threads
+
+    chunked = _threaded(monkeypatch, 2)
+    rng = np.random.default_rng(3)
+    qc = random_circuit(rng, 6, 60, max_unitary_qubits=3)
+    with max_parallel_threads(1):
+        run(qc, random_state(rng, 6), compiled=True)
+    assert chunked == []
+    with max_parallel_threads(2):
+        run(qc, random_state(rng, 6), compiled=True)
+    assert chunked
+
+
+def test_segments_break_at_gates_on_the_fixed_qubits_only():
+    n = 5
+    qc = QuantumCircuit(n)
+    qc.h(0)
+    qc.cx(4, 1)           # a control on a fixed qubit: stays in the chunks
+    qc.cp(0.3, 0, 4)      # a diagonal on a fixed qubit: stays
+    qc.rz(0.2, 4)
+    qc.h(4)               # a target on a fixed qubit: the whole state
+    qc.cx(0, 4)
+    qc.swap(1, 2)
+    prog = lowering.lower(qc.data, n)
+    assert cc.segments(prog, n - 1) == [(0, 4, True), (4, 6, False), (6, 7, True)]
+    assert cc.segments(prog, n) == [(0, 7, True)]
+
+
+def test_the_prefix_runs_the_first_chunk_alone(monkeypatch):
+    """From |0...0>, while the gates stay below the fixed qubits the first chunk runs alone (the others
+    are zero and stay zero): GHZ reaches the top qubit last."""
+    from statevector.threads import max_parallel_threads
+
+    chunked = _threaded(monkeypatch, 2)
+    n = 8
+    ghz = QuantumCircuit(n)
+    ghz.h(0)
+    for q in range(n - 1):
+        ghz.cx(q, q + 1)
+    zero = np.zeros(1 << n, dtype=complex)
+    zero[0] = 1
+    with max_parallel_threads(2):
+        out = run(ghz, zero, compiled=True, fusion=False)
+    assert chunked == []  # the first chunk, then the two gates on the fixed qubits on the whole state
+    expected = np.zeros(1 << n, dtype=complex)
+    expected[[0, -1]] = 2 ** -0.5
+    np.testing.assert_allclose(out, expected, atol=1e-12)
