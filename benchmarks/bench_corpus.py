@@ -155,7 +155,12 @@ def time_aer(qc, threads, repeats):
     sim = AerSimulator(method="statevector", max_parallel_threads=threads)
     tq = transpile(qc, sim, optimization_level=0)
     tq.save_statevector()
-    sim.run(tq).result()  # warm-up
+    t0 = time.perf_counter()
+    first = np.asarray(sim.run(tq).result().get_statevector())  # warm-up
+    warm = time.perf_counter() - t0
+    if warm >= MAX_TOTAL_S:  # a run of 8 s or more (24 qubits): the warm-up is the one run MAX_TOTAL_S allows
+        return warm, first, 1
+    del first
     return best(lambda: np.asarray(sim.run(tq).result().get_statevector()), repeats)
 
 

@@ -67,6 +67,15 @@ MAX_QUBITS = 14
 #: qubits alike (within 5 %); 3 gives the threads 8 chunks to balance a busy core with.
 THREADS_MIN_QUBITS = 23
 CHUNK_BITS = 3
+#: From this many qubits on, runs of gates below :data:`CACHE_BITS` qubits go chunk by chunk of
+#: 2^CACHE_BITS amplitudes (:func:`_run_chunked`), whatever the threads. Measured on MQT Bench files
+#: (benchmarks/README.md, "Cache-blocked runs"): 1.0-2.4x faster at 20-24 qubits (a state of 16 MB and
+#: more), within noise at 18-19, 0.66-1.05x at 16 (the state stays in cache without it).
+CACHE_MIN_QUBITS = 20
+#: 2^15 amplitudes: 512 KiB, a core's L2 (at 22 qubits 14-17 bits gave the same within 10 %, 12 less).
+CACHE_BITS = 15
+#: A run of chunks is cut into at most this many ranges per thread.
+RANGES_PER_THREAD = 4
 
 
 # ---- when ------------------------------------------------------------------------------------------------
@@ -546,7 +555,17 @@ def _build():
                         code.size, 0, -1)
             terms(psi, xm, zm, out[s])
 
-    return apply_gates, sweep, sweep_terms, prefix_bits
+    @jit
+    def apply_chunks(x, code, nq, qubits, mask, value, offset, slot, coeffs, width, mats, scratch, g0, g1,
+                     bits, c0, c1):  # pragma: no cover
+        """The gates g0..g1-1 on the chunks c0..c1-1 of 2^bits amplitudes of x, one after the other, each
+        through every gate while it is in cache (each chunk taken as full)."""
+        size = 1 << bits
+        for c in range(c0, c1):
+            apply_gates(x[c * size:(c + 1) * size], code, nq, qubits, mask, value, offset, slot, coeffs,
+                        width, mats, scratch, g0, g1, c * size, bits)
+
+    return apply_gates, sweep, sweep_terms, prefix_bits, apply_chunks
 
 
 def _args(prog: Program) -> tuple:
@@ -570,57 +589,65 @@ def run_program(prog: Program, psi: np.ndarray) -> np.ndarray:
                          f"amplitudes, got {psi.dtype} of size {psi.size}")
     x = psi.reshape(-1)
     threads = _compiled.LOOP_THREADS if prog.num_qubits >= THREADS_MIN_QUBITS else 1
-    if threads <= 1 or prog.num_gates == 0:
+    if prog.num_gates == 0 or (threads <= 1 and prog.num_qubits < CACHE_MIN_QUBITS):
         _kernels()[0](x, *_args(prog), _NO_SLOTS, _scratch(), 0, prog.num_gates, 0, -1)
     else:
         _run_chunked(prog, x, threads)
     return psi
 
 
-def segments(prog: Program, bits: int) -> list[tuple[int, int, bool]]:
-    """The program's gates as runs ``(g0, g1, chunked)``: a chunked run acts on qubits below ``bits`` only
+def segments(prog: Program, levels: tuple[int, ...]) -> list[tuple[int, int, int]]:
+    """The program's gates as runs ``(g0, g1, bits)``: every gate of a run acts on qubits below ``bits``
     (diagonals excepted: they act on any qubit), so each chunk of 2^bits contiguous amplitudes evolves on
-    its own through it; the other runs hold gates with a target at or above ``bits``."""
+    its own through it; ``bits`` is the least of the ascending ``levels`` that holds a gate's targets
+    (the last level, the state's qubits, holds every gate)."""
     cols = np.arange(prog.qubits.shape[1])
     top = np.where(cols < prog.nq[:, None], prog.qubits, -1).max(axis=1)
-    whole = (top >= bits) & (prog.code != DIAG1) & (prog.code != DIAG)
-    edges = [0, *(np.flatnonzero(np.diff(whole.astype(np.int8))) + 1).tolist(), prog.num_gates]
-    return [(a, b, not bool(whole[a])) for a, b in zip(edges, edges[1:])]
+    top[(prog.code == DIAG1) | (prog.code == DIAG)] = -1
+    level = np.searchsorted(np.asarray(levels), top, side="right")
+    edges = [0, *(np.flatnonzero(np.diff(level)) + 1).tolist(), prog.num_gates]
+    return [(a, b, levels[level[a]]) for a, b in zip(edges, edges[1:])]
 
 
 def _run_chunked(prog: Program, x: np.ndarray, threads: int) -> None:
-    """The program on ``threads`` threads: each run of :func:`segments` that keeps to chunks of the state
-    (the top :data:`CHUNK_BITS` qubits fixed) has its chunks taken dynamically by the threads (the
-    calling one too; the compiled loop releases the GIL), so a thread slowed by a busy core does fewer;
-    the other runs go on the calling thread over the whole state. While the state is zero beyond its
-    first chunk (|0...0> at the start), only that chunk runs: the others stay zero."""
-    apply_gates, prefix_bits = _kernels()[0], _kernels()[3]
+    """The program in runs of :func:`segments`: a run whose gates keep below :data:`CACHE_BITS` qubits
+    goes chunk by chunk of 2^CACHE_BITS amplitudes, each chunk through every gate of the run while it is
+    in cache (one pass over memory for the run, not one per gate); on two threads or more a run that
+    keeps below the top :data:`CHUNK_BITS` qubits goes by chunks with those fixed. Chunks are taken by
+    the threads dynamically (the calling one too; the compiled loop releases the GIL), so a thread
+    slowed by a busy core does fewer; the runs with a target on the top qubits go over the whole state
+    on the calling thread. While the state is zero beyond its first 2^low amplitudes (|0...0> at the
+    start), only the chunks below 2^low run: the others are zero and stay zero."""
+    apply_gates, prefix_bits, apply_chunks = _kernels()[0], _kernels()[3], _kernels()[4]
     n = prog.num_qubits
-    k = min(CHUNK_BITS, n)
-    bits = n - k
+    levels = sorted({min(CACHE_BITS, n), n} | ({max(n - CHUNK_BITS, 1)} if threads > 1 else set()))
     args = _args(prog)
     low = int(prefix_bits(x))
     reach = np.maximum.accumulate(prog.width)  # the prefix after each gate: max(low, reach[g])
-    for g0, g1, chunked in segments(prog, bits):
-        if not chunked:
-            apply_gates(x, *args, _NO_SLOTS, _scratch(), g0, g1, 0, low)
-        elif low <= bits:  # every chunk but the first is zero and stays zero
-            apply_gates(x[:1 << bits], *args, _NO_SLOTS, _scratch(), g0, g1, 0, low)
+    for g0, g1, bits in segments(prog, tuple(levels)):
+        if bits >= n or low <= bits:
+            part = x if bits >= n else x[:1 << bits]
+            apply_gates(part, *args, _NO_SLOTS, _scratch(), g0, g1, 0, low)
         else:
-            _chunks(apply_gates, x, args, g0, g1, bits, k, threads)
+            active = 1 << (low - bits)
+            if threads <= 1:
+                apply_chunks(x, *args, _NO_SLOTS, _scratch(), g0, g1, bits, 0, active)
+            else:
+                _chunks(apply_chunks, x, args, g0, g1, bits, active, threads)
         low = max(low, int(reach[g1 - 1]))
 
 
-def _chunks(apply_gates, x, args, g0, g1, bits, k, threads) -> None:
-    """The gates g0..g1-1 on each of the 2^k chunks of 2^bits amplitudes of x (each taken as full), on
-    ``threads`` threads."""
-    size = 1 << bits
+def _chunks(apply_chunks, x, args, g0, g1, bits, active, threads) -> None:
+    """The gates g0..g1-1 on the first ``active`` chunks of 2^bits amplitudes of x (each taken as full),
+    in up to :data:`RANGES_PER_THREAD` ranges of chunks a thread, on ``threads`` threads."""
+    parts = min(active, RANGES_PER_THREAD * threads)
+    edges = [i * active // parts for i in range(parts + 1)]
     taken = itertools.count()  # next(...) is atomic under the GIL
 
     def work() -> None:
         scratch = _scratch()
-        while (i := next(taken)) < 1 << k:
-            apply_gates(x[i * size:(i + 1) * size], *args, _NO_SLOTS, scratch, g0, g1, i * size, bits)
+        while (i := next(taken)) < parts:
+            apply_chunks(x, *args, _NO_SLOTS, scratch, g0, g1, bits, edges[i], edges[i + 1])
 
     futures = [layout.pool(threads - 1).submit(work) for _ in range(threads - 1)]
     work()

@@ -384,6 +384,42 @@ def test_two_threads_over_chunks_match_the_numpy_path_and_one_thread(monkeypatch
     assert chunked and set(chunked) == {2}  # the chunks ran, on two threads
 
 
+@pytest.mark.parametrize("threads", [1, 2])
+@pytest.mark.parametrize("cache_bits", [2, 3, 5])
+def test_cache_blocked_runs_match_the_numpy_path_and_the_whole_state_loop(monkeypatch, cache_bits, threads):
+    """Runs of gates below ``CACHE_BITS`` qubits go chunk by chunk of 2^CACHE_BITS amplitudes (each chunk
+    through the whole run): the state is the numpy path's and, bit for bit, the program's over the whole
+    state, from a random state and from |0...0> (only the chunks below the prefix run)."""
+    from statevector.threads import max_parallel_threads
+
+    n = 8
+    rng = np.random.default_rng(900 + 10 * cache_bits + threads)
+    circuits = []
+    for _ in range(3):
+        qc = random_circuit(rng, n, 80, max_unitary_qubits=3)
+        qc.compose(_structured_gates(rng, n, 30), inplace=True)
+        circuits.append(qc)
+    zero = np.zeros(1 << n, dtype=complex)
+    zero[0] = 1
+    states = [random_state(rng, n), zero]
+    with max_parallel_threads(1):  # the whole-state loop: below CACHE_MIN_QUBITS, one thread
+        whole = [[run(qc, psi, compiled=True, fusion=False) for psi in states] for qc in circuits]
+    blocked: list = []
+    real = cc._kernels()[4]
+    monkeypatch.setattr(cc, "CACHE_MIN_QUBITS", 1)
+    monkeypatch.setattr(cc, "CACHE_BITS", cache_bits)
+    monkeypatch.setattr(cc, "THREADS_MIN_QUBITS", 1)
+    kernels = cc._kernels()
+    monkeypatch.setattr(cc, "_kernels", lambda: (*kernels[:4], lambda *a: blocked.append(a[-3]) or real(*a)))
+    for qc, expect in zip(circuits, whole):
+        for psi, one in zip(states, expect):
+            with max_parallel_threads(threads):
+                out = run(qc, psi, compiled=True, fusion=False)
+            np.testing.assert_allclose(out, run(qc, psi, compiled=False, fusion=False), atol=1e-10)
+            np.testing.assert_array_equal(out, one)
+    assert cache_bits in blocked  # runs went chunk by chunk of 2^cache_bits
+
+
 def test_one_thread_never_splits_the_state(monkeypatch):
     from statevector.threads import max_parallel_threads
 
@@ -409,8 +445,10 @@ def test_segments_break_at_gates_on_the_fixed_qubits_only():
     qc.cx(0, 4)
     qc.swap(1, 2)
     prog = lowering.lower(qc.data, n)
-    assert cc.segments(prog, n - 1) == [(0, 4, True), (4, 6, False), (6, 7, True)]
-    assert cc.segments(prog, n) == [(0, 7, True)]
+    assert cc.segments(prog, (n - 1, n)) == [(0, 4, n - 1), (4, 6, n), (6, 7, n - 1)]
+    assert cc.segments(prog, (n,)) == [(0, 7, n)]
+    # three levels: each run gets the least level above its targets (the swap on qubit 2 needs 2 < bits)
+    assert cc.segments(prog, (2, n - 1, n)) == [(0, 4, 2), (4, 6, n), (6, 7, n - 1)]
 
 
 def test_the_prefix_runs_the_first_chunk_alone(monkeypatch):
