@@ -72,7 +72,7 @@ CHUNK_BITS = 3
 #: (benchmarks/README.md, "Cache-blocked runs"): 1.0-2.4x faster at 20-24 qubits (a state of 16 MB and
 #: more), within noise at 18-19, 0.66-1.05x at 16 (the state stays in cache without it).
 CACHE_MIN_QUBITS = 20
-#: 2^15 amplitudes: 512 KiB, a core's L2 (at 22 qubits 14-17 bits gave the same within 10 %, 12 less).
+#: 2^15 amplitudes: 512 KiB, a core's L2 (at 22 qubits 13-17 bits gave the same within ~15 %, 12 less).
 CACHE_BITS = 15
 #: A run of chunks is cut into at most this many ranges per thread.
 RANGES_PER_THREAD = 4
