@@ -64,8 +64,12 @@ MAX_QUBITS = 14
 #: :data:`~statevector.kernels.compiled.LOOP_THREADS_MIN_QUBITS`: chunks of the state with its top
 #: :data:`CHUNK_BITS` qubits fixed, taken by the threads dynamically. At 24 qubits (2 cores, load 8-9)
 #: two threads took 0.67-0.77x one thread's time on dj, wstate, qft, hhl and vqe_su2, with 1, 2 or 3 fixed
-#: qubits alike (within 5 %); 3 gives the threads 8 chunks to balance a busy core with.
-THREADS_MIN_QUBITS = 23
+#: qubits alike (within 5 %); 3 gives the threads 8 chunks to balance a busy core with. With the
+#: cache-blocked runs (below) the split pays from 20 qubits: one thread's time / two threads' on
+#: modular_adder, qft, hhl, qnn, vqe_two_local and ghz (best of 5, three niced training runs on the same 2
+#: cores) 0.93-1.49 at 20 qubits, 1.01-1.87 at 22, 0.44-1.02 at 16 and 0.71-1.29 at 18
+#: (benchmarks/README.md, "Threads").
+THREADS_MIN_QUBITS = 20
 CHUNK_BITS = 3
 #: From this many qubits on, runs of gates below :data:`CACHE_BITS` qubits go chunk by chunk of
 #: 2^CACHE_BITS amplitudes (:func:`_run_chunked`), whatever the threads. Measured on MQT Bench files

@@ -1,11 +1,12 @@
 """How many threads the simulator's kernels may use: Aer's ``max_parallel_threads``, process-wide.
 
-The compiled loops (:mod:`statevector.kernels.compiled`) and the compiled program
-(:func:`statevector.compiled_circuit.run_program`) release the GIL and split a state of at least
-:data:`~statevector.kernels.compiled.LOOP_THREADS_MIN_QUBITS` (23) qubits over this many threads; below
-that size, and in the numpy kernels, every gate runs on the calling thread (the threshold is the
-measured one of benchmarks/README.md, "Two threads at 23-24 qubits": at 22 qubits and below a second
-thread did not pay on this 2-core machine). The default is ``min(2, cores available)``; as in Aer,
+The compiled loops (:mod:`statevector.kernels.compiled`) release the GIL and split a state of at least
+:data:`~statevector.kernels.compiled.LOOP_THREADS_MIN_QUBITS` (23) qubits over this many threads (the
+measured threshold of benchmarks/README.md, "Two threads at 23-24 qubits": at 22 qubits and below a
+second thread did not pay them on this 2-core machine); the compiled program
+(:func:`statevector.compiled_circuit.run_program`) does so from
+:data:`~statevector.compiled_circuit.THREADS_MIN_QUBITS` (20: its cache-blocked chunks pay a second
+thread sooner). Below those sizes, and in the numpy kernels, every gate runs on the calling thread. The default is ``min(2, cores available)``; as in Aer,
 0 means every available core. BLAS stays pinned to one thread while a circuit runs
 (:mod:`statevector.blas`) whatever this says.
 """

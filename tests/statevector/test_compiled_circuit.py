@@ -420,6 +420,29 @@ def test_cache_blocked_runs_match_the_numpy_path_and_the_whole_state_loop(monkey
     assert cache_bits in blocked  # runs went chunk by chunk of 2^cache_bits
 
 
+def test_the_default_split_starts_at_20_qubits(monkeypatch):
+    """Without patched thresholds a 20-qubit program splits over two threads (its cache-blocked chunks),
+    bit for bit the one-thread state; 19 qubits stay on the calling thread."""
+    from statevector.threads import max_parallel_threads
+
+    assert cc.THREADS_MIN_QUBITS == 20
+    chunked: list = []
+    real = cc._chunks
+    monkeypatch.setattr(cc, "_chunks", lambda *a: chunked.append(a[-1]) or real(*a))
+    rng = np.random.default_rng(2020)
+    for n, splits in ((19, False), (20, True)):
+        qc = random_circuit(rng, n, 40, max_unitary_qubits=2)
+        psi = random_state(rng, n)
+        prog = lowering.lower(qc.data, n)
+        with max_parallel_threads(1):
+            one = cc.run_program(prog, psi.copy())
+        chunked.clear()
+        with max_parallel_threads(2):
+            two = cc.run_program(prog, psi.copy())
+        np.testing.assert_array_equal(two, one)
+        assert bool(chunked) is splits and set(chunked) <= {2}
+
+
 def test_one_thread_never_splits_the_state(monkeypatch):
     from statevector.threads import max_parallel_threads
 
