@@ -74,14 +74,13 @@ FUSION_MIN_GATES_PER_QUBIT = 2
 #: Above the compiled program's own default (:data:`statevector.compiled_circuit.MAX_QUBITS` qubits) and
 #: up to this many, ``run_circuit(compiled=None, fusion=None)`` runs a circuit through the compiled
 #: program with its own light fusion (:data:`COMPILED_FUSION_MAX_QUBITS`) where :func:`_compiled_pays`
-#: says so, else on the numpy kernels (fused by default). From
-#: :data:`statevector.compiled_circuit.THREADS_MIN_QUBITS` (20) on the compiled program, and from
-#: :data:`statevector.kernels.compiled.LOOP_THREADS_MIN_QUBITS` (23) on the numpy path's 1-qubit loops,
-#: split the state over ``statevector.threads``' threads. Measured up to 24 qubits (benchmarks/README.md, "Generated
-#: benchmark circuits", 24 qubits; one thread, loaded): the light plan took 0.24-0.79x the numpy path's
-#: time on 19 of the 20 MQT Bench files where the estimate chose it (multiplier 1.15x), and the estimate
-#: kept the numpy path for ae (0.90x) and bmw_quark_copula (2.0x); not above 24 (unmeasured: 26 qubits
-#: is a 1 GB state).
+#: says so, else on the numpy kernels (fused by default). The compiled program splits the state over
+#: ``statevector.threads``' threads from :data:`statevector.compiled_circuit.THREADS_MIN_QUBITS` (20)
+#: on, the numpy path's 1-qubit loops from :data:`statevector.kernels.compiled.LOOP_THREADS_MIN_QUBITS`
+#: (23). Measured up to 24 qubits (benchmarks/README.md, "Generated benchmark circuits", 24 qubits; one
+#: thread, loaded): the light plan took 0.24-0.79x the numpy path's time on 19 of the 20 MQT Bench files
+#: where the estimate chose it (multiplier 1.15x), and the estimate kept the numpy path for ae (0.90x)
+#: and bmw_quark_copula (2.0x); not above 24 (unmeasured: 26 qubits is a 1 GB state).
 COMPILED_MAX_QUBITS = 24
 #: ... fusing there only runs of 1-qubit gates on one qubit (dense groups of this many qubits) and runs of
 #: diagonals (one pass each in the compiled loop): a dense multi-qubit group it would apply amplitude by

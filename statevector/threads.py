@@ -6,9 +6,9 @@ measured threshold of benchmarks/README.md, "Two threads at 23-24 qubits": at 22
 second thread did not pay them on this 2-core machine); the compiled program
 (:func:`statevector.compiled_circuit.run_program`) does so from
 :data:`~statevector.compiled_circuit.THREADS_MIN_QUBITS` (20: its cache-blocked chunks pay a second
-thread sooner). Below those sizes, and in the numpy kernels, every gate runs on the calling thread. The default is ``min(2, cores available)``; as in Aer,
-0 means every available core. BLAS stays pinned to one thread while a circuit runs
-(:mod:`statevector.blas`) whatever this says.
+thread sooner). Below those sizes, and in the numpy kernels, every gate runs on the calling thread.
+The default is ``min(2, cores available)``; as in Aer, 0 means every available core. BLAS stays pinned
+to one thread while a circuit runs (:mod:`statevector.blas`) whatever this says.
 """
 
 from __future__ import annotations
