@@ -68,7 +68,7 @@ MAX_QUBITS = 14
 #: cache-blocked runs (below) the split pays from 20 qubits: one thread's time / two threads' on
 #: modular_adder, qft, hhl, qnn, vqe_two_local and ghz (best of 5, three niced training runs on the same 2
 #: cores) 0.93-1.49 at 20 qubits, 1.01-1.87 at 22, 0.44-1.02 at 16 and 0.71-1.29 at 18
-#: (benchmarks/README.md, "Threads").
+#: (benchmarks/README.md, "Two threads from 20 qubits in the compiled program").
 THREADS_MIN_QUBITS = 20
 CHUNK_BITS = 3
 #: From this many qubits on, runs of gates below :data:`CACHE_BITS` qubits go chunk by chunk of
