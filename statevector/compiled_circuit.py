@@ -622,9 +622,14 @@ def _run_chunked(prog: Program, x: np.ndarray, threads: int) -> None:
     slowed by a busy core does fewer; the runs with a target on the top qubits go over the whole state
     on the calling thread. While the state is zero beyond its first 2^low amplitudes (|0...0> at the
     start), only the chunks below 2^low run: the others are zero and stay zero."""
-    apply_gates, prefix_bits, apply_chunks = _kernels()[0], _kernels()[3], _kernels()[4]
+    apply_gates, _, _, prefix_bits, apply_chunks = _kernels()
     n = prog.num_qubits
-    levels = sorted({min(CACHE_BITS, n), n} | ({max(n - CHUNK_BITS, 1)} if threads > 1 else set()))
+    levels = {n}
+    if n >= CACHE_MIN_QUBITS:
+        levels.add(min(CACHE_BITS, n))
+    if threads > 1:
+        levels.add(max(n - CHUNK_BITS, 1))
+    levels = sorted(levels)
     args = _args(prog)
     low = int(prefix_bits(x))
     reach = np.maximum.accumulate(prog.width)  # the prefix after each gate: max(low, reach[g])
