@@ -34,6 +34,7 @@ import numpy as np
 from . import gates
 from .apply_gate import standard_matrix
 from .fusion import fuse
+from .kernels.program import CPLX1, DENSE, DIAG, DIAG1, REAL1, SWAP, UCRY, X  # the op codes the loops read
 from .ops import LOWER
 
 __all__ = ["MAX_GATE_QUBITS", "MAX_DENSE_QUBITS", "SLOT_GATES", "Program", "lower", "refusal", "program_for"]
@@ -45,8 +46,6 @@ MAX_DENSE_QUBITS = 6
 
 _LOWER = LOWER.table
 
-# op codes
-X, DIAG1, REAL1, CPLX1, SWAP, DIAG, DENSE, UCRY = range(8)
 #: The parameterised gates a slot may hold, and their codes in :func:`slot_matrices`.
 SLOT_GATES = ("rx", "ry", "rz", "p", "u")
 

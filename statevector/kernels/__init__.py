@@ -40,7 +40,8 @@ are per-thread scratch buffers, so a gate on a small state costs a few numpy cal
 
 The kernels live in this package's modules by concern (``layout``: the shared reshapes, blocks and
 scratch buffers; ``onequbit``: 1-qubit, diagonal and swap; ``ucry``; ``dense``: the blocked k-qubit
-matrix and the ``tensordot`` reference; ``compiled``: their numba loops); the package is their one
+matrix and the ``tensordot`` reference; ``compiled``: their numba loops; ``program``: the numba loops
+of a lowered circuit, :mod:`statevector.compiled_circuit`); the package is their one
 public entry point. Which kernel a gate takes is :mod:`statevector.apply_gate`.
 """
 
