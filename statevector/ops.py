@@ -29,7 +29,7 @@ registry               module                        implementation signature
 ``MEMO_KEY``           :mod:`statevector.decompose.context`  ``f(op, key) -> hashable`` (memo tables)
 ``POWER_FORM``         :mod:`statevector.decompose.counts`   ``f(op) -> (gate, exponent) | None``
 ``FUSION``             :mod:`statevector.fusion`     ``f(op) -> FusionInfo | None`` (None: not fusable)
-``TO_QISKIT``          :mod:`statevector.interop.circuits`  ``f(op, params) -> qiskit operation``
+``TO_QISKIT``          :mod:`statevector.interop.ours_to_qiskit`  ``f(op, params) -> qiskit operation``
                                                       (registered when the ``[qiskit]`` extra is imported)
 =====================  ============================  =====================================================
 
@@ -49,7 +49,7 @@ registry               module                        implementation signature
                                                       the check of an OpenQASM 2 gate body)
 =====================  ============================  =====================================================
 
-``FROM_QISKIT`` (:mod:`statevector.interop.circuits`, ``f(converter, qiskit_op) -> gate``) is keyed by
+``FROM_QISKIT`` (:mod:`statevector.interop.qiskit_to_ours`, ``f(converter, qiskit_op) -> gate``) is keyed by
 Qiskit's operation classes (``Operation``, ``Gate``, ``ControlledGate``, ``AnnotatedOperation``,
 ``ControlFlowOp``), registered when the ``[qiskit]`` extra is imported.
 """
@@ -139,7 +139,7 @@ REGISTRIES = (APPLY, MATRIX, SUBGATES, CONJUGATE, LABEL, EXPAND, EXPAND_CONTROLL
 LOWER = Registry("lower", "a {cls} is not lowered")
 PERMUTE = Registry("permute", "a {cls} is not a classical reversible gate")
 BODY_KEY = Registry("body_key", "a {cls} has no value key")
-#: Keyed by Qiskit's operation classes (not ours): registered by :mod:`statevector.interop.circuits`.
+#: Keyed by Qiskit's operation classes (not ours): registered by :mod:`statevector.interop.qiskit_to_ours`.
 FROM_QISKIT = Registry("from_qiskit", "the Qiskit operation class {cls} has no counterpart here")
 
 #: The registries that know some gate classes only (their modules refuse the others by name).
