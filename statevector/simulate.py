@@ -8,9 +8,10 @@ Three methods, all exact and tested against each other:
   times; and a run of consecutive (controlled) powers of one sub-circuit on the same qubits, as in
   phase estimation, goes through its eigendecomposition ``U = V D V^dagger``: since ``V^dagger V = I``
   on every control branch, the run is ``V . prod_j C-D^(e_j) . V^dagger``, two dense applications and
-  one diagonal pass per power (:func:`eigen_route`, with a guard that falls back when the Schur form
-  of U is not diagonal to 1e-12 or does not reproduce U to 1e-12), on the few eigen-rows that hold
-  the state where the rest are empty to :data:`EIGEN_DROP_TOL` (:func:`_apply_power_run`); and while
+  one diagonal pass per power (:mod:`statevector.powers`: :func:`~statevector.powers.eigen_route`,
+  with a guard that falls back when U's eigendecomposition does not reproduce U to 1e-12), on the few
+  eigen-rows that hold the state where the rest are empty to
+  :data:`~statevector.powers.EIGEN_DROP_TOL`; and while
   the gates so far touch only the lowest w qubits of a state that is zero beyond its first 2^w
   amplitudes (|0...0>), they run on that prefix alone (:func:`run_circuit`);
 * ``"gates"``: the same kernels, every sub-circuit and power walked gate by gate;
@@ -28,13 +29,13 @@ from typing import NamedTuple
 
 import numpy as np
 
-from . import compiled_circuit, first_touch, lowering
+from . import compiled_circuit, first_touch, lowering, powers
 from .apply_gate import apply_operation, flat_size, refuse_composite, standard_matrix
 from .blas import blas_threads
 from .fusion import fuse, plan_costs
-from .gates import CircuitGate, ControlledGate, Gate, PowerGate, split_controls
+from .gates import Gate, PowerGate
 from .instruction import Instruction
-from .kernels import apply_diagonal, apply_matrix, combine_rows, gather_rows, row_norms
+from .kernels import apply_matrix
 from .limits import check_gate_count
 from .memory import KERNEL_OVERHEAD, check_amplitudes
 from .ops import APPLY
@@ -49,13 +50,7 @@ MAX_OPERATOR_QUBITS = 13
 #: Peak of building a unitary, in copies of its 4^n complex128 entries (tests/statevector/test_memory.py).
 OPERATOR_PEAK_COPIES = 2.25  # measured 2.0-2.04 since the block-wise dense kernels (was 3)
 
-#: A power of a sub-circuit acting on at most this many qubits may go through its matrix power.
-POWER_DENSE_MAX_QUBITS = 11
-
 _unitary_cache: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
-_power_cache: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
-_squares_cache: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
-_eigen_cache: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
 #: ``run_circuit`` holds OpenBLAS to one thread from this state size on (below it the kernels' BLAS
 #: calls are too small to be threaded, and setting the pool twice per call costs more than a gate).
@@ -107,10 +102,6 @@ COMPILED_DENSE_WEIGHT = 2.0
 #: qubits without this weight).
 COMPILED_COMPLEX_WEIGHT = 2.0
 
-#: The eigen route's guard: max |offdiag(T)| of U's complex Schur form T and max |V D V^dagger - U|.
-EIGEN_TOL = 1e-12
-
-
 def _unitary(op) -> np.ndarray:
     """The unitary of a gate, computed once per gate object by the simulator itself (read-only)."""
     if op not in _unitary_cache:
@@ -120,195 +111,21 @@ def _unitary(op) -> np.ndarray:
     return _unitary_cache[op]
 
 
-def _power_matrix(op: PowerGate) -> np.ndarray:
-    """U^e by binary exponentiation over the cached squares U^(2^j) of the same base, so that the
-    controlled powers Q, Q^2, Q^4, ... of phase estimation cost one squaring each."""
-    if op not in _power_cache:
-        squares = _squares_cache.setdefault(op.base, [_unitary(op.base)])
-        e, j, out = op.exponent, 0, None
-        while e:
-            if j == len(squares):
-                squares.append(squares[-1] @ squares[-1])
-            if e & 1:
-                out = squares[j] if out is None else squares[j] @ out
-            e >>= 1
-            j += 1
-        _power_cache[op] = np.eye(1 << op.num_qubits, dtype=complex) if out is None else out
-    return _power_cache[op]
-
-
-#: Weight of the anti-Hermitian part in the Hermitian matrix that :func:`eigen_route` diagonalises.
-_EIGEN_MIX = 0.6180339887498949
-
-
-def eigen_route(base):
-    """``(V, lam)`` with ``U = V diag(lam) V^dagger``, V unitary, for the base's unitary U; or None.
-
-    U is normal, so it shares its eigenvectors with the Hermitian ``H = (U + U^dagger)/2 +
-    c (U - U^dagger)/(2i)`` (eigenvalues ``cos phi + c sin phi``, which separates the pairs
-    ``e^{+-i phi}`` that ``U + U^dagger`` alone would merge); ``eigh`` gives an orthonormal V even in
-    U's degenerate eigenspaces, and ``lam = diag(V^dagger U V)``. Guard: ``dim * max |U V - V diag(lam)|``
-    must be at most :data:`EIGEN_TOL`; it bounds both ``max |V diag(lam) V^dagger - U|`` and the
-    off-diagonal part of ``V^dagger U V`` (two distinct eigenvalues of U that H happens to merge fail
-    it). Otherwise None, and the caller takes the matrix-power route."""
-    if base not in _eigen_cache:
-        u = _unitary(base)
-        uh = u.conj().T
-        _, v = np.linalg.eigh(0.5 * (u + uh) - 0.5j * _EIGEN_MIX * (u - uh))
-        uv = u @ v
-        lam = np.einsum("ij,ij->j", v.conj(), uv)  # diag(V^dagger U V)
-        # with R = U V - V diag(lam) and |V_jk| <= 1: |(R V^dagger)_ij| <= dim max |R|, and
-        # R V^dagger = U - V diag(lam) V^dagger, V^dagger R = V^dagger U V - diag(lam)
-        ok = np.max(np.abs(uv - v * lam), initial=0.0) * u.shape[0] <= EIGEN_TOL
-        _eigen_cache[base] = (v, lam) if ok else None
-    return _eigen_cache[base]
-
-
-def _power_parts(op, qubits):
-    """A (controlled) power of a sub-circuit as ``(base, exponent, targets, controls, ctrl_state)``."""
-    power, targets, controls, ctrl_state = split_controls(op, tuple(qubits))
-    if isinstance(power, PowerGate) and isinstance(power.base, CircuitGate) \
-            and power.num_qubits <= POWER_DENSE_MAX_QUBITS:
-        return power.base, power.exponent, targets, controls, ctrl_state
-    return None
-
-
-def _power_runs(data, mapping):
-    """Top-level instructions as ``[inst]`` lists, one each, except runs: a (controlled) power of a
-    sub-circuit followed by more powers of the same sub-circuit on the same targets, with any gates
-    on other qubits in between and after the last (they commute with V and V^dagger on the targets).
-    A run is a list of ``(parts, inst)`` (``parts`` from :func:`_power_parts`, None for a gate in
-    between) holding at least two powers."""
-    data = list(data)
-    parts = []
-    for inst in data:
-        op = getattr(inst, "operation", None)
-        p = None
-        if isinstance(op, (ControlledGate, PowerGate)) and getattr(inst, "is_unitary", True):
-            p = _power_parts(op, tuple(mapping[q] for q in inst.qubits))
-        parts.append(p)
-    out, i = [], 0
-    while i < len(data):
-        head = parts[i]
-        count, j = 1, i + 1
-        while head is not None and j < len(data):
-            p = parts[j]
-            if p is not None and p[0] is head[0] and p[2] == head[2]:
-                count += 1
-            elif p is not None or not isinstance(getattr(data[j], "operation", None), Gate) \
-                    or not getattr(data[j], "is_unitary", True) \
-                    or set(mapping[q] for q in data[j].qubits) & set(head[2]):
-                break
-            j += 1
-        if count >= 2:  # the gates on other qubits after the last power belong to it too
-            out.append([(parts[t], data[t]) for t in range(i, j)])
-            i = j
-        else:
-            out.append([data[i]])
-            i += 1
-    return out
-
-
 def _apply_power_run(psi, n, run, mapping, low: int | None = None) -> bool:
-    """Apply a run from :func:`_power_runs` through the eigendecomposition; False if refused. ``low``:
-    psi is known to be zero beyond its first 2^low amplitudes (the first pass runs on those only).
-
-    After ``V^dagger`` the state is rows ``psi[i, r]`` over the eigenbasis of the targets, and nothing
-    in the run mixes rows (diagonal phases on the targets, gates on other qubits), so each row keeps its
-    norm to the end. Where all but a few rows are (numerically) empty, as in phase estimation, whose
-    ``A|0>`` lies in the span of two eigenvectors of Q, the run goes on a compact state of those rows
-    only (:func:`_compact_run`); the rows left out have a total norm of at most
-    :data:`EIGEN_DROP_TOL` times the state's, which bounds the change to the result."""
-    eig = eigen_route(run[0][0][0])
-    if eig is None:
-        return False
-    v, lam = eig
-    targets = run[0][0][2]
-    if not max(targets) < low < n:
-        low = n
-    head = psi[:1 << low]  # psi is zero beyond it, and stays so under V^dagger on the targets
-    apply_matrix(head, low, v.conj().T, targets)
-    keep = _support(row_norms(head, low, targets))
-    if len(keep) <= (1 << len(targets)) // 8:  # the compact state: at most an eighth of psi
-        _compact_run(psi, n, run, mapping, v, lam, targets, keep, low)
-        return True
-    for parts, inst in run:
-        if parts is None:
-            apply_operation(psi, n, inst.operation, tuple(mapping[q] for q in inst.qubits))
-        else:
-            _, e, _, controls, ctrl_state = parts
-            apply_diagonal(psi, n, lam ** e, targets, controls, ctrl_state)
-    apply_matrix(psi, n, v, targets)
-    return True
-
-
-#: :func:`_apply_power_run` leaves out the eigen-rows whose squared norms sum to at most
-#: ``EIGEN_DROP_TOL^2`` times the state's squared norm (the result moves by at most that much).
-EIGEN_DROP_TOL = 1e-14
-
-
-def _support(norms: np.ndarray) -> np.ndarray:
-    """The rows to keep, ascending: all but the smallest ones whose squared norms (``norms``) sum to at
-    most ``EIGEN_DROP_TOL^2`` of the total (at least one row)."""
-    order = np.argsort(norms, kind="stable")
-    csum = np.cumsum(norms[order])
-    drop = int(np.searchsorted(csum, EIGEN_DROP_TOL ** 2 * csum[-1], side="right"))
-    return np.sort(order[min(drop, norms.size - 1):])
-
-
-def _compact_run(psi, n, run, mapping, v, lam, targets, keep, low) -> None:
-    """The run on the kept eigen-rows only: a state of ``n - k + b`` qubits (the other qubits, renumbered
-    in order, and b qubits indexing the kept rows, padded with empty rows), then ``psi = V[:, keep] C``.
-    The rows are gathered from ``psi``'s first 2^low amplitudes (zero beyond)."""
-    k, m = len(targets), len(keep)
-    others = [q for q in range(n) if q not in set(targets)]
-    local = {q: j for j, q in enumerate(others)}
-    b = max(1, (m - 1).bit_length())
-    n2 = n - k + b
-    c = np.zeros(1 << n2, dtype=psi.dtype)
-    rows = c.reshape(1 << b, -1)
-    gather_rows(psi[:1 << low], low, targets, keep, rows[:m, :1 << (low - k)])
-    lam_rows = np.ones(1 << b, dtype=complex)
-    lam_rows[:m] = lam[keep]
-    row_qubits = tuple(range(n - k, n2))
-    for parts, inst in run:
-        if parts is None:
-            apply_operation(c, n2, inst.operation, tuple(local[mapping[q]] for q in inst.qubits))
-        else:
-            _, e, _, controls, ctrl_state = parts
-            apply_diagonal(c, n2, lam_rows ** e, row_qubits, tuple(local[q] for q in controls), ctrl_state)
-    combine_rows(psi, n, targets, v[:, keep], rows[:m])
-
-
-#: Rough costs in BLAS multiply-adds: one elementwise kernel pass per amplitude, and the Python
-#: overhead of one kernel call (measured orders of magnitude, not tuned constants).
-_PASS_COST, _CALL_COST = 8, 40_000
-
-
-def _use_matrix_power(op: PowerGate, rows: int) -> bool:
-    """Cost model for a power of a sub-circuit on ``rows`` groups of 2^k amplitudes: walking applies
-    the base ``exponent`` times (kernel passes plus per-call overhead); the matrix route builds the
-    base's unitary once (2^k basis states walked through the base), squares it log2(exponent) times
-    and applies one dense 2^k x 2^k matrix per row. What is cached already costs nothing."""
-    k = op.num_qubits
-    if k > POWER_DENSE_MAX_QUBITS:
-        return False
-    dim, gates = 1 << k, flat_size(op.base)
-    walk = op.exponent * gates * (_PASS_COST * rows * dim + _CALL_COST)
-    build = 0 if op.base in _unitary_cache else gates * (_PASS_COST * dim * dim + _CALL_COST)
-    have = len(_squares_cache.get(op.base, ()))
-    square = 0 if op in _power_cache else \
-        (max(op.exponent.bit_length() - have, 0) + bin(op.exponent).count("1")) * dim ** 3
-    return build + square + rows * dim * dim < walk
+    """A run of :func:`statevector.powers.power_runs` through its base's eigendecomposition; False
+    (nothing done) where the eigen route's guard refuses it."""
+    base = run[0][0][0]
+    return powers.apply_power_run(psi, n, run, mapping, powers.eigen_route(base, _unitary(base)), low)
 
 
 @APPLY.register(PowerGate)
 def _apply_power(psi, n, op, qubits, controls, ctrl_state, method) -> None:
     """``APPLY`` of a power: through the base's matrix power (``"fast"``, where
-    :func:`_use_matrix_power` says so), else the base ``exponent`` times."""
+    :func:`statevector.powers.use_matrix_power` says so), else the base ``exponent`` times."""
     refuse_composite(op, method)
-    if method == "fast" and _use_matrix_power(op, 1 << (n - op.num_qubits - len(controls))):
-        apply_matrix(psi, n, _power_matrix(op), qubits, controls, ctrl_state)
+    if method == "fast" and powers.use_matrix_power(op, 1 << (n - op.num_qubits - len(controls)),
+                                                    op.base in _unitary_cache):
+        apply_matrix(psi, n, powers.power_matrix(op, _unitary(op.base)), qubits, controls, ctrl_state)
         return
     check_gate_count(op.exponent * flat_size(op.base), f"walking {op.name} gate by gate")
     base = op.base
@@ -413,7 +230,7 @@ def _plan_for(circuit, mapping, method, fusion, n) -> _Plan:
     if fusion is None:
         fusion = method == "fast" and _fusion_default(snapshot, n)
     data = fuse(snapshot, circuit.num_qubits) if fusion and method != "dense" else snapshot
-    items = list(_power_runs(data, mapping)) if method == "fast" else [[i] for i in data]
+    items = list(powers.power_runs(data, mapping)) if method == "fast" else [[i] for i in data]
     plan = _Plan(items, [_item_width(item, mapping) for item in items],
                  [(item[0].operation, tuple(mapping[q] for q in item[0].qubits)) if len(item) == 1 else None
                   for item in items])

@@ -29,8 +29,8 @@ STATEVECTOR_RANKS = (
      "jsonfile"),  # guards, kernels and their threads, seeds
     ("parameter", "standard_gates", "gates", "classical", "instruction", "mcx", "ops"),  # data: angles,
     # the standard gates' table, gates, measure, Instruction, the per-class registries
-    ("apply_gate", "fusion", "lowering", "compiled_circuit", "first_touch", "simulate", "ptm", "permutation",
-     "binding", "sweep"),
+    ("apply_gate", "fusion", "lowering", "compiled_circuit", "first_touch", "powers", "simulate", "ptm",
+     "permutation", "binding", "sweep"),
     # running instruction lists
     ("conjugation", "decompose", "draw"),  # rewriting and drawing over gates and instructions
     ("circuit", "circuit_classical", "circuit_parameters"),  # QuantumCircuit: it calls the ranks below

@@ -1,4 +1,4 @@
-"""Runs of controlled powers of one sub-circuit through its eigendecomposition (statevector/simulate.py),
+"""Runs of controlled powers of one sub-circuit through its eigendecomposition (statevector/powers.py),
 against the gate-by-gate walk and the dense reference, with the guard's fallback."""
 
 from __future__ import annotations
@@ -6,6 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+import statevector.powers as pw
 import statevector.simulate as sm
 from statevector import QuantumCircuit, QuantumRegister, Statevector
 
@@ -42,7 +43,8 @@ def test_controlled_powers_match_walk_and_dense(seed, monkeypatch):
     assert taken == [4 + 3 + 4]  # one run: the four powers, the three H between them and the four after
     assert np.max(np.abs(out["fast"] - out["gates"])) <= 1e-12
     assert np.max(np.abs(out["fast"] - out["dense"])) <= 1e-12
-    assert sm.eigen_route(qc.data[3 + 1].operation.base.base) is not None
+    base = qc.data[3 + 1].operation.base.base
+    assert pw.eigen_route(base, sm.unitary(base)) is not None
 
 
 def test_runs_hold_gates_on_other_qubits_and_stop_at_gates_on_the_targets():
@@ -55,7 +57,7 @@ def test_runs_hold_gates_on_other_qubits_and_stop_at_gates_on_the_targets():
     qc.x(0)                                            # a target: ends the run
     qc.append(gate.power(4).control(1, ctrl_state=0), [2, 0, 1])
     qc.append(gate.power(3), [0, 1])
-    runs = sm._power_runs(qc.data, list(range(4)))
+    runs = pw.power_runs(qc.data, list(range(4)))
     assert [len(r) for r in runs] == [3, 1, 2]
     out = states(qc, 3)
     assert np.max(np.abs(out["fast"] - out["gates"])) <= 1e-12
@@ -73,7 +75,7 @@ def test_degenerate_spectrum_gives_an_orthonormal_basis():
     sub.h([0, 1, 2])
     sub.z(0)
     gate = sub.to_gate("G")
-    v, lam = sm.eigen_route(gate)
+    v, lam = pw.eigen_route(gate, sm.unitary(gate))
     assert np.max(np.abs(v.conj().T @ v - np.eye(8))) <= 1e-12
     assert np.max(np.abs(np.abs(lam) - 1)) <= 1e-12
     out = states(qpe_like(sub, 5), 1)
@@ -83,11 +85,11 @@ def test_degenerate_spectrum_gives_an_orthonormal_basis():
 def test_guard_falls_back_to_the_matrix_power(monkeypatch):
     sub = random_circuit(np.random.default_rng(11), 2, 6)
     qc = qpe_like(sub, 3)
-    monkeypatch.setattr(sm, "EIGEN_TOL", 0.0)  # nothing passes: every run goes the other way
+    monkeypatch.setattr(pw, "EIGEN_TOL", 0.0)  # nothing passes: every run goes the other way
     base = qc.data[3].operation.base.base
-    assert sm.eigen_route(base) is None
+    assert pw.eigen_route(base, sm.unitary(base)) is None
     calls = []
-    monkeypatch.setattr(sm, "_power_matrix", lambda op, f=sm._power_matrix: calls.append(op) or f(op))
+    monkeypatch.setattr(pw, "power_matrix", lambda op, u, f=pw.power_matrix: calls.append(op) or f(op, u))
     out = states(qc, 5)
     assert len(calls) == 3
     assert np.max(np.abs(out["fast"] - out["gates"])) <= 1e-12
@@ -138,7 +140,7 @@ def zero_state(n):
 def test_compact_route_on_the_two_eigenvectors_of_grover(monkeypatch):
     qc = grover_qpe(4, 8, seed=3)  # 12 qubits: the prefix of psi runs too
     kept = []
-    monkeypatch.setattr(sm, "_compact_run", lambda *a, f=sm._compact_run: kept.append(len(a[7])) or f(*a))
+    monkeypatch.setattr(pw, "compact_run", lambda *a, f=pw.compact_run: kept.append(len(a[7])) or f(*a))
     widths = spy_prefix(monkeypatch)
     out = {meth: Statevector(zero_state(12)).evolve(qc, method=meth).data for meth in ("fast", "gates")}
     assert kept == [2]
@@ -151,22 +153,22 @@ def test_compact_route_on_the_two_eigenvectors_of_grover(monkeypatch):
 def test_compact_route_off_gives_the_same_state(monkeypatch):
     qc = grover_qpe(3, 5, seed=4)
     fast = Statevector(zero_state(8)).evolve(qc).data
-    monkeypatch.setattr(sm, "EIGEN_DROP_TOL", 0.0)  # nothing is dropped: the full eigen route
-    monkeypatch.setattr(sm, "_compact_run", None)  # fails if called
+    monkeypatch.setattr(pw, "EIGEN_DROP_TOL", 0.0)  # nothing is dropped: the full eigen route
+    monkeypatch.setattr(pw, "compact_run", None)  # fails if called
     full = Statevector(zero_state(8)).evolve(qc).data
     assert np.max(np.abs(fast - full)) <= 1e-12
 
 
 def test_support_drops_at_most_the_tolerance():
     norms = np.array([0.5, 1e-31, 0.25, 2e-30, 0.0, 0.25])
-    assert sm._support(norms).tolist() == [0, 2, 5]
-    assert sm._support(np.zeros(4)).tolist() == [3]  # an empty state keeps one (empty) row
+    assert pw.support(norms).tolist() == [0, 2, 5]
+    assert pw.support(np.zeros(4)).tolist() == [3]  # an empty state keeps one (empty) row
     rng = np.random.default_rng(0)
     for _ in range(20):
         norms = rng.uniform(0, 1, 16) ** 40
-        keep = sm._support(norms)
+        keep = pw.support(norms)
         dropped = np.delete(norms, keep)
-        assert dropped.sum() <= sm.EIGEN_DROP_TOL ** 2 * norms.sum()
+        assert dropped.sum() <= pw.EIGEN_DROP_TOL ** 2 * norms.sum()
         assert keep.size == 16 or norms[keep].min() >= dropped.max()
 
 
@@ -197,8 +199,8 @@ def test_full_route_from_the_prefix_matches(monkeypatch):
     """The full eigen route (nothing dropped) with its first V^dagger on the prefix of psi."""
     qc = grover_qpe(4, 8, seed=6)
     gates = Statevector(zero_state(12)).evolve(qc, method="gates").data
-    monkeypatch.setattr(sm, "EIGEN_DROP_TOL", 0.0)
-    monkeypatch.setattr(sm, "_compact_run", None)  # fails if called
+    monkeypatch.setattr(pw, "EIGEN_DROP_TOL", 0.0)
+    monkeypatch.setattr(pw, "compact_run", None)  # fails if called
     widths = spy_prefix(monkeypatch)
     fast = Statevector(zero_state(12)).evolve(qc).data
     assert widths[12] == [4]  # A on the 4 work qubits first
