@@ -1,7 +1,7 @@
 """The paper's QAE distribution (n = 7) at m = 10..14: ours against the expert Qiskit route.
 
 Ours: ``AmplitudeCircuits(FPProblem.paper(7)).qpe_run(m)`` on a fresh object (build + simulate, the
-eigendecomposition route of ``statevector/simulate.py``; Q's unitary and its eigendecomposition are
+eigendecomposition route of ``statevector/powers.py``; Q's unitary and its eigendecomposition are
 inside the time). The expert Qiskit route: the same A and Q as dense matrices, the controlled powers
 Q^(2^j) built directly as 2^9 x 2^9 unitaries by repeated squaring (all of this outside its time),
 the inverse QFT as gates, and ``qiskit.quantum_info.Statevector(circuit)``; timed from the matrices
