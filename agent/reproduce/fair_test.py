@@ -260,7 +260,7 @@ def report_lines(data: dict) -> list[str]:
         w, t, lo_n = c["wins_ties_losses"]
         poi_lo, poi_hi = c["probability_of_improvement_ci"]
         return (f"mean paired difference {c['mean_difference']:.3f} [{lo:.3f}, {hi:.3f}] over "
-                f"{len(c['paired_seeds'])} seeds ({w} wins, {t} ties, {lo_n} losses; sign test p = "
+                f"{len(c['paired_seeds'])} seeds (wins / ties / losses {w} / {t} / {lo_n}; sign test p = "
                 f"{c['sign_test_p']:.3g}); probability of improvement {c['probability_of_improvement']:.3f} "
                 f"[{poi_lo:.3f}, {poi_hi:.3f}]: "
                 f"**{c['verdict']}**")
