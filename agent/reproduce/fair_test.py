@@ -185,15 +185,20 @@ def decide(sac: dict[int, float], sac_fp: dict[int, float], mirror: dict[int, fl
     bonus helps; whether the density matters is inconclusive", "does not help", "inconclusive", or
     "not decided yet" while fewer than ``planned_seeds`` pairs (or ``rule.control_seeds`` control
     seeds) have ended: the interim comparison is reported then, never a verdict."""
-    gen = as_generator(rng)
-    primary = _compare(sac_fp, sac, rule, gen)
-    control = _compare(sac_fp, mirror, rule, gen)
-    mirror_vs_sac = _compare(mirror, sac, rule, gen)
+    # One bootstrap stream per comparison and per arm, drawn from ``rng`` by position: an interval
+    # then depends only on its own seeds, not on how many draws the comparisons before it made (a
+    # shared stream moved the control's intervals whenever the primary arms gained a seed).
+    streams = [np.random.default_rng(int(s))
+               for s in as_generator(rng).integers(0, 2**63 - 1, size=6, dtype=np.int64)]
+    primary = _compare(sac_fp, sac, rule, streams[0])
+    control = _compare(sac_fp, mirror, rule, streams[1])
+    mirror_vs_sac = _compare(mirror, sac, rule, streams[2])
     pairs = len(primary["paired_seeds"])
+    arms = (("sac", sac), ("sac-fp", sac_fp), ("sac-fp-mirror", mirror))
     out = {
         "planned_pairs": int(planned_seeds), "pairs": pairs, "control_seeds": len(mirror),
-        "arms": {name: _arm(list(v.values()), gen) if v else None
-                 for name, v in (("sac", sac), ("sac-fp", sac_fp), ("sac-fp-mirror", mirror))},
+        "arms": {name: _arm(list(v.values()), stream) if v else None
+                 for (name, v), stream in zip(arms, streams[3:])},
         "sac-fp_vs_sac": primary, "sac-fp_vs_mirror": control, "mirror_vs_sac": mirror_vs_sac,
         "rule": asdict(rule),
     }

@@ -63,6 +63,21 @@ def test_no_verdict_before_every_seed_ended():
     assert out["sac-fp_vs_sac"]["verdict"] == "helps"  # the interim comparison is still reported
 
 
+@pytest.mark.slow
+def test_intervals_depend_only_on_their_own_seeds():
+    # the control's comparison and arm were moved when the primary arms gained a seed (one shared
+    # bootstrap stream); each comparison and arm now draws from its own
+    sac, fp, mirror = _arms(np.random.default_rng(3), 30, 0.5)
+    mirror = {s: mirror[s] for s in range(10)}
+    before = decide(sac, fp, mirror, planned_seeds=30)
+    after = decide({**sac, 30: 0.0}, {**fp, 30: 1.0}, mirror, planned_seeds=30)
+    assert after["sac-fp_vs_sac"]["paired_seeds"][-1] == 30
+    for key in ("sac-fp_vs_mirror", "mirror_vs_sac"):
+        assert after[key]["probability_of_improvement_ci"] == before[key]["probability_of_improvement_ci"]
+    assert after["arms"]["sac-fp-mirror"]["iqm_ci"] == before["arms"]["sac-fp-mirror"]["iqm_ci"]
+    assert after["arms"]["sac"]["iqm_ci"] != before["arms"]["sac"]["iqm_ci"]
+    assert decide(sac, fp, mirror, planned_seeds=30, rng=0) == before  # still seeded
+
 def test_power_analysis_floor_and_ceiling():
     strong = power_analysis([0.5, 0.6, 0.4, 0.55, 0.45], rng=0)
     assert strong["n_seeds"] == RULE.min_seeds and strong["power_at_n"] == 1.0
