@@ -59,6 +59,11 @@ class FairTestRule:
 
 RULE = FairTestRule()
 
+TIE_TOLERANCE = 1e-9
+"""Two rates closer than this are a tie (wins / ties / losses, the sign test, the probability of
+improvement): a final-80 rate is a count over 16,000 steps (resolution 6.25e-5), and two equal counts
+averaged in different orders differ by round-off (1e-16), which a strict comparison took for a win."""
+
 
 def paired_interval(diffs, confidence: float = RULE.confidence) -> tuple[float, float, float]:
     """(mean, low, high): the Student-t interval of the mean of paired differences."""
@@ -145,7 +150,8 @@ def probability_of_improvement(x, y, rng: Rng, reps: int = 2000,
         raise ValueError("both arms need at least one run")
 
     def poi(a, b):
-        return float(np.mean((a[:, None] > b[None, :]) + 0.5 * (a[:, None] == b[None, :])))
+        gap = a[:, None] - b[None, :]
+        return float(np.mean((gap > TIE_TOLERANCE) + 0.5 * (np.abs(gap) <= TIE_TOLERANCE)))
 
     gen = as_generator(rng)
     boot = [poi(x[gen.integers(0, x.size, x.size)], y[gen.integers(0, y.size, y.size)]) for _ in range(reps)]
@@ -168,12 +174,12 @@ def _compare(a: dict[int, float], b: dict[int, float], rule: FairTestRule, gen) 
     d = np.array([a[s] - b[s] for s in seeds])
     mean, low, high = paired_interval(d, rule.confidence)
     poi = probability_of_improvement([a[s] for s in seeds], [b[s] for s in seeds], gen)
-    nonzero = d[d != 0]
-    sign_p = float(stats.binomtest(int((nonzero > 0).sum()), nonzero.size).pvalue) if nonzero.size else 1.0
+    wins, losses = int((d > TIE_TOLERANCE).sum()), int((d < -TIE_TOLERANCE).sum())
+    sign_p = float(stats.binomtest(wins, wins + losses).pvalue) if wins + losses else 1.0
     return {"paired_seeds": seeds, "mean_difference": mean, "difference_ci": [low, high],
             "verdict": verdict(low, high, rule.margin), "probability_of_improvement": poi[0],
             "probability_of_improvement_ci": [poi[1], poi[2]], "sign_test_p": sign_p,
-            "wins_ties_losses": [int((d > 0).sum()), int((d == 0).sum()), int((d < 0).sum())]}
+            "wins_ties_losses": [wins, d.size - wins - losses, losses]}
 
 
 def decide(sac: dict[int, float], sac_fp: dict[int, float], mirror: dict[int, float],

@@ -78,6 +78,19 @@ def test_intervals_depend_only_on_their_own_seeds():
     assert after["arms"]["sac"]["iqm_ci"] != before["arms"]["sac"]["iqm_ci"]
     assert decide(sac, fp, mirror, planned_seeds=30, rng=0) == before  # still seeded
 
+
+def test_round_off_is_a_tie():
+    # seed 28's 0.916 in both arms: the same count summed in two orders, one ulp apart
+    b = 0.916
+    a = float(np.nextafter(b, 1.0))
+    assert a > b
+    sac = {0: b, 1: 0.0, 2: 0.5, 3: 0.2}
+    fp = {0: a, 1: 0.9, 2: 0.5 + 6.25e-5, 3: 0.1}
+    out = decide(sac, fp, dict(fp), planned_seeds=4)["sac-fp_vs_sac"]
+    assert out["wins_ties_losses"] == [2, 1, 1]  # one step in 16,000 still counts
+    assert probability_of_improvement([a], [b], rng=0)[0] == 0.5
+    assert probability_of_improvement([0.5 + 6.25e-5], [0.5], rng=0)[0] == 1.0
+
 def test_power_analysis_floor_and_ceiling():
     strong = power_analysis([0.5, 0.6, 0.4, 0.55, 0.45], rng=0)
     assert strong["n_seeds"] == RULE.min_seeds and strong["power_at_n"] == 1.0
