@@ -91,6 +91,7 @@ def test_round_off_is_a_tie():
     assert probability_of_improvement([a], [b], rng=0)[0] == 0.5
     assert probability_of_improvement([0.5 + 6.25e-5], [0.5], rng=0)[0] == 1.0
 
+
 def test_power_analysis_floor_and_ceiling():
     strong = power_analysis([0.5, 0.6, 0.4, 0.55, 0.45], rng=0)
     assert strong["n_seeds"] == RULE.min_seeds and strong["power_at_n"] == 1.0
